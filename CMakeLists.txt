@@ -1,0 +1,69 @@
+cmake_minimum_required(VERSION 3.22)
+project(lanes LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Never -march=native: Highway compiles every x86 target into one binary and picks at run time.
+# -Wno-restrict: GCC 12 false positives inside std::string concatenation (GCC bug 105651).
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+
+find_package(TBB REQUIRED)
+find_package(hwy REQUIRED)
+find_package(OpenEXR REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(PNG REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+find_package(embree 3 QUIET)  # benchmarks' yardstick only, never linked into the renderer
+
+# One static library per layer (see DESIGN.md); sources are every .cc in the layer's folder.
+function(lanes_layer name dir)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cc)
+  list(FILTER srcs EXCLUDE REGEX "_test\\.cc$")
+  add_library(${name} STATIC ${srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+  target_link_libraries(${name} PUBLIC ${ARGN})
+endfunction()
+
+lanes_layer(lanes_core src/core TBB::tbb)
+lanes_layer(lanes_simd simd lanes_core hwy::hwy)
+lanes_layer(lanes_geometry src/geometry lanes_core tinyobjloader::tinyobjloader)
+lanes_layer(lanes_accel src/accel lanes_geometry lanes_simd TBB::tbb)
+lanes_layer(lanes_io src/io lanes_core OpenEXR::OpenEXR PNG::PNG)
+lanes_layer(lanes_scene src/scene lanes_core pugixml::pugixml)
+lanes_layer(lanes_render src/render lanes_scene lanes_geometry lanes_accel lanes_io TBB::tbb)
+lanes_layer(lanes_app src/app lanes_render)
+
+add_executable(lanes src/app/main.cpp)
+target_link_libraries(lanes PRIVATE lanes_app)
+
+# Tool that writes the bundled default scene's mesh (scenes/default).
+add_executable(lanes_make_default_scene scenes/make_default_scene.cpp)
+target_link_libraries(lanes_make_default_scene PRIVATE lanes_core)
+
+enable_testing()
+file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
+add_executable(lanes_tests ${test_srcs})
+target_link_libraries(lanes_tests PRIVATE lanes_app GTest::gtest GTest::gtest_main OpenEXR::OpenEXR)
+target_compile_definitions(lanes_tests PRIVATE
+  LANES_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  LANES_BINARY="$<TARGET_FILE:lanes>")
+add_dependencies(lanes_tests lanes)
+include(GoogleTest)
+gtest_discover_tests(lanes_tests DISCOVERY_TIMEOUT 60)
+
+file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cc)
+if(bench_srcs)
+  add_executable(lanes_bench ${bench_srcs})
+  target_link_libraries(lanes_bench PRIVATE lanes_render benchmark::benchmark)
+  if(embree_FOUND)
+    target_link_libraries(lanes_bench PRIVATE embree)
+    target_compile_definitions(lanes_bench PRIVATE LANES_HAVE_EMBREE=1)
+  endif()
+endif()

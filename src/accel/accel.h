@@ -1,0 +1,55 @@
+#pragma once
+// The acceleration-structure facade: build once over the scene's meshes, then answer
+// closest-hit and any-hit queries on ray batches. Its internals (tree layout, kernels) can
+// change without touching the renderer.
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "accel/ray_batch.h"
+#include "geometry/mesh_soa.h"
+
+namespace lanes {
+
+/// Figures about a built tree, for the statistics the command line prints.
+struct BvhStats {
+  uint64_t triangles = 0;
+  uint64_t interior_nodes = 0;
+  uint64_t leaf_nodes = 0;
+  double avg_tris_per_leaf = 0;
+  uint64_t bytes_per_node = 0;
+  uint64_t bvh_bytes = 0;     ///< nodes plus leaf triangle storage
+  double sah_cost = 0;        ///< SAH cost (traversal cost 1, intersection cost 1) over the root area
+  int max_depth = 0;
+  int bvh_width = 2;
+  double build_ms = 0;
+};
+
+class AccelImpl;
+
+/// A BVH over triangles. Global primitive index = the mesh's triangle offset (meshes in the
+/// order given) + the triangle's index within its mesh.
+class Accel {
+ public:
+  /// Builds in parallel in the current oneTBB arena; the tree does not depend on the thread count.
+  static Accel Build(std::span<const MeshSoA* const> meshes);
+
+  Accel(Accel&&) noexcept;
+  Accel& operator=(Accel&&) noexcept;
+  ~Accel();
+
+  /// Closest hit for every valid ray (tfar >= tnear), misses get prim = kInvalidPrim, t = inf.
+  void Intersect(const RayBatch& rays, HitBatch* hits) const;
+  /// Any hit within [tnear, tfar]: occluded[i] = 1 if ray i hits something, else 0.
+  void Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded) const;
+
+  const BvhStats& stats() const;
+
+ private:
+  explicit Accel(std::unique_ptr<AccelImpl> impl);
+  std::unique_ptr<AccelImpl> impl_;
+};
+
+}  // namespace lanes

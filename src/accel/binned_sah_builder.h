@@ -1,0 +1,42 @@
+#pragma once
+// Top-down binned SAH construction (Wald 2007, "On fast construction of SAH-based bounding
+// volume hierarchies"). The builder sees only per-primitive boxes and centroids, never mesh
+// types, so any primitive kind can reuse it.
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "accel/bvh2.h"
+#include "core/bbox.h"
+#include "core/vec.h"
+
+namespace lanes {
+
+/// Knobs of the binned SAH build. The defaults are the ones the facade uses.
+struct BinnedSahConfig {
+  /// Bins along the longest centroid axis; at most kMaxBins.
+  int bin_count = 16;
+  /// Leaves never hold more primitives than this (a split is forced above it).
+  uint32_t max_leaf_size = 8;
+  /// SAH cost of one traversal step and of one primitive test.
+  double traversal_cost = 1.0;
+  double intersection_cost = 1.0;
+  /// Nodes with more primitives than this bin with tbb::parallel_reduce.
+  size_t parallel_binning_threshold = size_t{64} * 1024;
+  /// Nodes with more primitives than this build their children as parallel tasks.
+  size_t task_threshold = size_t{4} * 1024;
+  /// No leaf is deeper than this (root = 0); at most kBvhMaxDepth.
+  int max_depth = kBvhMaxDepth;
+
+  static constexpr int kMaxBins = 64;
+};
+
+/// Builds a binary BVH over primitives [0, boxes.size()). centroids[i] is the finite point
+/// primitive i is binned by (for triangles, the vertex mean). Every primitive lands in exactly
+/// one leaf, also those with an empty box (they then add nothing to any node's bounds). Parallel in the current oneTBB arena; the
+/// tree is bit-identical for any thread count.
+Bvh2 BuildBinnedSah(std::span<const BBox> boxes, std::span<const Vec3> centroids,
+                    const BinnedSahConfig& config = {});
+
+}  // namespace lanes

@@ -1,0 +1,102 @@
+#pragma once
+// The binary BVH the builder produces: 32-byte nodes in a dense depth-first array. Later
+// layers collapse it into wide nodes; for now it is also what the scalar traversal walks.
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <new>
+#include <utility>
+#include <vector>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+#include "core/bbox.h"
+
+namespace lanes {
+
+/// Depth bound of every tree the builder makes (root at depth 0). Traversal stacks are sized
+/// from it: an ordered descent pushes at most one entry per level.
+inline constexpr int kBvhMaxDepth = 64;
+
+/// One binary node. Interior (count == 0): the left child is the next node in the array,
+/// offset is the index of the right child. Leaf (count > 0): triangles [offset, offset + count)
+/// of the leaf-ordered triangle arrays.
+///
+/// 32 bytes = half a 64-byte cache line: lo/offset and hi/count each fill one 16-byte lane
+/// group, so a later SIMD kernel loads a node with two aligned 128-bit loads, and a parent's
+/// left child usually shares its cache line.
+struct Bvh2Node {
+  float lo[3];
+  uint32_t offset;
+  float hi[3];
+  uint32_t count;
+
+  bool IsLeaf() const { return count > 0; }
+  BBox Bounds() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
+  void SetBounds(const BBox& b) {
+    lo[0] = b.min.x; lo[1] = b.min.y; lo[2] = b.min.z;
+    hi[0] = b.max.x; hi[1] = b.max.y; hi[2] = b.max.z;
+  }
+};
+static_assert(sizeof(Bvh2Node) == 32, "Bvh2Node must stay half a cache line");
+
+/// Allocator for the large arrays of a tree and of its build. Two things make builds slow that
+/// have nothing to do with the SAH: zero-filling arrays that a parallel loop overwrites anyway,
+/// and 4 KiB page faults on first touch (about 10 us each on the virtual machines this is
+/// measured on, i.e. 160 ms per 64 MiB). So elements are default-initialised (no zero fill for
+/// trivial types) and blocks of 1 MiB and more are 2 MiB-aligned and advised for transparent
+/// huge pages, as Embree's os_malloc does.
+template <typename T>
+struct TreeAllocator {
+  using value_type = T;
+
+  TreeAllocator() = default;
+  template <typename U>
+  TreeAllocator(const TreeAllocator<U>&) {}
+
+  T* allocate(size_t n) {
+    const size_t bytes = n * sizeof(T);
+    const size_t align = bytes >= kHugeThreshold ? kHugePage : 64;
+    void* p = std::aligned_alloc(align, (bytes + align - 1) / align * align);
+    if (p == nullptr) throw std::bad_alloc();
+#if defined(MADV_HUGEPAGE)
+    if (align == kHugePage) madvise(p, (bytes + align - 1) / align * align, MADV_HUGEPAGE);
+#endif
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t) { std::free(p); }
+
+  /// Default-initialises instead of value-initialising, so resize() does not zero-fill.
+  template <typename U>
+  void construct(U* p) {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+
+  template <typename U>
+  bool operator==(const TreeAllocator<U>&) const { return true; }
+
+ private:
+  static constexpr size_t kHugePage = size_t{2} << 20;
+  static constexpr size_t kHugeThreshold = size_t{1} << 20;
+};
+
+/// A vector of tree data; resize() leaves trivial elements uninitialised.
+template <typename T>
+using TreeVector = std::vector<T, TreeAllocator<T>>;
+
+/// A built binary tree. nodes[0] is the root when the tree is not empty (no primitives means
+/// no nodes). prim_indices lists the primitives in leaf order: a leaf's range indexes it.
+struct Bvh2 {
+  TreeVector<Bvh2Node> nodes;
+  TreeVector<uint32_t> prim_indices;
+  int max_depth = 0;  ///< depth of the deepest leaf, root = 0
+};
+
+}  // namespace lanes

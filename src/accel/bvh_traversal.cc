@@ -1,0 +1,137 @@
+#include "accel/bvh_traversal.h"
+
+#include <utility>
+
+namespace lanes {
+
+bool PrepareRay(const Ray& ray, PreparedRay* out) {
+  const Vec3 o = ray.origin, d = ray.direction;
+  // NaN intervals fail the >= comparison; tfar = +inf and tnear = -inf stay valid.
+  if (!(ray.tfar >= ray.tnear) || !IsFinite(o) || !IsFinite(d)) return false;
+  if (d.x == 0.0f && d.y == 0.0f && d.z == 0.0f) return false;
+  for (int a = 0; a < 3; ++a) {
+    out->org[a] = o[a];
+    out->inv_dir[a] = 1.0f / d[a];
+    out->near_is_hi[a] = std::signbit(d[a]) ? 1 : 0;
+  }
+  const Vec3 ad = Abs(d);
+  int kz = (ad.x >= ad.y && ad.x >= ad.z) ? 0 : (ad.y >= ad.z ? 1 : 2);
+  int kx = (kz + 1) % 3;
+  int ky = (kx + 1) % 3;
+  if (d[kz] < 0.0f) std::swap(kx, ky);
+  out->kx = kx;
+  out->ky = ky;
+  out->kz = kz;
+  out->sx = d[kx] / d[kz];
+  out->sy = d[ky] / d[kz];
+  out->sz = 1.0f / d[kz];
+  out->tnear = ray.tnear;
+  out->tfar = ray.tfar;
+  return true;
+}
+
+namespace {
+
+struct StackEntry {
+  uint32_t node;
+  float entry;  // where the ray enters the node's box; skip it once the closest hit is nearer
+};
+
+inline bool LeafTriangle(const LeafTriangles& tris, uint32_t j, const PreparedRay& r, float* t,
+                         float* u, float* v) {
+  const float p0[3] = {tris.v0x[j], tris.v0y[j], tris.v0z[j]};
+  const float p1[3] = {tris.v1x[j], tris.v1y[j], tris.v1z[j]};
+  const float p2[3] = {tris.v2x[j], tris.v2y[j], tris.v2z[j]};
+  return IntersectTriangle(r, p0, p1, p2, t, u, v);
+}
+
+}  // namespace
+
+TriangleHit IntersectClosest(std::span<const Bvh2Node> nodes, const LeafTriangles& tris,
+                             const Ray& ray) {
+  TriangleHit hit;
+  PreparedRay r;
+  if (nodes.empty() || !PrepareRay(ray, &r)) return hit;
+  float best_t = r.tfar;  // inclusive bound: the prim tie-break lets the first hit at tfar in
+  float entry;
+  if (!IntersectBox(r, nodes[0], best_t, &entry)) return hit;
+
+  // Ordered descent pushes at most one sibling per level, and no leaf is deeper than
+  // kBvhMaxDepth, so the stack cannot overflow.
+  StackEntry stack[kBvhMaxDepth];
+  int size = 0;
+  uint32_t current = 0;
+  while (true) {
+    const Bvh2Node& node = nodes[current];
+    if (!node.IsLeaf()) {
+      const uint32_t left = current + 1, right = node.offset;
+      float t_left, t_right;
+      const bool hit_left = IntersectBox(r, nodes[left], best_t, &t_left);
+      const bool hit_right = IntersectBox(r, nodes[right], best_t, &t_right);
+      if (hit_left && hit_right) {
+        const bool left_first = t_left <= t_right;
+        stack[size++] = left_first ? StackEntry{right, t_right} : StackEntry{left, t_left};
+        current = left_first ? left : right;
+        continue;
+      }
+      if (hit_left || hit_right) {
+        current = hit_left ? left : right;
+        continue;
+      }
+    } else {
+      for (uint32_t j = node.offset, end = node.offset + node.count; j < end; ++j) {
+        float t, u, v;
+        if (!LeafTriangle(tris, j, r, &t, &u, &v) || !(t >= r.tnear && t <= best_t)) continue;
+        const uint32_t prim = tris.prim[j];
+        if (t < best_t || prim < hit.prim) {
+          best_t = t;
+          hit = {t, u, v, prim};
+        }
+      }
+    }
+    // Pop the nearest pending node the closest hit has not already ruled out.
+    do {
+      if (size == 0) return hit;
+      --size;
+    } while (stack[size].entry > best_t);
+    current = stack[size].node;
+  }
+}
+
+bool IntersectAny(std::span<const Bvh2Node> nodes, const LeafTriangles& tris, const Ray& ray) {
+  PreparedRay r;
+  if (nodes.empty() || !PrepareRay(ray, &r)) return false;
+  float entry;
+  if (!IntersectBox(r, nodes[0], r.tfar, &entry)) return false;
+  // Any hit ends the walk, so order does not pay for itself: always left first.
+  uint32_t stack[kBvhMaxDepth];
+  int size = 0;
+  uint32_t current = 0;
+  while (true) {
+    const Bvh2Node& node = nodes[current];
+    if (!node.IsLeaf()) {
+      const uint32_t left = current + 1, right = node.offset;
+      float t_left, t_right;
+      const bool hit_left = IntersectBox(r, nodes[left], r.tfar, &t_left);
+      const bool hit_right = IntersectBox(r, nodes[right], r.tfar, &t_right);
+      if (hit_left) {
+        if (hit_right) stack[size++] = right;
+        current = left;
+        continue;
+      }
+      if (hit_right) {
+        current = right;
+        continue;
+      }
+    } else {
+      for (uint32_t j = node.offset, end = node.offset + node.count; j < end; ++j) {
+        float t, u, v;
+        if (LeafTriangle(tris, j, r, &t, &u, &v) && t >= r.tnear && t <= r.tfar) return true;
+      }
+    }
+    if (size == 0) return false;
+    current = stack[--size];
+  }
+}
+
+}  // namespace lanes

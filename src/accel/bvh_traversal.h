@@ -1,0 +1,107 @@
+#pragma once
+// Scalar single-ray traversal of a Bvh2 and the watertight ray/triangle test it shares with
+// the brute-force reference. A later SIMD layer replaces the loops, not these contracts.
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <span>
+
+#include "accel/bvh2.h"
+#include "accel/leaf_triangles.h"
+#include "accel/ray_batch.h"
+
+namespace lanes {
+
+/// A closest-hit result: t along the ray, barycentrics u, v of corners 1 and 2, and the
+/// global primitive (kInvalidPrim with t = +inf on a miss).
+struct TriangleHit {
+  float t = std::numeric_limits<float>::infinity();
+  float u = 0.0f;
+  float v = 0.0f;
+  uint32_t prim = kInvalidPrim;
+
+  bool Hit() const { return prim != kInvalidPrim; }
+};
+
+/// A ray with everything the box and triangle tests precompute per ray.
+struct PreparedRay {
+  float org[3];
+  float inv_dir[3];  ///< 1 / d, +-inf for a +-0 component
+  int near_is_hi[3];  ///< 1 where the direction's sign bit is set: that slab is entered at hi
+  // Woop et al.'s shear: kz is the dominant axis, kx/ky the others (swapped for a negative
+  // dz to keep the winding), s = (dx / dz, dy / dz, 1 / dz) in that permuted frame.
+  int kx, ky, kz;
+  float sx, sy, sz;
+  float tnear, tfar;
+};
+
+/// Fills `out` from `ray`. Returns false for rays that must miss everything: a NaN or infinite
+/// origin or direction component, a zero direction, a NaN tnear/tfar, or tfar < tnear.
+bool PrepareRay(const Ray& ray, PreparedRay* out);
+
+/// Watertight ray/triangle test (Woop, Benthin, Wald 2013, "Watertight Ray/Triangle
+/// Intersection", JCGT 2(1)). Two-sided. Edge functions that come out exactly zero in float
+/// are redone in double, so a ray through a shared edge or vertex hits at least one of the
+/// triangles around it, and every triangle decides a shared edge identically. Returns true
+/// and fills t (unbounded; the caller checks its interval), u, v on a hit; degenerate
+/// triangles (det == 0) and NaN results never hit.
+inline bool IntersectTriangle(const PreparedRay& r, const float p0[3], const float p1[3],
+                              const float p2[3], float* t, float* u, float* v) {
+  const float ax = p0[r.kx] - r.org[r.kx], ay = p0[r.ky] - r.org[r.ky], az = p0[r.kz] - r.org[r.kz];
+  const float bx = p1[r.kx] - r.org[r.kx], by = p1[r.ky] - r.org[r.ky], bz = p1[r.kz] - r.org[r.kz];
+  const float cx = p2[r.kx] - r.org[r.kx], cy = p2[r.ky] - r.org[r.ky], cz = p2[r.kz] - r.org[r.kz];
+  // Shear so the ray runs along +z through the origin.
+  const float sax = ax - r.sx * az, say = ay - r.sy * az;
+  const float sbx = bx - r.sx * bz, sby = by - r.sy * bz;
+  const float scx = cx - r.sx * cz, scy = cy - r.sy * cz;
+  // Edge functions; U weighs corner 0, V corner 1, W corner 2.
+  float eu = scx * sby - scy * sbx;
+  float ev = sax * scy - say * scx;
+  float ew = sbx * say - sby * sax;
+  if (eu == 0.0f || ev == 0.0f || ew == 0.0f) {
+    eu = float(double(scx) * double(sby) - double(scy) * double(sbx));
+    ev = float(double(sax) * double(scy) - double(say) * double(scx));
+    ew = float(double(sbx) * double(say) - double(sby) * double(sax));
+  }
+  if ((eu < 0.0f || ev < 0.0f || ew < 0.0f) && (eu > 0.0f || ev > 0.0f || ew > 0.0f)) {
+    return false;
+  }
+  const float det = eu + ev + ew;
+  if (!(det != 0.0f)) return false;  // also rejects a NaN det
+  const float tz = eu * (r.sz * az) + ev * (r.sz * bz) + ew * (r.sz * cz);
+  const float inv_det = 1.0f / det;
+  *t = tz * inv_det;
+  *u = ev * inv_det;
+  *v = ew * inv_det;
+  return !std::isnan(*t);
+}
+
+/// Slab test of one node's box against [r.tnear, tmax]; on a hit, *entry is where the ray
+/// enters it. Conservative: the exit distance is widened by 2 gamma(3) (Ize 2013, "Robust BVH
+/// Ray Traversal"), so rounding never culls a box a watertight triangle hit lies on, and a 0 *
+/// inf = NaN slab (origin on the slab plane, direction parallel to it) constrains nothing.
+inline bool IntersectBox(const PreparedRay& r, const Bvh2Node& node, float tmax, float* entry) {
+  constexpr float kWiden = 1.0f + 2.0f * (3.0f * 0x1.0p-24f) / (1.0f - 3.0f * 0x1.0p-24f);
+  float t0 = r.tnear, t1 = tmax;
+  for (int a = 0; a < 3; ++a) {
+    const float tlo = (node.lo[a] - r.org[a]) * r.inv_dir[a];
+    const float thi = (node.hi[a] - r.org[a]) * r.inv_dir[a];
+    const float tn = r.near_is_hi[a] ? thi : tlo;
+    const float tf = (r.near_is_hi[a] ? tlo : thi) * kWiden;
+    // Written as compare-and-select so a NaN operand leaves the interval unchanged.
+    t0 = tn > t0 ? tn : t0;
+    t1 = tf < t1 ? tf : t1;
+  }
+  *entry = t0;
+  return t0 <= t1;
+}
+
+/// Closest hit of one ray in [tnear, tfar] over the tree. Of hits at exactly equal t the lower
+/// global prim wins, so the result does not depend on traversal order.
+TriangleHit IntersectClosest(std::span<const Bvh2Node> nodes, const LeafTriangles& tris,
+                             const Ray& ray);
+/// Whether anything is hit in [tnear, tfar]; stops at the first hit found.
+bool IntersectAny(std::span<const Bvh2Node> nodes, const LeafTriangles& tris, const Ray& ray);
+
+}  // namespace lanes

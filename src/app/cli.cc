@@ -1,0 +1,252 @@
+#include "app/cli.h"
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <new>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/arguments.h"
+#include "app/json_writer.h"
+#include "app/progress_bar.h"
+#include "app/stats_report.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "core/timer.h"
+#include "geometry/obj_loader.h"
+#include "io/image_io.h"
+#include "render/integrator.h"
+#include "render/renderer.h"
+#include "render/scene_loader.h"
+#include "simd/simd_targets.h"
+
+namespace lanes {
+namespace {
+
+constexpr const char* kUsage =
+    "usage:\n"
+    "  lanes render SCENE.xml [-o OUT.exr] [--spp N] [--threads N] [--seed N] [--quiet]\n"
+    "                         [--stats-json FILE]\n"
+    "  lanes SCENE.xml [--no-gui] [options as for render]   (Nori-style shorthand)\n"
+    "  lanes bvh MESH.obj [--threads N] [--json]\n"
+    "  lanes --help | --version\n";
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
+
+struct RenderArgs {
+  std::string scene, output, stats_json;
+  int spp = 0, threads = 0;
+  uint64_t seed = 0;
+  bool quiet = false;
+};
+
+/// Takes the value after option `args[i]`, advancing i.
+std::string TakeValue(const std::vector<std::string>& args, size_t& i) {
+  if (i + 1 >= args.size()) throw UsageError{args[i] + " needs a value"};
+  return args[++i];
+}
+
+RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
+  RenderArgs r;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "-o" || a == "--output") r.output = TakeValue(args, i);
+    else if (a == "--spp") r.spp = int(ParseIntegerOption(a, TakeValue(args, i), 1, kMaxSampleCount));
+    else if (a == "--threads") r.threads = int(ParseIntegerOption(a, TakeValue(args, i), 1, 4096));
+    else if (a == "--seed") r.seed = ParseSeedOption(a, TakeValue(args, i));
+    else if (a == "--stats-json") r.stats_json = TakeValue(args, i);
+    else if (a == "--quiet" || a == "-q") r.quiet = true;
+    else if (a == "--no-gui") {}  // Nori's flag: lanes never opens a window
+    else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "'"};
+    else if (r.scene.empty()) r.scene = a;
+    else throw UsageError{"more than one scene given ('" + r.scene + "' and '" + a + "')"};
+  }
+  if (r.scene.empty()) throw UsageError{"no scene file given"};
+  return r;
+}
+
+/// The EXR and PNG paths: next to the scene (name.xml -> name.exr, name.png), or -o's stem.
+std::pair<std::string, std::string> OutputPaths(const RenderArgs& args) {
+  std::filesystem::path base = args.output.empty() ? std::filesystem::path(args.scene) : std::filesystem::path(args.output);
+  const std::string ext = base.extension().string();
+  if (args.output.empty() || ext == ".exr" || ext == ".png" || ext == ".EXR" || ext == ".PNG") base.replace_extension();
+  return {base.string() + ".exr", base.string() + ".png"};
+}
+
+void WriteTextFile(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out || !(out << text << "\n") || !out.flush()) {
+      std::error_code ignored;
+      std::filesystem::remove(tmp, ignored);
+      throw Error(SourceLocation{path}, "cannot write file");
+    }
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+std::optional<tbb::global_control> LimitThreads(int threads) {
+  if (threads <= 0) return std::nullopt;
+  return std::optional<tbb::global_control>(std::in_place, tbb::global_control::max_allowed_parallelism,
+                                            size_t(threads));
+}
+
+int ThreadsInUse() {
+  return int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+}
+
+int RunRender(const std::vector<std::string>& argv_rest) {
+  const RenderArgs args = ParseRenderArgs(argv_rest);
+  if (args.quiet) SetWarningsEnabled(false);
+  auto thread_limit = LimitThreads(args.threads);
+  const auto [exr_path, png_path] = OutputPaths(args);
+
+  Timer load_timer;
+  Scene scene = LoadScene(args.scene);
+  const double load_ms = load_timer.Milliseconds();
+  uint64_t dropped = 0;
+  for (const MeshSoA& m : scene.meshes) dropped += m.dropped_degenerate;
+
+  scene.BuildAccel();
+  const BvhStats& bvh = scene.accel->stats();
+
+  std::signal(SIGINT, OnInterrupt);
+  ProgressBar bar("rendering", !args.quiet);
+  RenderOptions options;
+  options.spp = args.spp;
+  options.seed = args.seed;
+  options.cancel = &g_interrupted;
+  options.progress = [&bar](double f) { bar.Update(f); };
+  RenderResult result = Render(scene, options);
+  bar.Finish();
+  std::signal(SIGINT, SIG_DFL);
+  if (result.cancelled) {
+    std::fprintf(stderr, "lanes: interrupted; no image written\n");
+    return 130;
+  }
+
+  RgbImage image{result.width, result.height, std::move(result.rgb)};
+  WriteImagePair(exr_path, png_path, image);
+
+  const SimdTarget simd = ActiveSimdTarget();
+  const double mrays = result.render_ms > 0 ? double(result.rays) / (result.render_ms * 1e3) : 0.0;
+  JsonObject json;
+  json.Add("scene", args.scene);
+  json.Add("load_ms", load_ms);
+  json.Add("render_ms", result.render_ms);
+  AddBvhStats(bvh, &json);
+  json.Add("meshes", uint64_t(scene.meshes.size()));
+  json.Add("degenerate_dropped", dropped);
+  json.Add("width", result.width);
+  json.Add("height", result.height);
+  json.Add("spp", result.spp);
+  json.Add("seed", args.seed);
+  json.Add("integrator", scene.integrator->name());
+  json.Add("filter", scene.filter.name());
+  json.Add("rays", result.rays);
+  json.Add("mrays_per_s", mrays);
+  json.Add("threads", ThreadsInUse());
+  json.Add("simd", simd.name);
+  json.Add("lanes", simd.float_lanes);
+  json.Add("exr", exr_path);
+  json.Add("png", png_path);
+  if (!args.stats_json.empty()) WriteTextFile(args.stats_json, json.ToString());
+
+  if (!args.quiet) {
+    std::printf("scene    %s\n", args.scene.c_str());
+    std::printf("load     %9.1f ms  %zu mesh%s, %s triangles (%s degenerate dropped)\n", load_ms,
+                scene.meshes.size(), scene.meshes.size() == 1 ? "" : "es",
+                GroupDigits(scene.TriangleCount()).c_str(), GroupDigits(dropped).c_str());
+    std::printf("build    %9.1f ms  %s\n", bvh.build_ms, FormatBvhStats(bvh).c_str());
+    std::printf("render   %9.1f ms  %dx%d, %d spp, %s, %s filter, %d threads, SIMD %s (%d float lanes)\n",
+                result.render_ms, result.width, result.height, result.spp, scene.integrator->name(),
+                scene.filter.name(), ThreadsInUse(), simd.name.c_str(), simd.float_lanes);
+    std::printf("rays     %s rays, %.2f Mrays/s\n", GroupDigits(result.rays).c_str(), mrays);
+    std::printf("output   %s, %s\n", exr_path.c_str(), png_path.c_str());
+  }
+  return 0;
+}
+
+int RunBvh(const std::vector<std::string>& args) {
+  std::string mesh_path;
+  int threads = 0;
+  bool json_out = false;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "--threads") threads = int(ParseIntegerOption(a, TakeValue(args, i), 1, 4096));
+    else if (a == "--json") json_out = true;
+    else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "'"};
+    else if (mesh_path.empty()) mesh_path = a;
+    else throw UsageError{"more than one mesh given"};
+  }
+  if (mesh_path.empty()) throw UsageError{"no mesh file given"};
+  auto thread_limit = LimitThreads(threads);
+  Timer load_timer;
+  MeshSoA mesh = LoadObj(mesh_path);
+  const double load_ms = load_timer.Milliseconds();
+  const MeshSoA* list[] = {&mesh};
+  Accel accel = Accel::Build(list);
+  const BvhStats& s = accel.stats();
+  if (json_out) {
+    JsonObject json;
+    json.Add("mesh", mesh_path);
+    json.Add("load_ms", load_ms);
+    AddBvhStats(s, &json);
+    json.Add("degenerate_dropped", mesh.dropped_degenerate);
+    json.Add("threads", ThreadsInUse());
+    std::printf("%s\n", json.ToString().c_str());
+  } else {
+    std::printf("mesh     %s\n", mesh_path.c_str());
+    std::printf("load     %9.1f ms  %s triangles (%s degenerate dropped)\n", load_ms,
+                GroupDigits(mesh.TriangleCount()).c_str(), GroupDigits(mesh.dropped_degenerate).c_str());
+    std::printf("build    %9.1f ms  %d threads\n", s.build_ms, ThreadsInUse());
+    std::printf("bvh      %s\n", FormatBvhStats(s).c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int RunLanes(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  try {
+    if (args.empty()) throw UsageError{"no command given"};
+    const std::string command = args[0];
+    if (command == "--help" || command == "-h" || command == "help") {
+      std::printf("%s", kUsage);
+      return 0;
+    }
+    if (command == "--version") {
+      std::printf("lanes 0.1\n");
+      return 0;
+    }
+    std::vector<std::string> rest(args.begin() + 1, args.end());
+    if (command == "render") return RunRender(rest);
+    if (command == "bvh") return RunBvh(rest);
+    if (command.size() > 4 && command.substr(command.size() - 4) == ".xml") return RunRender(args);
+    throw UsageError{"unknown command '" + command + "'"};
+  } catch (const UsageError& e) {
+    std::fprintf(stderr, "lanes: %s\n%s", e.message.c_str(), kUsage);
+    return 2;
+  } catch (const Error& e) {
+    std::fprintf(stderr, "lanes: error: %s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "lanes: error: out of memory\n");
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "lanes: error: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace lanes

@@ -1,0 +1,35 @@
+#pragma once
+// A triangle mesh in structure-of-arrays form, in world space.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/bbox.h"
+#include "core/vec.h"
+
+namespace lanes {
+
+/// Triangle mesh as separate coordinate and index arrays (the layout the builder and the
+/// SIMD kernels read). normals/uvs are either empty or one entry per vertex.
+struct MeshSoA {
+  std::string name;  ///< the file it came from, for messages
+  std::vector<float> px, py, pz;      ///< vertex positions
+  std::vector<uint32_t> i0, i1, i2;   ///< triangle corners
+  std::vector<float> nx, ny, nz;      ///< per-vertex shading normals (optional)
+  std::vector<float> u, v;            ///< per-vertex texture coordinates (optional)
+  /// Per triangle: its index among the source file's triangles after triangulation, before
+  /// degenerate ones were dropped (what the ray/hit files call prim).
+  std::vector<uint32_t> source_triangle;
+  uint64_t dropped_degenerate = 0;    ///< zero-area triangles removed at load time
+
+  size_t VertexCount() const { return px.size(); }
+  size_t TriangleCount() const { return i0.size(); }
+  bool HasNormals() const { return !nx.empty(); }
+  bool HasUvs() const { return !u.empty(); }
+  Vec3 Position(uint32_t i) const { return {px[i], py[i], pz[i]}; }
+  Vec3 Normal(uint32_t i) const { return {nx[i], ny[i], nz[i]}; }
+  BBox Bounds() const;
+};
+
+}  // namespace lanes

@@ -1,0 +1,199 @@
+#include "geometry/obj_loader.h"
+
+#include <tiny_obj_loader.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <unordered_map>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "geometry/obj_validation.h"
+
+namespace lanes {
+namespace {
+
+// Meshes beyond this are refused up front rather than failing in an allocation later.
+constexpr uint64_t kMaxObjBytes = uint64_t(8) << 30;
+
+std::string ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary | std::ios::ate);
+  if (!in) throw Error(SourceLocation{path}, "cannot open mesh file");
+  std::streamoff size = in.tellg();
+  if (size < 0) throw Error(SourceLocation{path}, "cannot read mesh file");
+  if (uint64_t(size) > kMaxObjBytes)
+    throw Error(SourceLocation{path}, "mesh file is larger than 8 GiB; refusing to load it");
+  std::string text(size_t(size), '\0');
+  in.seekg(0);
+  if (!in.read(text.data(), size)) throw Error(SourceLocation{path}, "cannot read mesh file");
+  return text;
+}
+
+/// "… (line 7.)" in tinyobjloader's messages, if present.
+int LineFromMessage(const std::string& message) {
+  size_t at = message.find("line ");
+  if (at == std::string::npos) return 0;
+  return std::atoi(message.c_str() + at + 5);
+}
+
+struct CornerKey {
+  int v, t, n;
+  bool operator==(const CornerKey& o) const { return v == o.v && t == o.t && n == o.n; }
+};
+struct CornerKeyHash {
+  size_t operator()(const CornerKey& k) const {
+    return size_t(k.v) * 73856093u ^ size_t(k.t) * 19349663u ^ size_t(k.n) * 83492791u;
+  }
+};
+
+/// Exactly zero area; in double so that tiny (1e-20 scale) triangles are not mistaken for it.
+bool IsZeroArea(Vec3 a, Vec3 b, Vec3 c) {
+  double e1[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z};
+  double e2[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
+  double nx = e1[1] * e2[2] - e1[2] * e2[1];
+  double ny = e1[2] * e2[0] - e1[0] * e2[2];
+  double nz = e1[0] * e2[1] - e1[1] * e2[0];
+  return nx == 0 && ny == 0 && nz == 0;
+}
+
+}  // namespace
+
+MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
+  const std::string text = ReadWholeFile(path);
+  ValidateObjText(text, path);
+
+  tinyobj::ObjReaderConfig config;
+  config.triangulate = false;  // we fan-triangulate, as Nori does
+  config.vertex_color = false;
+  tinyobj::ObjReader reader;
+  // Materials are not used by lanes; an empty material text keeps mtllib lines harmless.
+  if (!reader.ParseFromString(text, std::string(), config)) {
+    std::string message = reader.Error();
+    while (!message.empty() && (message.back() == '\n' || message.back() == '.')) message.pop_back();
+    throw Error(SourceLocation{path, LineFromMessage(message)}, "malformed OBJ: " + message);
+  }
+  if (reader.Warning().find("out of bounds") != std::string::npos)
+    throw Error(SourceLocation{path, LineFromMessage(reader.Warning())},
+                "face refers to a vertex that does not exist");
+
+  const tinyobj::attrib_t& attrib = reader.GetAttrib();
+  const size_t position_count = attrib.vertices.size() / 3;
+  const size_t normal_count = attrib.normals.size() / 3;
+  const size_t uv_count = attrib.texcoords.size() / 2;
+
+  // Use normals/uvs only if every corner has one; a partial set cannot be interpolated.
+  bool all_normals = normal_count > 0, all_uvs = uv_count > 0;
+  size_t corner_count = 0;
+  for (const auto& shape : reader.GetShapes())
+    for (const tinyobj::index_t& idx : shape.mesh.indices) {
+      ++corner_count;
+      all_normals &= idx.normal_index >= 0;
+      all_uvs &= idx.texcoord_index >= 0;
+      if (idx.vertex_index < 0 || size_t(idx.vertex_index) >= position_count ||
+          (idx.normal_index >= 0 && size_t(idx.normal_index) >= normal_count) ||
+          (idx.texcoord_index >= 0 && size_t(idx.texcoord_index) >= uv_count))
+        throw Error(SourceLocation{path}, "face refers to a vertex, normal or uv that does not exist");
+    }
+  if (normal_count > 0 && !all_normals)
+    Warn(path + ": some faces have no normals; using geometric normals for the whole mesh");
+  if (corner_count > std::numeric_limits<uint32_t>::max() / 2)
+    throw Error(SourceLocation{path}, "mesh has too many face corners for 32-bit indices");
+
+  MeshSoA mesh;
+  mesh.name = path;
+
+  // Map each face corner to a mesh vertex. Without normals or uvs the OBJ's positions are the
+  // vertices; otherwise distinct (position, uv, normal) triples become vertices.
+  const bool remap = all_normals || all_uvs;
+  std::vector<uint32_t> corner_vertex(corner_count);
+  std::vector<int> source_position, source_normal, source_uv;
+  if (!remap) {
+    size_t c = 0;
+    for (const auto& shape : reader.GetShapes())
+      for (const tinyobj::index_t& idx : shape.mesh.indices) corner_vertex[c++] = uint32_t(idx.vertex_index);
+    source_position.resize(position_count);
+    for (size_t i = 0; i < position_count; ++i) source_position[i] = int(i);
+  } else {
+    std::unordered_map<CornerKey, uint32_t, CornerKeyHash> vertex_of;
+    vertex_of.reserve(position_count);
+    size_t c = 0;
+    for (const auto& shape : reader.GetShapes())
+      for (const tinyobj::index_t& idx : shape.mesh.indices) {
+        CornerKey key{idx.vertex_index, all_uvs ? idx.texcoord_index : -1,
+                      all_normals ? idx.normal_index : -1};
+        auto [it, inserted] = vertex_of.try_emplace(key, uint32_t(source_position.size()));
+        if (inserted) {
+          source_position.push_back(key.v);
+          source_uv.push_back(key.t);
+          source_normal.push_back(key.n);
+        }
+        corner_vertex[c++] = it->second;
+      }
+  }
+
+  const size_t vertex_count = source_position.size();
+  mesh.px.resize(vertex_count);
+  mesh.py.resize(vertex_count);
+  mesh.pz.resize(vertex_count);
+  if (all_normals) { mesh.nx.resize(vertex_count); mesh.ny.resize(vertex_count); mesh.nz.resize(vertex_count); }
+  if (all_uvs) { mesh.u.resize(vertex_count); mesh.v.resize(vertex_count); }
+  std::atomic<bool> non_finite{false}, zero_normal{false};
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      const float* p = &attrib.vertices[3 * size_t(source_position[i])];
+      Vec3 w = to_world.ApplyPoint({p[0], p[1], p[2]});
+      if (!IsFinite(w)) non_finite = true;
+      mesh.px[i] = w.x; mesh.py[i] = w.y; mesh.pz[i] = w.z;
+      if (all_normals) {
+        const float* n = &attrib.normals[3 * size_t(source_normal[i])];
+        Vec3 wn = to_world.ApplyNormal({n[0], n[1], n[2]});
+        float len = Length(wn);
+        if (!(len > 0) || !std::isfinite(len)) zero_normal = true; else wn = wn / len;
+        mesh.nx[i] = wn.x; mesh.ny[i] = wn.y; mesh.nz[i] = wn.z;
+      }
+      if (all_uvs) {
+        const float* t = &attrib.texcoords[2 * size_t(source_uv[i])];
+        mesh.u[i] = t[0]; mesh.v[i] = t[1];
+      }
+    }
+  });
+  if (non_finite)
+    throw Error(SourceLocation{path}, "vertex positions are not finite after applying toWorld");
+  if (zero_normal) {
+    Warn(path + ": some normals have zero length; using geometric normals for the whole mesh");
+    mesh.nx.clear(); mesh.ny.clear(); mesh.nz.clear();
+  }
+
+  // Fan-triangulate in file order and drop zero-area triangles.
+  size_t c = 0;
+  uint32_t source_index = 0;
+  for (const auto& shape : reader.GetShapes()) {
+    for (const auto fv : shape.mesh.num_face_vertices) {
+      const uint32_t a = corner_vertex[c];
+      for (unsigned k = 1; k + 1 < fv; ++k, ++source_index) {
+        const uint32_t b = corner_vertex[c + k], d = corner_vertex[c + k + 1];
+        if (IsZeroArea(mesh.Position(a), mesh.Position(b), mesh.Position(d))) {
+          ++mesh.dropped_degenerate;
+          continue;
+        }
+        mesh.i0.push_back(a);
+        mesh.i1.push_back(b);
+        mesh.i2.push_back(d);
+        mesh.source_triangle.push_back(source_index);
+      }
+      c += fv;
+    }
+  }
+  if (mesh.TriangleCount() == 0)
+    throw Error(SourceLocation{path}, mesh.dropped_degenerate > 0
+                                          ? "mesh has only zero-area triangles"
+                                          : "mesh has no faces (is this an OBJ file?)");
+  return mesh;
+}
+
+}  // namespace lanes

@@ -1,0 +1,102 @@
+#include "io/image_io.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <png.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/error.h"
+
+namespace lanes {
+
+float LinearToSrgb(float v) {
+  if (v <= 0.0031308f) return 12.92f * v;
+  return 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
+}
+
+void WriteExr(const std::string& path, const RgbImage& image) {
+  try {
+    Imf::Header header(image.width, image.height);
+    for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+    Imf::FrameBuffer fb;
+    const size_t xs = 3 * sizeof(float), ys = xs * size_t(image.width);
+    char* base = reinterpret_cast<char*>(const_cast<float*>(image.rgb.data()));
+    fb.insert("R", Imf::Slice(Imf::FLOAT, base, xs, ys));
+    fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys));
+    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys));
+    Imf::OutputFile file(path.c_str(), header);
+    file.setFrameBuffer(fb);
+    file.writePixels(image.height);
+  } catch (const std::exception& e) {
+    throw Error(SourceLocation{path}, std::string("cannot write EXR: ") + e.what());
+  }
+}
+
+RgbImage ReadExr(const std::string& path) {
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    RgbImage image;
+    image.width = dw.max.x - dw.min.x + 1;
+    image.height = dw.max.y - dw.min.y + 1;
+    image.rgb.assign(3 * size_t(image.width) * image.height, 0.0f);
+    const size_t xs = 3 * sizeof(float), ys = xs * size_t(image.width);
+    // Slices are addressed by absolute pixel coordinates, so offset the base by the window.
+    char* base = reinterpret_cast<char*>(image.rgb.data()) - dw.min.x * xs - dw.min.y * ys;
+    Imf::FrameBuffer fb;
+    fb.insert("R", Imf::Slice(Imf::FLOAT, base, xs, ys, 1, 1, 0.0));
+    fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys, 1, 1, 0.0));
+    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys, 1, 1, 0.0));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    return image;
+  } catch (const std::exception& e) {
+    throw Error(SourceLocation{path}, std::string("cannot read EXR: ") + e.what());
+  }
+}
+
+void WritePng(const std::string& path, const RgbImage& image) {
+  std::vector<unsigned char> bytes(3 * size_t(image.width) * image.height);
+  for (size_t i = 0; i < bytes.size(); ++i) {
+    float v = image.rgb[i];
+    v = std::isfinite(v) ? std::clamp(v, 0.0f, 1.0f) : 0.0f;
+    bytes[i] = (unsigned char)std::clamp(255.0f * LinearToSrgb(v) + 0.5f, 0.0f, 255.0f);
+  }
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  png.width = png_uint_32(image.width);
+  png.height = png_uint_32(image.height);
+  png.format = PNG_FORMAT_RGB;
+  if (!png_image_write_to_file(&png, path.c_str(), 0, bytes.data(), 0, nullptr)) {
+    std::string message = png.message;
+    png_image_free(&png);
+    throw Error(SourceLocation{path}, "cannot write PNG: " + message);
+  }
+}
+
+void WriteImagePair(const std::string& exr_path, const std::string& png_path, const RgbImage& image) {
+  const std::string suffix = ".tmp-" + std::to_string(::getpid());
+  const std::string exr_tmp = exr_path + suffix, png_tmp = png_path + suffix;
+  try {
+    WriteExr(exr_tmp, image);
+    WritePng(png_tmp, image);
+    std::filesystem::rename(exr_tmp, exr_path);
+    std::filesystem::rename(png_tmp, png_path);
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    std::filesystem::remove(exr_tmp, ignored);
+    std::filesystem::remove(png_tmp, ignored);
+    if (dynamic_cast<const Error*>(&e)) throw;
+    throw Error(SourceLocation{exr_path}, std::string("cannot write output: ") + e.what());
+  }
+}
+
+}  // namespace lanes

@@ -1,0 +1,29 @@
+#pragma once
+// Image files: EXR (linear float RGB, through OpenEXR) and PNG (8-bit sRGB, through libpng).
+
+#include <string>
+#include <vector>
+
+namespace lanes {
+
+/// A float RGB image, row-major, top row first.
+struct RgbImage {
+  int width = 0, height = 0;
+  std::vector<float> rgb;
+};
+
+/// Writes R, G, B as 32-bit float channels. Throws Error on failure.
+void WriteExr(const std::string& path, const RgbImage& image);
+/// Reads R, G, B (missing channels read as 0). Throws Error on failure.
+RgbImage ReadExr(const std::string& path);
+/// Writes an 8-bit sRGB PNG: each linear value clamped to [0, 1], encoded with the sRGB curve.
+void WritePng(const std::string& path, const RgbImage& image);
+/// The sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
+float LinearToSrgb(float v);
+
+/// Writes the EXR and the PNG of an image atomically as a pair: both go to temporary files in
+/// the target directory first and are renamed into place only when both are complete, so a
+/// failure leaves neither a partial file nor a stale half of the pair.
+void WriteImagePair(const std::string& exr_path, const std::string& png_path, const RgbImage& image);
+
+}  // namespace lanes

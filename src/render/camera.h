@@ -1,0 +1,41 @@
+#pragma once
+// Nori's perspective camera.
+
+#include "accel/ray_batch.h"
+#include "core/transform.h"
+#include "core/vec.h"
+
+namespace lanes {
+
+/// Pinhole camera looking down +z in camera space, with Nori's image-plane mapping:
+/// pixel-space sample (sx, sy) gives the camera-space direction
+/// ((1 − 2·sx/W)/c, (1 − 2·sy/H)/(a·c), 1), c = cot(fov/2), a = W/H. That is Nori's
+/// sampleToCamera (scale(−½, −½a, 1)·translate(−1, −1/a, 0)·perspective)⁻¹, so the image's
+/// left edge looks along lookat's `left` column.
+class PerspectiveCamera {
+ public:
+  PerspectiveCamera() = default;
+  /// fov_degrees is the horizontal field of view; to_world is camera-to-world.
+  PerspectiveCamera(int width, int height, float fov_degrees, float near_clip, float far_clip,
+                    const Transform& to_world);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  float fov() const { return fov_; }
+  float near_clip() const { return near_clip_; }
+  float far_clip() const { return far_clip_; }
+  const Transform& to_world() const { return to_world_; }
+
+  /// The ray through pixel-space position (sx, sy) in [0, W] x [0, H]; its direction is
+  /// normalised and [tnear, tfar] = [nearClip, farClip] / dz (dz: camera-space z of the unit direction).
+  Ray GenerateRay(Vec2 pixel_sample) const;
+
+ private:
+  int width_ = 1280, height_ = 720;
+  float fov_ = 30, near_clip_ = 1e-4f, far_clip_ = 1e4f;
+  float inv_cot_ = 0, aspect_ = 1;
+  Transform to_world_;
+  Vec3 origin_;
+};
+
+}  // namespace lanes

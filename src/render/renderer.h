@@ -1,0 +1,36 @@
+#pragma once
+// The tile renderer: tiles in parallel, each tile as batches of camera samples.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+namespace lanes {
+
+struct Scene;
+
+struct RenderOptions {
+  int spp = 0;          ///< samples per pixel; 0 means the scene's sampler sampleCount
+  uint64_t seed = 0;    ///< mixed into every sample's generator
+  /// Called now and then with the fraction of tiles done (from worker threads, serialised).
+  std::function<void(double)> progress;
+  /// When set and becomes true, remaining tiles are skipped and the result is marked cancelled.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+struct RenderResult {
+  int width = 0, height = 0, spp = 0;
+  std::vector<float> rgb;  ///< linear RGB, row-major, top row first
+  uint64_t rays = 0;       ///< all rays traced, camera and shadow
+  double render_ms = 0;
+  bool cancelled = false;
+};
+
+inline constexpr int kTileSize = 32;
+
+/// Renders the scene (its accel must be built). The image depends only on the scene, spp and
+/// seed, never on the number of threads or the order tiles finish in.
+RenderResult Render(const Scene& scene, const RenderOptions& options);
+
+}  // namespace lanes

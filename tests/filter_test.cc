@@ -1,0 +1,89 @@
+// Reconstruction filter weights against their formulas, and the film's normalisation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/film.h"
+#include "render/filter.h"
+#include "render/image_block.h"
+
+namespace lanes {
+namespace {
+
+TEST(Filter, GaussianMatchesNoriFormula) {
+  auto f = ReconstructionFilter::Gaussian();
+  EXPECT_FLOAT_EQ(f.radius(), 2.0f);
+  for (float x : {0.0f, 0.3f, -0.7f, 1.0f, 1.9f}) {
+    const double s2 = 2 * 0.5 * 0.5;
+    const double expected = std::max(0.0, std::exp(-x * x / s2) - std::exp(-4.0 / s2));
+    EXPECT_NEAR(f.Eval(x), expected, 1e-6) << x;
+  }
+  EXPECT_EQ(f.Eval(2.01f), 0.0f);
+}
+
+TEST(Filter, BoxAndTent) {
+  auto box = ReconstructionFilter::Box();
+  EXPECT_FLOAT_EQ(box.radius(), 0.5f);
+  EXPECT_EQ(box.Eval(0.49f), 1.0f);
+  EXPECT_EQ(box.Eval(0.51f), 0.0f);
+  auto tent = ReconstructionFilter::Tent();
+  EXPECT_FLOAT_EQ(tent.radius(), 1.0f);
+  EXPECT_FLOAT_EQ(tent.Eval(0.25f), 0.75f);
+  EXPECT_FLOAT_EQ(tent.Eval(-0.5f), 0.5f);
+  EXPECT_EQ(tent.Eval(1.5f), 0.0f);
+}
+
+TEST(Filter, MitchellMatchesCubic) {
+  auto f = ReconstructionFilter::Mitchell();
+  const double b = 1.0 / 3, c = 1.0 / 3;
+  // At x = 0: (6 - 2B)/6; at |2x/r| = 1 (x = 1): (-B - 6C + 6B + 30C - 12B - 48C + 8B + 24C)/6 = (B)/6.
+  EXPECT_NEAR(f.Eval(0.0f), (6 - 2 * b) / 6, 1e-6);
+  EXPECT_NEAR(f.Eval(1.0f), (b) / 6, 1e-6);
+  // x = 0.5: t = 0.5.
+  const double t = 0.5;
+  EXPECT_NEAR(f.Eval(0.5f), ((12 - 9 * b - 6 * c) * t * t * t + (-18 + 12 * b + 6 * c) * t * t + (6 - 2 * b)) / 6, 1e-6);
+  // x = 1.5: t = 1.5, outer lobe is negative.
+  const double u = 1.5;
+  EXPECT_NEAR(f.Eval(1.5f), ((-b - 6 * c) * u * u * u + (6 * b + 30 * c) * u * u + (-12 * b - 48 * c) * u + (8 * b + 24 * c)) / 6, 1e-6);
+  EXPECT_LT(f.Eval(1.5f), 0.0f);
+  EXPECT_EQ(f.Eval(2.5f), 0.0f);
+}
+
+TEST(Filter, TabulatedCloseToExact) {
+  for (auto f : {ReconstructionFilter::Gaussian(), ReconstructionFilter::Tent(), ReconstructionFilter::Mitchell()})
+    for (float x = -2.0f; x <= 2.0f; x += 0.013f) EXPECT_NEAR(f.EvalTabulated(x), f.Eval(x), 5e-3f) << f.name() << " " << x;
+}
+
+TEST(Film, ConstantRadianceResolvesToItselfForEveryFilter) {
+  // Σ w L / Σ w = L wherever any weight landed, including pixels fed by neighbouring tiles.
+  for (auto f : {ReconstructionFilter::Gaussian(), ReconstructionFilter::Box(), ReconstructionFilter::Tent(),
+                 ReconstructionFilter::Mitchell()}) {
+    Film film(8, 4, 2);
+    for (int b = 0; b < 2; ++b) {
+      auto block = std::make_unique<ImageBlock>(4 * b, 0, 4, 4, f);
+      for (int y = 0; y < 4; ++y)
+        for (int x = 4 * b; x < 4 * b + 4; ++x)
+          for (int s = 0; s < 9; ++s) block->Put(Vec2(x + (s % 3 + 0.5f) / 3, y + (s / 3 + 0.5f) / 3), Vec3(0.25f, 0.5f, 2.0f));
+      film.MergeInOrder(1 - b, std::move(block));  // out of order on purpose
+    }
+    std::vector<float> rgb = film.Resolve();
+    for (size_t i = 0; i < rgb.size(); i += 3) {
+      EXPECT_NEAR(rgb[i], 0.25f, 1e-5f) << f.name();
+      EXPECT_NEAR(rgb[i + 1], 0.5f, 1e-5f) << f.name();
+      EXPECT_NEAR(rgb[i + 2], 2.0f, 1e-5f) << f.name();
+    }
+  }
+}
+
+TEST(Film, BoxFilterSampleLandsInItsPixelOnly) {
+  Film film(4, 4, 1);
+  auto block = std::make_unique<ImageBlock>(0, 0, 4, 4, ReconstructionFilter::Box());
+  block->Put(Vec2(2.3f, 1.7f), Vec3(1, 1, 1));
+  film.MergeInOrder(0, std::move(block));
+  std::vector<float> rgb = film.Resolve();
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) EXPECT_EQ(rgb[3 * (y * 4 + x)], (x == 2 && y == 1) ? 1.0f : 0.0f);
+}
+
+}  // namespace
+}  // namespace lanes
