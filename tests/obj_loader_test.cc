@@ -134,6 +134,54 @@ TEST(ObjLoader, BadFilesAreErrorsNamingTheFile) {
   EXPECT_NE(LoadError(dir, garbage).find("NUL"), std::string::npos);
 }
 
+TEST(ObjLoader, BigFileParsedInPiecesEqualsSingleParse) {
+  // Above 4 MiB a file with absolute indices is parsed in parallel pieces; the same grid
+  // written with relative indices must be parsed in one piece. Both must give the same mesh.
+  TempDir dir;
+  std::string absolute, relative;
+  const int n = 420;  // 176,400 vertices, ~350k triangles, > 8 MiB of text
+  for (int y = 0; y < n; ++y)
+    for (int x = 0; x < n; ++x) {
+      std::string v = "v " + std::to_string(x * 0.25) + " " + std::to_string(y * 0.5) + " " +
+                      std::to_string((x * 7 + y * 3) % 11 * 0.125) + "\n";
+      absolute += v;
+      relative += v;
+    }
+  const int total = n * n;
+  for (int y = 0; y + 1 < n; ++y)
+    for (int x = 0; x + 1 < n; ++x) {
+      const int a = y * n + x + 1, b = a + 1, c = a + n + 1, d = a + n;
+      absolute += "f " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(c) + " " + std::to_string(d) + "\n";
+      relative += "f " + std::to_string(a - total - 1) + " " + std::to_string(b - total - 1) + " " +
+                  std::to_string(c - total - 1) + " " + std::to_string(d - total - 1) + "\n";
+    }
+  ASSERT_GT(absolute.size(), size_t(8) << 20);
+  WriteFile(dir.File("abs.obj"), absolute);
+  WriteFile(dir.File("rel.obj"), relative);
+  MeshSoA a = LoadObj(dir.File("abs.obj")), r = LoadObj(dir.File("rel.obj"));
+  EXPECT_EQ(a.TriangleCount(), size_t(2 * (n - 1) * (n - 1)));
+  EXPECT_EQ(a.px, r.px);
+  EXPECT_EQ(a.pz, r.pz);
+  EXPECT_EQ(a.i0, r.i0);
+  EXPECT_EQ(a.i1, r.i1);
+  EXPECT_EQ(a.i2, r.i2);
+  EXPECT_EQ(a.source_triangle, r.source_triangle);
+}
+
+TEST(ObjLoader, ErrorLineNumbersCountFromTheFileStartInPieces) {
+  TempDir dir;
+  std::string text;
+  for (int i = 0; i < 1200000; ++i) text += "v 1 2 3\n";
+  text += "f 1 2 3\nf 1 2 0\n";  // line 1200002: a zero index
+  WriteFile(dir.File("big.obj"), text);
+  try {
+    LoadObj(dir.File("big.obj"));
+    FAIL() << "expected an error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("big.obj:1200002:"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ObjLoader, NonFiniteAfterTransformIsAnError) {
   TempDir dir;
   Transform t;

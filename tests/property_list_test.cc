@@ -117,13 +117,14 @@ TEST(PropertyListTest, WrongTypeNamesPropertyLocation) {
   p.SetString("fov", "wide", Loc(7, 5));
   p.SetInteger("count", 3, Loc(8, 5));
   p.SetPoint("where", Vec3(0), Loc(9, 5));
-  ExpectError([&] { p.GetFloat("fov"); }, "p.xml:7:5: ", "property 'fov' is a string, expected a float");
+  ExpectError([&] { p.GetFloat("fov"); },
+              "p.xml:7:5: ", "property 'fov' is a string, expected a float");
   // The default form does not hide a type mistake either.
   ExpectError([&] { p.GetFloat("fov", 30.f); }, "p.xml:7:5: ", "is a string, expected a float");
-  ExpectError([&] { p.GetBoolean("count"); }, "p.xml:8:5: ",
-              "property 'count' is an integer, expected a boolean");
-  ExpectError([&] { p.GetVector("where", Vec3(0)); }, "p.xml:9:5: ",
-              "property 'where' is a point, expected a vector");
+  ExpectError([&] { p.GetBoolean("count"); },
+              "p.xml:8:5: ", "property 'count' is an integer, expected a boolean");
+  ExpectError([&] { p.GetVector("where", Vec3(0)); },
+              "p.xml:9:5: ", "property 'where' is a point, expected a vector");
   ExpectError([&] { p.GetColor("where"); }, "p.xml:9:5: ", "is a point, expected a color");
   ExpectError([&] { p.GetTransform("where"); }, "p.xml:9:5: ", "expected a transform");
   ExpectError([&] { p.GetString("count"); }, "p.xml:8:5: ", "expected a string");
@@ -135,8 +136,8 @@ TEST(PropertyListTest, FloatAcceptsIntegerButNotTheReverse) {
   p.SetFloat("alpha", 0.5f, Loc(3, 3));
   EXPECT_EQ(p.GetFloat("fov"), 40.0f);
   EXPECT_EQ(p.GetFloat("fov", 1.f), 40.0f);
-  ExpectError([&] { p.GetInteger("alpha"); }, "p.xml:3:3: ",
-              "property 'alpha' is a float, expected an integer");
+  ExpectError([&] { p.GetInteger("alpha"); },
+              "p.xml:3:3: ", "property 'alpha' is a float, expected an integer");
   ExpectError([&] { p.GetInteger("alpha", 1); }, "p.xml:3:3: ", "expected an integer");
 }
 

@@ -31,7 +31,8 @@ void ExpectParseError(std::string_view text, const std::string& where, const std
           Parse(text);
         } catch (const Error& e) {
           std::string message = e.what();
-          EXPECT_EQ(message.rfind(prefix, 0), 0u) << "expected prefix " << prefix << "\n  got " << message;
+          EXPECT_EQ(message.rfind(prefix, 0), 0u)
+              << "expected prefix " << prefix << "\n  got " << message;
           EXPECT_NE(message.find(phrase), std::string::npos)
               << "expected phrase " << phrase << "\n  got " << message;
           throw;
@@ -167,7 +168,8 @@ TEST(XmlValueParsingTest, BooleansAnyCase) {
     EXPECT_TRUE(ParseBooleanValue(t, &b, &e)) << t;
     EXPECT_FALSE(b) << t;
   }
-  for (const char* t : {"yes", "1", "0", "", "truee"}) EXPECT_FALSE(ParseBooleanValue(t, &b, &e)) << t;
+  for (const char* t : {"yes", "1", "0", "", "truee"})
+    EXPECT_FALSE(ParseBooleanValue(t, &b, &e)) << t;
   ParseBooleanValue("yes", &b, &e);
   EXPECT_EQ(e.message, "expected true or false, found 'yes'");
 }
@@ -175,8 +177,8 @@ TEST(XmlValueParsingTest, BooleansAnyCase) {
 TEST(XmlValueParsingTest, ListSeparators) {
   Vec3 v;
   ValueError e;
-  for (const char* t : {"1,2,3", "1 2 3", "1, 2, 3", " 1 ,\t2\n,3 ", "1,,2,,3", "1\r\n2\r\n3",
-                        ",1,2,3,"}) {
+  for (const char* t :
+       {"1,2,3", "1 2 3", "1, 2, 3", " 1 ,\t2\n,3 ", "1,,2,,3", "1\r\n2\r\n3", ",1,2,3,"}) {
     v = Vec3();
     EXPECT_TRUE(ParseVec3Value(t, &v, &e)) << t << ": " << e.message;
     EXPECT_EQ(v, Vec3(1, 2, 3)) << t;
@@ -328,7 +330,8 @@ TEST(XmlReaderTest, NumberSeparatorsInXml) {
   <point name="d" value="1
                          2	3"/>
 </scene>)xml");
-  for (const char* n : {"a", "b", "c", "d"}) EXPECT_EQ(root->properties.GetPoint(n), Vec3(1, 2, 3)) << n;
+  for (const char* n : {"a", "b", "c", "d"})
+    EXPECT_EQ(root->properties.GetPoint(n), Vec3(1, 2, 3)) << n;
 }
 
 TEST(XmlReaderTest, CommentsTextAndProcessingInstructionsAreSkipped) {
@@ -400,8 +403,8 @@ TEST(XmlReaderTest, ColumnsCountCharactersAndLinesHandleCrLf) {
   ExpectParseError("<scene><string name=\"s\" value=\"\xC3\xA9\"/><foo/></scene>", "1:36",
                    "unknown element <foo>");
   ExpectParseError("\xEF\xBB\xBF<mesh type=\"obj\"/>", "1:1", "root element must be");
-  ExpectParseError("<scene>\r\n  <float name=\"x\" value=\"1\"/>\r\n  <foo/>\r\n</scene>\r\n", "3:3",
-                   "unknown element <foo>");
+  ExpectParseError("<scene>\r\n  <float name=\"x\" value=\"1\"/>\r\n  <foo/>\r\n</scene>\r\n",
+                   "3:3", "unknown element <foo>");
 }
 
 // ---- Transforms ----
@@ -476,8 +479,8 @@ TEST(XmlTransformTest, CompositionPreMultipliesInDocumentOrder) {
   // Three operations: rotate (z, 90), then scale, then translate = T * S * R.
   Matrix4 three = TransformOf(
       "<rotate angle='90' axis='0 0 1'/><scale value='1 2 3'/><translate value='5 6 7'/>");
-  Matrix4 expected = TranslateMatrix(Vec3(5, 6, 7)) * ScaleMatrix(Vec3(1, 2, 3)) *
-                     RotateMatrix(90, Vec3(0, 0, 1));
+  Matrix4 expected =
+      TranslateMatrix(Vec3(5, 6, 7)) * ScaleMatrix(Vec3(1, 2, 3)) * RotateMatrix(90, Vec3(0, 0, 1));
   ExpectMatrixNear(three, std::vector<double>(expected.m.begin(), expected.m.end()), 1e-12);
   // By hand: x -> R -> (0,1,0) -> S -> (0,2,0) -> T -> (5,8,7).
   Transform t;
@@ -550,7 +553,8 @@ TEST(XmlReaderErrorTest, FileProblems) {
 
 TEST(XmlReaderErrorTest, ReadsFilesFromDisk) {
   TempDir dir;
-  std::string path = dir.Write("sub/scene.xml", "<scene>\n  <integer name='n' value='3'/>\n</scene>\n");
+  std::string path =
+      dir.Write("sub/scene.xml", "<scene>\n  <integer name='n' value='3'/>\n</scene>\n");
   auto root = ReadSceneFile(path);
   EXPECT_EQ(root->properties.GetInteger("n"), 3);
   EXPECT_EQ(root->base_directory, (dir.path() / "sub").string());
@@ -582,19 +586,22 @@ TEST(XmlReaderErrorTest, MalformedXml) {
   ExpectParseError("<scene>\n  <float name=\"a\" value=\"1\">\n</scene>", "3:3",
                    "malformed XML: Start-end tags mismatch (this closing tag does not match");
   // Truncated file.
-  ExpectParseError("<scene>\n  <mesh type=\"obj\">\n", "3:1",
-                   "malformed XML: Start-end tags mismatch (the file ends before every element is closed)");
+  ExpectParseError(
+      "<scene>\n  <mesh type=\"obj\">\n", "3:1",
+      "malformed XML: Start-end tags mismatch (the file ends before every element is closed)");
   // Unterminated attribute value.
   ExpectParseError("<scene>\n  <float name=\"a value=1/>\n</scene>", "2:16",
                    "malformed XML: Error parsing element attribute");
   // Garbage in a tag.
   ExpectParseError("<scene>\n  <float name=\"a\" = />\n</scene>", "2:19", "malformed XML");
-  ExpectParseError("<scene>\n  <float name=\"a\" value=\"1\"/>\n  </>\n</scene>", "3:5", "malformed XML: Start-end tags mismatch");
+  ExpectParseError("<scene>\n  <float name=\"a\" value=\"1\"/>\n  </>\n</scene>", "3:5",
+                   "malformed XML: Start-end tags mismatch");
   ExpectParseError(std::string_view("<scene>a\0b</scene>", 18), "1:9", "NUL byte");
 }
 
 TEST(XmlReaderErrorTest, RootElement) {
-  ExpectParseError("<mesh type=\"obj\"/>", "1:1", "the root element must be <scene> or <test>, found <mesh>");
+  ExpectParseError("<mesh type=\"obj\"/>", "1:1",
+                   "the root element must be <scene> or <test>, found <mesh>");
   ExpectParseError("<?xml version=\"1.0\"?>\n  <float name=\"x\" value=\"1\"/>", "2:3",
                    "found <float>");
   ExpectParseError("<scene/>\n<scene/>", "2:1", "a second root element <scene>");
@@ -608,20 +615,23 @@ TEST(XmlReaderErrorTest, UnknownElements) {
                    "unknown element <foo> inside <scene>; expected an object (scene, mesh, bsdf, "
                    "emitter, camera, integrator, sampler, rfilter, test, medium, phase) or a "
                    "property (boolean, integer, float, string, point, vector, color, transform)");
-  ExpectParseError("<scene>\n  <mesh type=\"obj\">\n    <Float name=\"x\" value=\"1\"/>\n  </mesh>\n</scene>",
-                   "3:5", "unknown element <Float> inside <mesh>");
+  ExpectParseError(
+      "<scene>\n  <mesh type=\"obj\">\n    <Float name=\"x\" value=\"1\"/>\n  </mesh>\n</scene>",
+      "3:5", "unknown element <Float> inside <mesh>");
   ExpectParseError("<scene>\n  <translate value=\"1 2 3\"/>\n</scene>", "2:3",
                    "<translate> is a transform operation; it belongs inside <transform>");
-  ExpectParseError("<scene><transform name=\"t\">\n  <float name=\"x\" value=\"1\"/></transform></scene>",
-                   "2:3",
-                   "unexpected element <float> inside <transform>; expected translate, scale, "
-                   "rotate, matrix or lookat");
+  ExpectParseError(
+      "<scene><transform name=\"t\">\n  <float name=\"x\" value=\"1\"/></transform></scene>", "2:3",
+      "unexpected element <float> inside <transform>; expected translate, scale, "
+      "rotate, matrix or lookat");
   ExpectParseError("<scene><transform name=\"t\"><shear value=\"1\"/></transform></scene>", "1:28",
                    "unexpected element <shear> inside <transform>");
-  ExpectParseError("<scene>\n  <float name=\"x\" value=\"1\">\n    <mesh type=\"obj\"/>\n  </float>\n</scene>",
-                   "3:5", "<float> cannot contain elements, found <mesh>");
-  ExpectParseError("<scene><string name=\"x\" value=\"1\"><string name=\"y\" value=\"2\"/></string></scene>",
-                   "1:35", "<string> cannot contain elements, found <string>");
+  ExpectParseError(
+      "<scene>\n  <float name=\"x\" value=\"1\">\n    <mesh type=\"obj\"/>\n  </float>\n</scene>",
+      "3:5", "<float> cannot contain elements, found <mesh>");
+  ExpectParseError(
+      "<scene><string name=\"x\" value=\"1\"><string name=\"y\" value=\"2\"/></string></scene>",
+      "1:35", "<string> cannot contain elements, found <string>");
   ExpectParseError(
       "<scene><transform name=\"t\"><translate value=\"1 2 3\"><scale value=\"1 1 1\"/></translate>"
       "</transform></scene>",
@@ -641,7 +651,8 @@ TEST(XmlReaderErrorTest, Attributes) {
                    "empty property name on <float>");
   ExpectParseError("<scene>\n  <float name=\"  \" value=\"1\"/>\n</scene>", "2:16",
                    "empty property name on <float>");
-  ExpectParseError("<scene>\n  <mesh/>\n</scene>", "2:3", "missing attribute 'type' on <mesh>; expected type");
+  ExpectParseError("<scene>\n  <mesh/>\n</scene>", "2:3",
+                   "missing attribute 'type' on <mesh>; expected type");
   ExpectParseError("<scene>\n  <mesh type=\"\"/>\n</scene>", "2:15", "empty type on <mesh>");
   ExpectParseError("<scene>\n  <bsdf type=\"diffuse\" name=\"b\"/>\n</scene>", "2:24",
                    "unexpected attribute 'name' on <bsdf>; expected type");
@@ -650,12 +661,13 @@ TEST(XmlReaderErrorTest, Attributes) {
                    "unexpected attribute 'value' on <transform>; expected name");
   ExpectParseError("<scene><transform><translate value=\"1 2 3\"/></transform></scene>", "1:8",
                    "missing attribute 'name' on <transform>");
-  ExpectParseError("<scene><transform name=\"t\"><translate v=\"1 2 3\"/></transform></scene>", "1:39",
-                   "unexpected attribute 'v' on <translate>; expected value");
+  ExpectParseError("<scene><transform name=\"t\"><translate v=\"1 2 3\"/></transform></scene>",
+                   "1:39", "unexpected attribute 'v' on <translate>; expected value");
   ExpectParseError("<scene><transform name=\"t\"><rotate angle=\"9\"/></transform></scene>", "1:28",
                    "missing attribute 'axis' on <rotate>; expected angle, axis");
-  ExpectParseError("<scene><transform name=\"t\"><lookat origin=\"0 0 0\" up=\"0 1 0\"/></transform></scene>",
-                   "1:28", "missing attribute 'target' on <lookat>; expected origin, target, up");
+  ExpectParseError(
+      "<scene><transform name=\"t\"><lookat origin=\"0 0 0\" up=\"0 1 0\"/></transform></scene>",
+      "1:28", "missing attribute 'target' on <lookat>; expected origin, target, up");
   ExpectParseError("<scene><transform name=\"t\"><matrix/></transform></scene>", "1:28",
                    "missing attribute 'value' on <matrix>");
   ExpectParseError("<scene><transform name=\"t\"><scale/></transform></scene>", "1:28",
@@ -691,25 +703,38 @@ TEST(XmlReaderErrorTest, Values) {
                    "1:46", "invalid 'value' of <translate>: expected 3 numbers, found 2");
   ExpectParseError("<scene><transform name=\"t\"><scale value=\"1 inf 1\"/></transform></scene>",
                    "1:44", "invalid 'value' of <scale>: 'inf' is not a finite number");
-  ExpectParseError("<scene><transform name=\"t\"><rotate angle=\"ninety\" axis=\"1 0 0\"/></transform></scene>",
-                   "1:43", "invalid 'angle' of <rotate>: 'ninety' is not a number");
-  ExpectParseError("<scene><transform name=\"t\"><rotate angle=\"90\" axis=\"1 0\"/></transform></scene>",
-                   "1:53", "invalid 'axis' of <rotate>: expected 3 numbers, found 2");
-  ExpectParseError("<scene><transform name=\"t\"><matrix value=\"1 2 3 4 5 6 7 8 9 10 11 12 13 14 15\"/></transform></scene>",
-                   "1:43", "invalid 'value' of <matrix>: expected 16 numbers, found 15");
-  ExpectParseError("<scene><transform name=\"t\"><lookat origin=\"0 0 0\" target=\"0 0 1\" up=\"0 1 z\"/></transform></scene>",
-                   "1:74", "invalid 'up' of <lookat>: 'z' is not a number");
+  ExpectParseError(
+      "<scene><transform name=\"t\"><rotate angle=\"ninety\" axis=\"1 0 0\"/></transform></scene>",
+      "1:43", "invalid 'angle' of <rotate>: 'ninety' is not a number");
+  ExpectParseError(
+      "<scene><transform name=\"t\"><rotate angle=\"90\" axis=\"1 0\"/></transform></scene>",
+      "1:53", "invalid 'axis' of <rotate>: expected 3 numbers, found 2");
+  ExpectParseError(
+      "<scene><transform name=\"t\"><matrix value=\"1 2 3 4 5 6 7 8 9 10 11 12 13 14 "
+      "15\"/></transform></scene>",
+      "1:43", "invalid 'value' of <matrix>: expected 16 numbers, found 15");
+  ExpectParseError(
+      "<scene><transform name=\"t\"><lookat origin=\"0 0 0\" target=\"0 0 1\" up=\"0 1 "
+      "z\"/></transform></scene>",
+      "1:74", "invalid 'up' of <lookat>: 'z' is not a number");
 }
 
 TEST(XmlReaderErrorTest, DegenerateTransformOperations) {
-  ExpectParseError("<scene><transform name=\"t\"><rotate angle=\"90\" axis=\"0, 0, 0\"/></transform></scene>",
-                   "1:53", "the rotation axis is zero");
-  ExpectParseError("<scene><transform name=\"t\">\n  <lookat origin=\"1 2 3\" target=\"1 2 3\" up=\"0 1 0\"/>\n</transform></scene>",
-                   "2:34", "lookat target equals origin");
-  ExpectParseError("<scene><transform name=\"t\">\n  <lookat origin=\"0 0 0\" target=\"0 0 1\" up=\"0 0 0\"/>\n</transform></scene>",
-                   "2:45", "lookat up vector is zero");
-  ExpectParseError("<scene><transform name=\"t\">\n  <lookat origin=\"0 0 0\" target=\"0 3 0\" up=\"0 -2 0\"/>\n</transform></scene>",
-                   "2:45", "lookat up vector is parallel to the view direction");
+  ExpectParseError(
+      "<scene><transform name=\"t\"><rotate angle=\"90\" axis=\"0, 0, 0\"/></transform></scene>",
+      "1:53", "the rotation axis is zero");
+  ExpectParseError(
+      "<scene><transform name=\"t\">\n  <lookat origin=\"1 2 3\" target=\"1 2 3\" up=\"0 1 "
+      "0\"/>\n</transform></scene>",
+      "2:34", "lookat target equals origin");
+  ExpectParseError(
+      "<scene><transform name=\"t\">\n  <lookat origin=\"0 0 0\" target=\"0 0 1\" up=\"0 0 "
+      "0\"/>\n</transform></scene>",
+      "2:45", "lookat up vector is zero");
+  ExpectParseError(
+      "<scene><transform name=\"t\">\n  <lookat origin=\"0 0 0\" target=\"0 3 0\" up=\"0 -2 "
+      "0\"/>\n</transform></scene>",
+      "2:45", "lookat up vector is parallel to the view direction");
 }
 
 TEST(XmlReaderErrorTest, NestingDepthIsBounded) {
@@ -718,7 +743,8 @@ TEST(XmlReaderErrorTest, NestingDepthIsBounded) {
   for (int i = 0; i < 70; ++i) deep += "</bsdf>";
   deep += "</scene>";
   // Object 65 is the first one too deep: 7 + 15 * 63 characters precede it.
-  ExpectParseError(deep, "1:" + std::to_string(7 + 15 * 63 + 1), "objects nested more than 64 deep");
+  ExpectParseError(deep, "1:" + std::to_string(7 + 15 * 63 + 1),
+                   "objects nested more than 64 deep");
 }
 
 }  // namespace

@@ -56,13 +56,51 @@ struct BinMapping {
   }
 };
 
+// A bin's bounds as plain floats. Trivially constructible, so a node's bin array costs nothing
+// until cleared, and only the bins in use are: clearing all kMaxBins BBoxes per node was a
+// large share of the build for the many small nodes near the leaves.
 struct Bin {
-  BBox box;
-  uint32_t count = 0;
+  float lo[3];
+  float hi[3];
+  uint32_t count;
+
+  void Clear() {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::numeric_limits<float>::infinity();
+      hi[a] = -std::numeric_limits<float>::infinity();
+    }
+    count = 0;
+  }
+  void Add(const BBox& b) {
+    lo[0] = std::min(lo[0], b.min.x); lo[1] = std::min(lo[1], b.min.y);
+    lo[2] = std::min(lo[2], b.min.z);
+    hi[0] = std::max(hi[0], b.max.x); hi[1] = std::max(hi[1], b.max.y);
+    hi[2] = std::max(hi[2], b.max.z);
+    ++count;
+  }
+  void Merge(const Bin& o) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], o.lo[a]);
+      hi[a] = std::max(hi[a], o.hi[a]);
+    }
+    count += o.count;
+  }
+  BBox Box() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
+  double HalfArea() const {
+    if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return 0.0;
+    const double ex = double(hi[0]) - lo[0], ey = double(hi[1]) - lo[1],
+                 ez = double(hi[2]) - lo[2];
+    return ex * ey + ey * ez + ez * ex;
+  }
 };
 
 struct BinSet {
+  int size;
   Bin bins[BinnedSahConfig::kMaxBins];
+
+  explicit BinSet(int n) : size(n) {
+    for (int i = 0; i < n; ++i) bins[i].Clear();
+  }
 };
 
 struct SahSplit {
@@ -119,7 +157,10 @@ class Builder {
     if (!depth_guard) {
       BinMapping mapping;
       SahSplit sah;
-      if (MakeMapping(bounds.centroid, &mapping) && FindSahSplit(begin, end, mapping, &sah)) {
+      // No more bins than primitives: the sweep then costs no more than the binning.
+      const int bin_count = int(std::min<uint32_t>(n, uint32_t(config_.bin_count)));
+      if (MakeMapping(bounds.centroid, bin_count, &mapping) &&
+          FindSahSplit(begin, end, mapping, &sah)) {
         const double area = HalfAreaD(bounds.box);
         const double leaf_cost = config_.intersection_cost * double(n) * area;
         const double split_cost =
@@ -166,22 +207,20 @@ class Builder {
 
   // False when the centroids cannot be binned: all coincide, or their extent is so large
   // (overflow) or so small (denormal, scale overflows) that the mapping is not finite.
-  bool MakeMapping(const BBox& centroid_bounds, BinMapping* mapping) const {
+  static bool MakeMapping(const BBox& centroid_bounds, int bin_count, BinMapping* mapping) {
     const int axis = centroid_bounds.LongestAxis();
     const float lo = Axis(centroid_bounds.min, axis);
     const float extent = Axis(centroid_bounds.max, axis) - lo;
-    const float scale = float(config_.bin_count) / extent;
+    const float scale = float(bin_count) / extent;
     if (!(extent > 0.0f) || !std::isfinite(extent) || !std::isfinite(scale)) return false;
-    *mapping = {axis, lo, scale, config_.bin_count - 1};
+    *mapping = {axis, lo, scale, bin_count - 1};
     return true;
   }
 
   void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
     for (uint32_t i = begin; i < end; ++i) {
       const uint32_t p = prims_[i];
-      Bin& bin = bins[mapping(centroids_[p])];
-      bin.box.Extend(boxes_[p]);
-      ++bin.count;
+      bins[mapping(centroids_[p])].Add(boxes_[p]);
     }
   }
 
@@ -189,53 +228,47 @@ class Builder {
   // integer counts are exact in any order, so parallel binning gives the same bins as serial.
   bool FindSahSplit(uint32_t begin, uint32_t end, const BinMapping& mapping,
                     SahSplit* best) const {
-    const int bin_count = config_.bin_count;
-    BinSet set;
+    const int bin_count = mapping.last + 1;
+    BinSet set(bin_count);
     if (end - begin > config_.parallel_binning_threshold) {
       set = tbb::parallel_reduce(
-          tbb::blocked_range<uint32_t>(begin, end, kParallelGrain), BinSet{},
+          tbb::blocked_range<uint32_t>(begin, end, kParallelGrain), set,
           [&](const tbb::blocked_range<uint32_t>& r, BinSet acc) {
             BinRange(r.begin(), r.end(), mapping, acc.bins);
             return acc;
           },
-          [bin_count](BinSet a, const BinSet& b) {
-            for (int i = 0; i < bin_count; ++i) {
-              a.bins[i].box.Extend(b.bins[i].box);
-              a.bins[i].count += b.bins[i].count;
-            }
+          [](BinSet a, const BinSet& b) {
+            for (int i = 0; i < a.size; ++i) a.bins[i].Merge(b.bins[i]);
             return a;
           });
     } else {
       BinRange(begin, end, mapping, set.bins);
     }
 
-    // Right-to-left sweep: area * count of everything right of each boundary.
+    // Right-to-left sweep: each boundary's right side, and its area * count.
+    Bin right[BinnedSahConfig::kMaxBins];
     double right_cost[BinnedSahConfig::kMaxBins];
-    BBox right_boxes[BinnedSahConfig::kMaxBins];
-    BBox acc;
-    uint32_t count = 0;
+    Bin acc;
+    acc.Clear();
     for (int i = bin_count - 1; i > 0; --i) {
-      acc.Extend(set.bins[i].box);
-      count += set.bins[i].count;
-      right_boxes[i] = acc;
-      right_cost[i] = HalfAreaD(acc) * double(count);
+      acc.Merge(set.bins[i]);
+      right[i] = acc;
+      right_cost[i] = acc.HalfArea() * double(acc.count);
     }
     const uint32_t total = end - begin;
-    acc = BBox();
-    count = 0;
+    acc.Clear();
     for (int i = 0; i < bin_count - 1; ++i) {
-      acc.Extend(set.bins[i].box);
-      count += set.bins[i].count;
-      if (count == 0 || count == total) continue;
-      const double cost = HalfAreaD(acc) * double(count) + right_cost[i + 1];
+      acc.Merge(set.bins[i]);
+      if (acc.count == 0 || acc.count == total) continue;
+      const double cost = acc.HalfArea() * double(acc.count) + right_cost[i + 1];
       // Strict <: the first (leftmost) of equal-cost splits wins, deterministically. NaN or
       // infinite costs (overflowing boxes) never win, leaving the median fallback.
       if (cost < best->cost) {
         best->bin = i;
         best->cost = cost;
-        best->left_box = acc;
-        best->right_box = right_boxes[i + 1];
-        best->left_count = count;
+        best->left_box = acc.Box();
+        best->right_box = right[i + 1].Box();
+        best->left_count = acc.count;
       }
     }
     return best->bin >= 0;

@@ -4,7 +4,9 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <atomic>
+#include <memory>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -61,36 +63,77 @@ bool IsZeroArea(Vec3 a, Vec3 b, Vec3 c) {
   return nx == 0 && ny == 0 && nz == 0;
 }
 
+
+/// tinyobjloader's output for a whole file, possibly parsed in pieces.
+struct ParsedObj {
+  std::vector<std::unique_ptr<tinyobj::ObjReader>> readers;  // own the shapes
+  std::vector<const tinyobj::shape_t*> shapes;                // in file order
+  std::vector<float> vertices, normals, texcoords;            // concatenated over pieces
+};
+
+/// Files above this are parsed in pieces in parallel (when they use absolute indices only).
+constexpr size_t kPieceBytes = size_t(4) << 20;
+
+ParsedObj ParseWithTinyObj(const std::string& text, const std::string& path, bool relative_indices) {
+  // Absolute face indices survive parsing a piece alone (tinyobjloader keeps an index past the
+  // piece's own vertices as it is), so pieces concatenate into the same mesh as one parse.
+  const size_t pieces = relative_indices ? 1 : std::max<size_t>(1, text.size() / kPieceBytes);
+  const std::vector<size_t> starts = SplitAtLines(text, pieces);
+  const size_t count = starts.size() - 1;
+  ParsedObj out;
+  out.readers.resize(count);
+  std::vector<std::string> errors(count);
+  tbb::parallel_for(size_t(0), count, [&](size_t i) {
+    tinyobj::ObjReaderConfig config;
+    config.triangulate = false;  // we fan-triangulate, as Nori does
+    config.vertex_color = false;
+    auto reader = std::make_unique<tinyobj::ObjReader>();
+    // Materials are not used by lanes; an empty material text keeps mtllib lines harmless.
+    if (!reader->ParseFromString(text.substr(starts[i], starts[i + 1] - starts[i]), std::string(), config))
+      errors[i] = reader->Error().empty() ? "unknown parse failure" : reader->Error();
+    out.readers[i] = std::move(reader);
+  });
+  for (size_t i = 0; i < count; ++i) {
+    if (errors[i].empty()) continue;
+    std::string message = errors[i];
+    while (!message.empty() && (message.back() == '\n' || message.back() == '.')) message.pop_back();
+    int line = LineFromMessage(message);
+    if (line > 0) line += int(std::count(text.begin(), text.begin() + long(starts[i]), '\n'));
+    const size_t paren = message.find(" (line");
+    if (paren != std::string::npos) message = message.substr(0, paren);
+    throw Error(SourceLocation{path, line}, "malformed OBJ: " + message);
+  }
+  if (count == 1 && out.readers[0]->Warning().find("out of bounds") != std::string::npos)
+    throw Error(SourceLocation{path, LineFromMessage(out.readers[0]->Warning())},
+                "face refers to a vertex that does not exist");
+  for (const auto& reader : out.readers) {
+    const tinyobj::attrib_t& a = reader->GetAttrib();
+    out.vertices.insert(out.vertices.end(), a.vertices.begin(), a.vertices.end());
+    out.normals.insert(out.normals.end(), a.normals.begin(), a.normals.end());
+    out.texcoords.insert(out.texcoords.end(), a.texcoords.begin(), a.texcoords.end());
+    for (const tinyobj::shape_t& shape : reader->GetShapes()) out.shapes.push_back(&shape);
+  }
+  return out;
+}
+
 }  // namespace
 
 MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
   const std::string text = ReadWholeFile(path);
-  ValidateObjText(text, path);
-
-  tinyobj::ObjReaderConfig config;
-  config.triangulate = false;  // we fan-triangulate, as Nori does
-  config.vertex_color = false;
-  tinyobj::ObjReader reader;
-  // Materials are not used by lanes; an empty material text keeps mtllib lines harmless.
-  if (!reader.ParseFromString(text, std::string(), config)) {
-    std::string message = reader.Error();
-    while (!message.empty() && (message.back() == '\n' || message.back() == '.')) message.pop_back();
-    throw Error(SourceLocation{path, LineFromMessage(message)}, "malformed OBJ: " + message);
-  }
-  if (reader.Warning().find("out of bounds") != std::string::npos)
-    throw Error(SourceLocation{path, LineFromMessage(reader.Warning())},
-                "face refers to a vertex that does not exist");
-
-  const tinyobj::attrib_t& attrib = reader.GetAttrib();
-  const size_t position_count = attrib.vertices.size() / 3;
-  const size_t normal_count = attrib.normals.size() / 3;
-  const size_t uv_count = attrib.texcoords.size() / 2;
+  const ObjTextSummary summary = ValidateObjText(text, path);
+  const ParsedObj parsed = ParseWithTinyObj(text, path, summary.has_relative_indices);
+  const std::vector<float>& vertices = parsed.vertices;
+  const std::vector<float>& normals = parsed.normals;
+  const std::vector<float>& texcoords = parsed.texcoords;
+  const size_t position_count = vertices.size() / 3;
+  const size_t normal_count = normals.size() / 3;
+  const size_t uv_count = texcoords.size() / 2;
 
   // Use normals/uvs only if every corner has one; a partial set cannot be interpolated.
   bool all_normals = normal_count > 0, all_uvs = uv_count > 0;
   size_t corner_count = 0;
-  for (const auto& shape : reader.GetShapes())
-    for (const tinyobj::index_t& idx : shape.mesh.indices) {
+  for (const tinyobj::shape_t* shape : parsed.shapes)
+    for (const tinyobj::index_t& idx : shape->mesh.indices) {
       ++corner_count;
       all_normals &= idx.normal_index >= 0;
       all_uvs &= idx.texcoord_index >= 0;
@@ -114,16 +157,16 @@ MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
   std::vector<int> source_position, source_normal, source_uv;
   if (!remap) {
     size_t c = 0;
-    for (const auto& shape : reader.GetShapes())
-      for (const tinyobj::index_t& idx : shape.mesh.indices) corner_vertex[c++] = uint32_t(idx.vertex_index);
+    for (const tinyobj::shape_t* shape : parsed.shapes)
+      for (const tinyobj::index_t& idx : shape->mesh.indices) corner_vertex[c++] = uint32_t(idx.vertex_index);
     source_position.resize(position_count);
     for (size_t i = 0; i < position_count; ++i) source_position[i] = int(i);
   } else {
     std::unordered_map<CornerKey, uint32_t, CornerKeyHash> vertex_of;
     vertex_of.reserve(position_count);
     size_t c = 0;
-    for (const auto& shape : reader.GetShapes())
-      for (const tinyobj::index_t& idx : shape.mesh.indices) {
+    for (const tinyobj::shape_t* shape : parsed.shapes)
+      for (const tinyobj::index_t& idx : shape->mesh.indices) {
         CornerKey key{idx.vertex_index, all_uvs ? idx.texcoord_index : -1,
                       all_normals ? idx.normal_index : -1};
         auto [it, inserted] = vertex_of.try_emplace(key, uint32_t(source_position.size()));
@@ -145,19 +188,19 @@ MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
   std::atomic<bool> non_finite{false}, zero_normal{false};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 4096), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i < r.end(); ++i) {
-      const float* p = &attrib.vertices[3 * size_t(source_position[i])];
+      const float* p = &vertices[3 * size_t(source_position[i])];
       Vec3 w = to_world.ApplyPoint({p[0], p[1], p[2]});
       if (!IsFinite(w)) non_finite = true;
       mesh.px[i] = w.x; mesh.py[i] = w.y; mesh.pz[i] = w.z;
       if (all_normals) {
-        const float* n = &attrib.normals[3 * size_t(source_normal[i])];
+        const float* n = &normals[3 * size_t(source_normal[i])];
         Vec3 wn = to_world.ApplyNormal({n[0], n[1], n[2]});
         float len = Length(wn);
         if (!(len > 0) || !std::isfinite(len)) zero_normal = true; else wn = wn / len;
         mesh.nx[i] = wn.x; mesh.ny[i] = wn.y; mesh.nz[i] = wn.z;
       }
       if (all_uvs) {
-        const float* t = &attrib.texcoords[2 * size_t(source_uv[i])];
+        const float* t = &texcoords[2 * size_t(source_uv[i])];
         mesh.u[i] = t[0]; mesh.v[i] = t[1];
       }
     }
@@ -172,8 +215,8 @@ MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
   // Fan-triangulate in file order and drop zero-area triangles.
   size_t c = 0;
   uint32_t source_index = 0;
-  for (const auto& shape : reader.GetShapes()) {
-    for (const auto fv : shape.mesh.num_face_vertices) {
+  for (const tinyobj::shape_t* shape : parsed.shapes) {
+    for (const auto fv : shape->mesh.num_face_vertices) {
       const uint32_t a = corner_vertex[c];
       for (unsigned k = 1; k + 1 < fv; ++k, ++source_index) {
         const uint32_t b = corner_vertex[c + k], d = corner_vertex[c + k + 1];

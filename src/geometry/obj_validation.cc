@@ -16,10 +16,15 @@ namespace {
 
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-/// Checks one line; returns an empty string if fine, else what was wrong.
-std::string CheckLine(std::string_view line) {
+/// Checks one line; returns an empty string if fine, else what was wrong. Sets *relative
+/// if the line is a face with a negative index.
+std::string CheckLine(std::string_view line, bool* relative) {
   size_t i = 0;
   while (i < line.size() && IsSpace(line[i])) ++i;
+  if (i + 1 < line.size() && line[i] == 'f' && IsSpace(line[i + 1])) {
+    if (line.find('-', i) != std::string_view::npos) *relative = true;
+    return {};
+  }
   if (i >= line.size() || line[i] != 'v') return {};
   size_t keyword_end = i + 1;
   while (keyword_end < line.size() && !IsSpace(line[keyword_end])) ++keyword_end;
@@ -59,29 +64,37 @@ std::string CheckLine(std::string_view line) {
 
 }  // namespace
 
-void ValidateObjText(std::string_view text, const std::string& path) {
+std::vector<size_t> SplitAtLines(std::string_view text, size_t pieces) {
+  const size_t step = std::max<size_t>(1, text.size() / std::max<size_t>(1, pieces));
+  std::vector<size_t> starts{0};
+  for (size_t pos = step; pos < text.size();) {
+    size_t nl = text.find('\n', pos);
+    if (nl == std::string_view::npos || nl + 1 >= text.size()) break;
+    starts.push_back(nl + 1);
+    pos = nl + 1 + step;
+  }
+  starts.push_back(text.size());
+  return starts;
+}
+
+ObjTextSummary ValidateObjText(std::string_view text, const std::string& path) {
   if (text.find('\0') != std::string_view::npos)
     throw Error(SourceLocation{path}, "not a text OBJ file (it contains NUL bytes)");
 
-  // Split into chunks at line starts so the scan runs in parallel; report the first bad line.
-  const size_t kChunk = 1 << 20;
-  std::vector<size_t> starts{0};
-  for (size_t pos = kChunk; pos < text.size();) {
-    size_t nl = text.find('\n', pos);
-    if (nl == std::string_view::npos) break;
-    starts.push_back(nl + 1);
-    pos = nl + 1 + kChunk;
-  }
-  starts.push_back(text.size());
+  // Scan 1 MiB pieces in parallel; report the first bad line.
+  const std::vector<size_t> starts = SplitAtLines(text, text.size() >> 20);
   const size_t chunks = starts.size() - 1;
   std::vector<size_t> bad_offset(chunks, std::string_view::npos);
   std::vector<std::string> bad_message(chunks);
+  std::vector<char> relative(chunks, 0);
   tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
     size_t pos = starts[c];
+    bool rel = false;
     while (pos < starts[c + 1]) {
       size_t nl = text.find('\n', pos);
       size_t end = std::min(nl == std::string_view::npos ? text.size() : nl, starts[c + 1]);
-      std::string message = CheckLine(text.substr(pos, end - pos));
+      std::string message = CheckLine(text.substr(pos, end - pos), &rel);
+      relative[c] |= rel;
       if (!message.empty()) {
         bad_offset[c] = pos;
         bad_message[c] = std::move(message);
@@ -96,6 +109,9 @@ void ValidateObjText(std::string_view text, const std::string& path) {
     int line = 1 + int(std::count(before.begin(), before.end(), '\n'));
     throw Error(SourceLocation{path, line}, bad_message[c]);
   }
+  ObjTextSummary summary;
+  for (char r : relative) summary.has_relative_indices |= r != 0;
+  return summary;
 }
 
 }  // namespace lanes

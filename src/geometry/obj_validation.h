@@ -3,11 +3,21 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace lanes {
 
+/// What the scan learnt about the text besides its validity.
+struct ObjTextSummary {
+  /// Some face uses a negative (relative) index, so the file cannot be parsed in pieces.
+  bool has_relative_indices = false;
+};
+
 /// Scans OBJ text for binary content and for v/vn/vt records whose numbers are missing,
 /// malformed or non-finite. Throws Error with file:line and what was wrong.
-void ValidateObjText(std::string_view text, const std::string& path);
+ObjTextSummary ValidateObjText(std::string_view text, const std::string& path);
+
+/// Byte offsets that split text into about `pieces` parts at line starts: {0, ..., size}.
+std::vector<size_t> SplitAtLines(std::string_view text, size_t pieces);
 
 }  // namespace lanes

@@ -15,14 +15,22 @@ std::string WithArticle(PropertyType type) {
 
 const char* PropertyTypeName(PropertyType type) {
   switch (type) {
-    case PropertyType::kBoolean: return "boolean";
-    case PropertyType::kInteger: return "integer";
-    case PropertyType::kFloat: return "float";
-    case PropertyType::kString: return "string";
-    case PropertyType::kPoint: return "point";
-    case PropertyType::kVector: return "vector";
-    case PropertyType::kColor: return "color";
-    case PropertyType::kTransform: return "transform";
+    case PropertyType::kBoolean:
+      return "boolean";
+    case PropertyType::kInteger:
+      return "integer";
+    case PropertyType::kFloat:
+      return "float";
+    case PropertyType::kString:
+      return "string";
+    case PropertyType::kPoint:
+      return "point";
+    case PropertyType::kVector:
+      return "vector";
+    case PropertyType::kColor:
+      return "color";
+    case PropertyType::kTransform:
+      return "transform";
   }
   return "unknown";
 }

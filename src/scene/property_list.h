@@ -15,7 +15,16 @@
 namespace lanes {
 
 /// The property element kinds of the Nori format, one per XML tag.
-enum class PropertyType { kBoolean, kInteger, kFloat, kString, kPoint, kVector, kColor, kTransform };
+enum class PropertyType {
+  kBoolean,
+  kInteger,
+  kFloat,
+  kString,
+  kPoint,
+  kVector,
+  kColor,
+  kTransform
+};
 
 /// The XML tag of a property type: "boolean", "integer", ..., "transform".
 const char* PropertyTypeName(PropertyType type);

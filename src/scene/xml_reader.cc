@@ -8,10 +8,9 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <pugixml.hpp>
 #include <span>
 #include <vector>
-
-#include <pugixml.hpp>
 
 #include "core/log.h"
 #include "core/transform.h"
@@ -20,9 +19,9 @@
 namespace lanes {
 namespace {
 
-constexpr std::string_view kObjectTags[] = {"scene",      "mesh",    "bsdf",    "emitter",
-                                            "camera",     "integrator", "sampler", "rfilter",
-                                            "test",       "medium",  "phase"};
+constexpr std::string_view kObjectTags[] = {"scene",  "mesh",       "bsdf",    "emitter",
+                                            "camera", "integrator", "sampler", "rfilter",
+                                            "test",   "medium",     "phase"};
 constexpr std::string_view kPropertyTags[] = {"boolean", "integer", "float", "string",
                                               "point",   "vector",  "color", "transform"};
 constexpr std::string_view kTransformOps[] = {"translate", "scale", "rotate", "matrix", "lookat"};
@@ -43,7 +42,8 @@ bool Contains(std::span<const std::string_view> names, std::string_view name) {
 std::string JoinNames(std::span<const std::string_view> names, const char* last = nullptr) {
   std::string s;
   for (size_t i = 0; i < names.size(); ++i) {
-    if (i > 0) s += (last != nullptr && i + 1 == names.size()) ? std::string(" ") + last + " " : ", ";
+    if (i > 0)
+      s += (last != nullptr && i + 1 == names.size()) ? std::string(" ") + last + " " : ", ";
     s += names[i];
   }
   return s;
@@ -81,8 +81,7 @@ class LineIndex {
 
 class Reader {
  public:
-  Reader(std::string_view text, const std::string& path)
-      : text_(text), path_(path), lines_(text) {
+  Reader(std::string_view text, const std::string& path) : text_(text), path_(path), lines_(text) {
     std::string dir = std::filesystem::path(path).parent_path().string();
     base_directory_ = dir.empty() ? "." : dir;
   }
@@ -92,7 +91,8 @@ class Reader {
       Fail(SourceLocation{path_}, "scene text is " + std::to_string(text_.size()) +
                                       " bytes; scene files over 256 MiB are refused");
     if (size_t nul = text_.find('\0'); nul != std::string_view::npos)
-      Fail(At(nul), "the file contains a NUL byte; a scene file is XML text (is this a binary file?)");
+      Fail(At(nul),
+           "the file contains a NUL byte; a scene file is XML text (is this a binary file?)");
     if (TrimWhitespace(text_).empty())
       Fail(SourceLocation{path_}, "the scene file is empty; expected a <scene> or <test> element");
 
@@ -213,8 +213,8 @@ class Reader {
   void NoElementChildren(pugi::xml_node node, const char* why) const {
     for (pugi::xml_node child : node.children()) {
       if (child.type() == pugi::node_element)
-        Fail(At(child), Tag(node.name()) + " cannot contain elements, found " +
-                            Tag(child.name()) + "; " + why);
+        Fail(At(child), Tag(node.name()) + " cannot contain elements, found " + Tag(child.name()) +
+                            "; " + why);
       if (child.type() == pugi::node_pcdata || child.type() == pugi::node_cdata)
         SkipText(child, node);
     }
@@ -233,8 +233,9 @@ class Reader {
     pugi::xml_attribute type_attr = node.attribute("type");
     object->type = is_scene && !type_attr ? "scene" : type_attr.value();
     if (is_scene && object->type != "scene")
-      Fail(AtValue(type_attr, node), "<scene> has type '" + object->type +
-                                         "'; its only type is 'scene' (the attribute may be left out)");
+      Fail(AtValue(type_attr, node),
+           "<scene> has type '" + object->type +
+               "'; its only type is 'scene' (the attribute may be left out)");
     if (TrimWhitespace(object->type).empty())
       Fail(AtValue(type_attr, node), "empty type on " + Tag(object->tag) +
                                          "; expected the name of a " + object->tag + " type");
@@ -244,10 +245,14 @@ class Reader {
 
     for (pugi::xml_node child : node.children()) {
       switch (child.type()) {
-        case pugi::node_element: break;
+        case pugi::node_element:
+          break;
         case pugi::node_pcdata:
-        case pugi::node_cdata: SkipText(child, node); continue;
-        default: continue;  // Comments, processing instructions, declarations.
+        case pugi::node_cdata:
+          SkipText(child, node);
+          continue;
+        default:
+          continue;  // Comments, processing instructions, declarations.
       }
       std::string_view tag = child.name();
       if (Contains(kObjectTags, tag)) {
@@ -323,10 +328,14 @@ class Reader {
     Matrix4 transform;
     for (pugi::xml_node child : node.children()) {
       switch (child.type()) {
-        case pugi::node_element: break;
+        case pugi::node_element:
+          break;
         case pugi::node_pcdata:
-        case pugi::node_cdata: SkipText(child, node); continue;
-        default: continue;
+        case pugi::node_cdata:
+          SkipText(child, node);
+          continue;
+        default:
+          continue;
       }
       std::string_view tag = child.name();
       if (!Contains(kTransformOps, tag))
@@ -342,8 +351,8 @@ class Reader {
     float f = 0;
     ValueError error;
     if (!ParseFloatValue(attr.value(), &f, &error))
-      Fail(AtValue(attr, node, error.offset), "invalid '" + std::string(name) + "' of " +
-                                                  Tag(node.name()) + ": " + error.message);
+      Fail(AtValue(attr, node, error.offset),
+           "invalid '" + std::string(name) + "' of " + Tag(node.name()) + ": " + error.message);
     return f;
   }
 
@@ -352,8 +361,8 @@ class Reader {
     Vec3 v;
     ValueError error;
     if (!ParseVec3Value(attr.value(), &v, &error))
-      Fail(AtValue(attr, node, error.offset), "invalid '" + std::string(name) + "' of " +
-                                                  Tag(node.name()) + ": " + error.message);
+      Fail(AtValue(attr, node, error.offset),
+           "invalid '" + std::string(name) + "' of " + Tag(node.name()) + ": " + error.message);
     return v;
   }
 
