@@ -16,7 +16,15 @@ struct SimdTarget {
 
 /// All targets compiled into this binary, best first.
 std::vector<SimdTarget> CompiledSimdTargets();
-/// The target dynamic dispatch picks on this CPU now.
+/// The target dynamic dispatch picks on this CPU now (after any ForceSimdTarget).
 SimdTarget ActiveSimdTarget();
+
+/// Restricts dynamic dispatch to one target: "scalar" (EMU128 or SCALAR), "sse4", "avx2",
+/// "avx512" (AVX3 or better), or "auto" for the best the CPU runs. Returns false, changing
+/// nothing, if the name is unknown or that target is not compiled in or not supported here.
+/// Process-wide: call before tracing starts, not while threads trace.
+bool ForceSimdTarget(const std::string& name);
+/// The names ForceSimdTarget accepts that work on this machine, best first, "auto" excluded.
+std::vector<std::string> AvailableSimdTargetNames();
 
 }  // namespace lanes

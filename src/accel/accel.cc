@@ -1,4 +1,5 @@
 #include "accel/accel.h"
+#include <cstdio>
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -69,13 +70,18 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes) {
     TreeVector<BBox> boxes;
     TreeVector<Vec3> centroids;
     ComputePrimitiveBounds(meshes, offsets, &boxes, &centroids);
+    fprintf(stderr, "TMP bounds %.1f\n", timer.Milliseconds());
     impl->bvh = BuildBinnedSah(boxes, centroids);
+    fprintf(stderr, "TMP build %.1f\n", timer.Milliseconds());
   }
+  fprintf(stderr, "TMP free %.1f\n", timer.Milliseconds());
   impl->tris = PackLeafTriangles(meshes, offsets, impl->bvh.prim_indices);
   impl->bvh.prim_indices = {};
+  fprintf(stderr, "TMP pack %.1f\n", timer.Milliseconds());
 
   BvhStats& stats = impl->stats;
   FillBvh2Stats(impl->bvh, &stats);
+  fprintf(stderr, "TMP stats %.1f\n", timer.Milliseconds());
   stats.triangles = offsets.back();
   stats.bvh_bytes += impl->tris.Bytes();
   stats.build_ms = timer.Milliseconds();

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "accel/ray_batch.h"
@@ -29,12 +30,26 @@ struct BvhStats {
 
 class AccelImpl;
 
+/// How rays are traced. kAuto picks what measures fastest for the query.
+enum class TraceKernel { kAuto, kSingle, kPacket4, kPacket8, kPacket16, kHybrid };
+
+/// Build-time choices.
+struct AccelOptions {
+  /// Children per node: 2 (the binary tree) or 4, 8, 16 (collapsed wide nodes).
+  int bvh_width = 2;
+};
+
+/// "single", "packet4", ... "hybrid", "auto"; false for an unknown name.
+bool ParseTraceKernel(const std::string& name, TraceKernel* out);
+const char* TraceKernelName(TraceKernel kernel);
+
 /// A BVH over triangles. Global primitive index = the mesh's triangle offset (meshes in the
 /// order given) + the triangle's index within its mesh.
 class Accel {
  public:
   /// Builds in parallel in the current oneTBB arena; the tree does not depend on the thread count.
   static Accel Build(std::span<const MeshSoA* const> meshes);
+  static Accel Build(std::span<const MeshSoA* const> meshes, const AccelOptions& options);
 
   Accel(Accel&&) noexcept;
   Accel& operator=(Accel&&) noexcept;
@@ -44,6 +59,9 @@ class Accel {
   void Intersect(const RayBatch& rays, HitBatch* hits) const;
   /// Any hit within [tnear, tfar]: occluded[i] = 1 if ray i hits something, else 0.
   void Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded) const;
+  /// The same queries through a chosen kernel (all kernels give the same answers).
+  void Intersect(const RayBatch& rays, HitBatch* hits, TraceKernel kernel) const;
+  void Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, TraceKernel kernel) const;
 
   const BvhStats& stats() const;
 

@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 #include <limits>
+#include <type_traits>
 #include <utility>
 
 #include <oneapi/tbb/blocked_range.h>
@@ -19,18 +22,11 @@ namespace {
 // Chunk size for the flat parallel loops (iota, root bounds, binning): big enough that a
 // chunk's work dwarfs the task overhead, small enough to balance two to sixteen threads.
 constexpr size_t kParallelGrain = 16 * 1024;
+// How far ahead the loops that reach boxes and centroids through the index array prefetch
+// them: enough primitives to cover a DRAM miss.
+constexpr uint32_t kPrefetchAhead = 16;
 // Subtrees with more nodes than this are compacted as parallel tasks.
 constexpr uint32_t kCompactTaskNodes = 8 * 1024;
-
-// Half surface area in double: the SAH multiplies it by primitive counts, which overflows
-// float for scenes with coordinates near 1e30 long before the areas themselves do.
-double HalfAreaD(const BBox& b) {
-  if (b.Empty()) return 0.0;
-  double ex = double(b.max.x) - double(b.min.x);
-  double ey = double(b.max.y) - double(b.min.y);
-  double ez = double(b.max.z) - double(b.min.z);
-  return ex * ey + ey * ez + ez * ex;
-}
 
 // Levels a subtree of n primitives needs at least before leaves fit max_leaf: the depth
 // guard below keeps this many levels in reserve.
@@ -41,56 +37,119 @@ int LevelsNeeded(uint64_t n, uint64_t max_leaf) {
 
 float Axis(const Vec3& v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
 
-// Maps a centroid to its bin. Binning and partitioning both go through here, so a primitive
-// is counted in the same bin that later decides its side.
+template <int kAxis>
+float AxisOf(const Vec3& v) {
+  if constexpr (kAxis == 0) return v.x;
+  if constexpr (kAxis == 1) return v.y;
+  return v.z;
+}
+
+// Runs f(std::integral_constant<int, axis>) so the hot loops index the split axis at compile
+// time instead of branching per primitive.
+template <typename F>
+decltype(auto) WithAxis(int axis, F&& f) {
+  switch (axis) {
+    case 0: return f(std::integral_constant<int, 0>{});
+    case 1: return f(std::integral_constant<int, 1>{});
+    default: return f(std::integral_constant<int, 2>{});
+  }
+}
+
+// Maps a centroid coordinate to its bin. Binning and partitioning both go through here, so a
+// primitive is counted in the same bin that later decides its side.
 struct BinMapping {
   int axis = 0;
   float origin = 0.0f;
   float scale = 0.0f;
   int last = 0;  // bin_count - 1
 
-  int operator()(const Vec3& c) const {
+  int operator()(float c) const {
     // c >= origin, so the product is in [0, bin_count * (1 + eps)] and never NaN.
-    int b = static_cast<int>((Axis(c, axis) - origin) * scale);
-    return std::min(b, last);
+    const int b = static_cast<int>((c - origin) * scale);
+    return b < last ? b : last;
   }
 };
 
-// A bin's bounds as plain floats. Trivially constructible, so a node's bin array costs nothing
-// until cleared, and only the bins in use are: clearing all kMaxBins BBoxes per node was a
-// large share of the build for the many small nodes near the leaves.
-struct Bin {
-  float lo[3];
-  float hi[3];
-  uint32_t count;
+// Four float lanes as a GCC/Clang vector extension: one SSE (or NEON) register, no intrinsics
+// and no per-target code. Lanes 0-2 hold x, y, z; lane 3 holds whatever the load put there
+// and is never read. Box arithmetic in the hot loops is then one min and one max per box.
+typedef float F4 __attribute__((vector_size(16)));
+typedef double D2 __attribute__((vector_size(16)));
 
-  void Clear() {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::numeric_limits<float>::infinity();
-      hi[a] = -std::numeric_limits<float>::infinity();
-    }
-    count = 0;
+// Same NaN behaviour as minps/maxps, which is what GCC and Clang turn these into.
+inline F4 Min4(F4 a, F4 b) { return a < b ? a : b; }
+inline F4 Max4(F4 a, F4 b) { return a > b ? a : b; }
+
+static_assert(sizeof(BBox) == 24 && offsetof(BBox, max) == 12, "BBox must be 6 packed floats");
+static_assert(sizeof(Vec3) == 12, "Vec3 must be 3 packed floats");
+
+// (min.x, min.y, min.z, max.x): the first 16 of the box's 24 bytes.
+inline F4 LoadLo(const BBox& b) {
+  F4 r;
+  std::memcpy(&r, &b, 16);
+  return r;
+}
+// (max.x, max.y, max.z, min.z): the last 16 bytes, rotated.
+inline F4 LoadHi(const BBox& b) {
+  F4 r;
+  std::memcpy(&r, reinterpret_cast<const char*>(&b) + 8, 16);
+  return __builtin_shufflevector(r, r, 1, 2, 3, 0);
+}
+// (x, y, z, z) without reading past the 12 bytes (the last centroid ends its array).
+inline F4 LoadVec3(const Vec3& v) {
+  double xy;
+  std::memcpy(&xy, &v, 8);
+  F4 r = reinterpret_cast<F4>(D2{xy, 0.0});
+  r[2] = v.z;
+  return r;
+}
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+// An axis-aligned box in two registers; empty when lo > hi.
+struct Box4 {
+  F4 lo, hi;
+
+  static Box4 Empty() { return {F4{kInf, kInf, kInf, kInf}, F4{-kInf, -kInf, -kInf, -kInf}}; }
+  static Box4 From(const BBox& b) { return {LoadLo(b), LoadHi(b)}; }
+  void Extend(const Box4& o) {
+    lo = Min4(lo, o.lo);
+    hi = Max4(hi, o.hi);
   }
-  void Add(const BBox& b) {
-    lo[0] = std::min(lo[0], b.min.x); lo[1] = std::min(lo[1], b.min.y);
-    lo[2] = std::min(lo[2], b.min.z);
-    hi[0] = std::max(hi[0], b.max.x); hi[1] = std::max(hi[1], b.max.y);
-    hi[2] = std::max(hi[2], b.max.z);
-    ++count;
+  void Extend(F4 p) {
+    lo = Min4(lo, p);
+    hi = Max4(hi, p);
   }
-  void Merge(const Bin& o) {
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = std::min(lo[a], o.lo[a]);
-      hi[a] = std::max(hi[a], o.hi[a]);
-    }
-    count += o.count;
-  }
-  BBox Box() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
+  BBox ToBBox() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
+  // In double: the SAH multiplies areas by primitive counts, which overflows float for
+  // coordinates near 1e30 long before the areas themselves do.
   double HalfArea() const {
     if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return 0.0;
     const double ex = double(hi[0]) - lo[0], ey = double(hi[1]) - lo[1],
                  ez = double(hi[2]) - lo[2];
     return ex * ey + ey * ez + ez * ex;
+  }
+};
+
+// One bin: the union of its primitives' boxes, the bounds of their centroids (which become
+// the children's centroid bounds, so partitioning only moves indices) and a count.
+// Trivially constructible, so a node's bin array costs nothing until the bins in use are
+// cleared: clearing all kMaxBins per node was a large share of the build for the many small
+// nodes near the leaves.
+struct Bin {
+  Box4 box;
+  Box4 centroid;
+  uint32_t count;
+
+  void Clear() {
+    box = Box4::Empty();
+    centroid = Box4::Empty();
+    count = 0;
+  }
+  void Merge(const Bin& o) {
+    box.Extend(o.box);
+    centroid.Extend(o.centroid);
+    count += o.count;
   }
 };
 
@@ -106,8 +165,7 @@ struct BinSet {
 struct SahSplit {
   int bin = -1;  // primitives in bins [0, bin] go left
   double cost = std::numeric_limits<double>::infinity();  // sum of area * count, both sides
-  BBox left_box, right_box;
-  uint32_t left_count = 0;
+  Bin left, right;
 };
 
 struct SubtreeInfo {
@@ -115,9 +173,10 @@ struct SubtreeInfo {
   int depth = 0;
 };
 
+// What a node's build needs to know about its primitives.
 struct Bounds2 {
-  BBox box;       // union of the primitive boxes
-  BBox centroid;  // bounds of the centroids
+  Box4 box;       // union of the primitive boxes
+  Box4 centroid;  // bounds of the centroids
 };
 
 class Builder {
@@ -140,7 +199,7 @@ class Builder {
                     int depth) {
     const uint32_t n = end - begin;
     Bvh2Node& node = pool_[slot];
-    node.SetBounds(bounds.box);
+    node.SetBounds(bounds.box.ToBBox());
     if (n == 1 || (n <= config_.max_leaf_size && depth >= config_.max_depth)) {
       return MakeLeaf(node, begin, n, depth);
     }
@@ -161,17 +220,17 @@ class Builder {
       const int bin_count = int(std::min<uint32_t>(n, uint32_t(config_.bin_count)));
       if (MakeMapping(bounds.centroid, bin_count, &mapping) &&
           FindSahSplit(begin, end, mapping, &sah)) {
-        const double area = HalfAreaD(bounds.box);
+        const double area = bounds.box.HalfArea();
         const double leaf_cost = config_.intersection_cost * double(n) * area;
         const double split_cost =
             config_.traversal_cost * area + config_.intersection_cost * sah.cost;
         if (n <= config_.max_leaf_size && !(split_cost < leaf_cost)) {
           return MakeLeaf(node, begin, n, depth);
         }
-        mid = Partition(begin, end, mapping, sah.bin, &left.centroid, &right.centroid);
-        LANES_CHECK(mid - begin == sah.left_count);
-        left.box = sah.left_box;
-        right.box = sah.right_box;
+        mid = Partition(begin, end, mapping, sah.bin);
+        LANES_CHECK(mid - begin == sah.left.count);
+        left = {sah.left.box, sah.left.centroid};
+        right = {sah.right.box, sah.right.centroid};
         split = true;
       } else if (n <= config_.max_leaf_size) {
         return MakeLeaf(node, begin, n, depth);
@@ -205,23 +264,41 @@ class Builder {
     return {1, depth};
   }
 
+  static int LongestAxis(const Box4& b) {
+    const F4 e = b.hi - b.lo;
+    return (e[0] >= e[1] && e[0] >= e[2]) ? 0 : (e[1] >= e[2] ? 1 : 2);
+  }
+
   // False when the centroids cannot be binned: all coincide, or their extent is so large
   // (overflow) or so small (denormal, scale overflows) that the mapping is not finite.
-  static bool MakeMapping(const BBox& centroid_bounds, int bin_count, BinMapping* mapping) {
-    const int axis = centroid_bounds.LongestAxis();
-    const float lo = Axis(centroid_bounds.min, axis);
-    const float extent = Axis(centroid_bounds.max, axis) - lo;
+  static bool MakeMapping(const Box4& centroid_bounds, int bin_count, BinMapping* mapping) {
+    const int axis = LongestAxis(centroid_bounds);
+    const float lo = centroid_bounds.lo[axis];
+    const float extent = centroid_bounds.hi[axis] - lo;
     const float scale = float(bin_count) / extent;
     if (!(extent > 0.0f) || !std::isfinite(extent) || !std::isfinite(scale)) return false;
     *mapping = {axis, lo, scale, bin_count - 1};
     return true;
   }
 
+  template <int kAxis>
   void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
     for (uint32_t i = begin; i < end; ++i) {
+      if (i + kPrefetchAhead < end) {
+        const uint32_t q = prims_[i + kPrefetchAhead];
+        __builtin_prefetch(&boxes_[q]);
+        __builtin_prefetch(&centroids_[q]);
+      }
       const uint32_t p = prims_[i];
-      bins[mapping(centroids_[p])].Add(boxes_[p]);
+      const Vec3& c = centroids_[p];
+      Bin& bin = bins[mapping(AxisOf<kAxis>(c))];
+      bin.box.Extend(Box4::From(boxes_[p]));
+      bin.centroid.Extend(LoadVec3(c));
+      ++bin.count;
     }
+  }
+  void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
+    WithAxis(mapping.axis, [&](auto axis) { BinRange<axis()>(begin, end, mapping, bins); });
   }
 
   // Bins [begin, end) and sweeps the bin boundaries for the cheapest split. Min/max and
@@ -245,64 +322,71 @@ class Builder {
       BinRange(begin, end, mapping, set.bins);
     }
 
-    // Right-to-left sweep: each boundary's right side, and its area * count.
-    Bin right[BinnedSahConfig::kMaxBins];
+    // Right-to-left sweep: area * count of everything right of each boundary.
     double right_cost[BinnedSahConfig::kMaxBins];
-    Bin acc;
-    acc.Clear();
+    Box4 acc = Box4::Empty();
+    uint32_t count = 0;
     for (int i = bin_count - 1; i > 0; --i) {
-      acc.Merge(set.bins[i]);
-      right[i] = acc;
-      right_cost[i] = acc.HalfArea() * double(acc.count);
+      acc.Extend(set.bins[i].box);
+      count += set.bins[i].count;
+      right_cost[i] = acc.HalfArea() * double(count);
     }
     const uint32_t total = end - begin;
-    acc.Clear();
+    acc = Box4::Empty();
+    count = 0;
     for (int i = 0; i < bin_count - 1; ++i) {
-      acc.Merge(set.bins[i]);
-      if (acc.count == 0 || acc.count == total) continue;
-      const double cost = acc.HalfArea() * double(acc.count) + right_cost[i + 1];
+      acc.Extend(set.bins[i].box);
+      count += set.bins[i].count;
+      if (count == 0 || count == total) continue;
+      const double cost = acc.HalfArea() * double(count) + right_cost[i + 1];
       // Strict <: the first (leftmost) of equal-cost splits wins, deterministically. NaN or
       // infinite costs (overflowing boxes) never win, leaving the median fallback.
       if (cost < best->cost) {
         best->bin = i;
         best->cost = cost;
-        best->left_box = acc.Box();
-        best->right_box = right[i + 1].Box();
-        best->left_count = acc.count;
       }
     }
-    return best->bin >= 0;
+    if (best->bin < 0) return false;
+    // The two sides of the winner only, not of every candidate.
+    best->left.Clear();
+    best->right.Clear();
+    for (int i = 0; i < bin_count; ++i) (i <= best->bin ? best->left : best->right).Merge(set.bins[i]);
+    return true;
   }
 
   // Hoare-style in-place partition of prims_[begin, end): bins [0, split_bin] to the front.
-  // Collects each side's centroid bounds on the way, which the bins do not track.
-  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping, int split_bin,
-                     BBox* left_centroids, BBox* right_centroids) const {
+  template <int kAxis>
+  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping,
+                     int split_bin) const {
     uint32_t* lo = prims_ + begin;
     uint32_t* hi = prims_ + end;
-    BBox lc, rc;
+    const auto goes_left = [&](uint32_t p) {
+      return mapping(AxisOf<kAxis>(centroids_[p])) <= split_bin;
+    };
     while (true) {
-      while (lo < hi && mapping(centroids_[*lo]) <= split_bin) lc.Extend(centroids_[*lo++]);
-      while (lo < hi && mapping(centroids_[*(hi - 1)]) > split_bin) rc.Extend(centroids_[*--hi]);
+      while (lo < hi && goes_left(*lo)) ++lo;
+      while (lo < hi && !goes_left(*(hi - 1))) --hi;
       if (lo == hi) break;
       // *lo belongs right and *(hi - 1) left: swap them into place.
-      std::swap(*lo, *(hi - 1));
-      lc.Extend(centroids_[*lo++]);
-      rc.Extend(centroids_[*--hi]);
+      std::swap(*lo++, *--hi);
     }
-    *left_centroids = lc;
-    *right_centroids = rc;
     return uint32_t(lo - prims_);
+  }
+  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping,
+                     int split_bin) const {
+    return WithAxis(mapping.axis, [&](auto axis) {
+      return Partition<axis()>(begin, end, mapping, split_bin);
+    });
   }
 
   // Object median along the longest centroid axis (ties broken by primitive index, so the
   // result is fully determined), or the middle of the range when all centroids coincide.
   // Used when SAH finds no usable split and when the depth guard demands halving.
-  uint32_t MedianSplit(uint32_t begin, uint32_t end, const BBox& centroid_bounds,
+  uint32_t MedianSplit(uint32_t begin, uint32_t end, const Box4& centroid_bounds,
                        Bounds2* left, Bounds2* right) const {
     const uint32_t mid = begin + (end - begin) / 2;
-    const int axis = centroid_bounds.LongestAxis();
-    if (Axis(centroid_bounds.max, axis) > Axis(centroid_bounds.min, axis)) {
+    const int axis = LongestAxis(centroid_bounds);
+    if (centroid_bounds.hi[axis] > centroid_bounds.lo[axis]) {
       std::nth_element(prims_ + begin, prims_ + mid, prims_ + end,
                        [this, axis](uint32_t a, uint32_t b) {
                          const float ca = Axis(centroids_[a], axis);
@@ -316,10 +400,10 @@ class Builder {
   }
 
   Bounds2 RangeBounds(uint32_t begin, uint32_t end) const {
-    Bounds2 b;
+    Bounds2 b{Box4::Empty(), Box4::Empty()};
     for (uint32_t i = begin; i < end; ++i) {
-      b.box.Extend(boxes_[prims_[i]]);
-      b.centroid.Extend(centroids_[prims_[i]]);
+      b.box.Extend(Box4::From(boxes_[prims_[i]]));
+      b.centroid.Extend(LoadVec3(centroids_[prims_[i]]));
     }
     return b;
   }
@@ -384,11 +468,11 @@ Bvh2 BuildBinnedSah(std::span<const BBox> boxes, std::span<const Vec3> centroids
                       for (uint32_t i = r.begin(); i < r.end(); ++i) prims[i] = i;
                     });
   Bounds2 root = tbb::parallel_reduce(
-      tbb::blocked_range<uint32_t>(0, n, kParallelGrain), Bounds2{},
+      tbb::blocked_range<uint32_t>(0, n, kParallelGrain), Bounds2{Box4::Empty(), Box4::Empty()},
       [&](const tbb::blocked_range<uint32_t>& r, Bounds2 acc) {
         for (uint32_t i = r.begin(); i < r.end(); ++i) {
-          acc.box.Extend(boxes[i]);
-          acc.centroid.Extend(centroids[i]);
+          acc.box.Extend(Box4::From(boxes[i]));
+          acc.centroid.Extend(LoadVec3(centroids[i]));
         }
         return acc;
       },
