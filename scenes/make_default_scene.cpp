@@ -31,19 +31,40 @@ int main(int argc, char** argv) {
     return 1;
   }
   constexpr int kP = 3, kQ = 7, kAlong = 300, kAround = 14;
-  constexpr float kTube = 0.35f, kScale = 0.3f, kLift = 1.35f;
+  constexpr float kTube = 0.35f, kScale = 0.3f, kLift = 0.41f;
   std::fprintf(f, "# (%d, %d) torus knot, written by lanes_make_default_scene\n", kP, kQ);
-  // Tube: a ring of vertices in a frame about the curve's tangent at each step.
+  // Tube rings in a parallel-transported frame (no sudden flips, so no visible seams); the
+  // twist left over when the loop closes is spread evenly along it.
+  std::vector<Vec3> centre(kAlong), tangent(kAlong), normal(kAlong);
   for (int i = 0; i < kAlong; ++i) {
     const float t = 2.0f * lanes::kPi * float(i) / kAlong;
-    const Vec3 c = KnotPoint(t, kP, kQ);
-    const Vec3 tangent = lanes::Normalize(KnotPoint(t + 1e-3f, kP, kQ) - KnotPoint(t - 1e-3f, kP, kQ));
-    const lanes::Frame frame(tangent);
+    centre[i] = KnotPoint(t, kP, kQ);
+    tangent[i] = lanes::Normalize(KnotPoint(t + 1e-3f, kP, kQ) - KnotPoint(t - 1e-3f, kP, kQ));
+  }
+  normal[0] = lanes::Frame(tangent[0]).s;
+  for (int i = 1; i <= kAlong; ++i) {
+    const Vec3 tan = tangent[i % kAlong];
+    const Vec3 prev = normal[i - 1];
+    const Vec3 n = lanes::Normalize(prev - tan * lanes::Dot(prev, tan));
+    if (i < kAlong) normal[i] = n;
+    else {
+      // Angle from the transported normal back to the start normal, about the tangent.
+      const Vec3 b = lanes::Cross(tan, n);
+      const float twist = std::atan2(lanes::Dot(normal[0], b), lanes::Dot(normal[0], n));
+      for (int k = 1; k < kAlong; ++k) {
+        const float a = twist * float(k) / kAlong;
+        const Vec3 bk = lanes::Cross(tangent[k], normal[k]);
+        normal[k] = normal[k] * std::cos(a) + bk * std::sin(a);
+      }
+    }
+  }
+  for (int i = 0; i < kAlong; ++i) {
+    const Vec3 bitangent = lanes::Cross(tangent[i], normal[i]);
     for (int j = 0; j < kAround; ++j) {
       const float a = 2.0f * lanes::kPi * float(j) / kAround;
-      const Vec3 n = frame.s * std::cos(a) + frame.t * std::sin(a);
-      const Vec3 p = (c + n * kTube) * kScale;
-      // Knot's z axis becomes world y (up); lift it above the ground.
+      const Vec3 n = normal[i] * std::cos(a) + bitangent * std::sin(a);
+      const Vec3 p = (centre[i] + n * kTube) * kScale;
+      // Knot's z axis becomes world y (up); lift it onto the ground.
       std::fprintf(f, "v %.5f %.5f %.5f\n", p.x, p.z + kLift, p.y);
       std::fprintf(f, "vn %.4f %.4f %.4f\n", n.x, n.z, n.y);
     }

@@ -10,7 +10,7 @@
 
 	<camera type="perspective">
 		<transform name="toWorld">
-			<lookat origin="0, 3.2, 6.5" target="0, 1.1, 0" up="0, 1, 0"/>
+			<lookat origin="0, 2.3, 4.4" target="0, 0.3, 0" up="0, 1, 0"/>
 		</transform>
 		<float name="fov" value="38"/>
 		<integer name="width" value="768"/>
