@@ -1,5 +1,4 @@
 #include "accel/accel.h"
-#include <cstdio>
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -34,29 +33,30 @@ void ComputePrimitiveBounds(std::span<const MeshSoA* const> meshes,
     const uint32_t vertex_count = uint32_t(mesh.VertexCount());
     BBox* box_out = boxes->data() + offsets[k];
     Vec3* centroid_out = centroids->data() + offsets[k];
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, mesh.TriangleCount(), 8 * 1024),
-        [&](const tbb::blocked_range<size_t>& r) {
-          for (size_t i = r.begin(); i < r.end(); ++i) {
-            const uint32_t ia = mesh.i0[i], ib = mesh.i1[i], ic = mesh.i2[i];
-            LANES_CHECK(ia < vertex_count && ib < vertex_count && ic < vertex_count);
-            const Vec3 a = mesh.Position(ia), b = mesh.Position(ib), c = mesh.Position(ic);
-            BBox box;
-            Vec3 centroid(0.0f);
-            // A triangle with a non-finite corner can never be hit (the triangle test turns
-            // it into NaN); an empty box keeps it from poisoning the bounds of its node.
-            if (IsFinite(a) && IsFinite(b) && IsFinite(c)) {
-              box.Extend(a);
-              box.Extend(b);
-              box.Extend(c);
-              // Scaled before summing so corners near FLT_MAX do not overflow.
-              constexpr float kThird = 1.0f / 3.0f;
-              centroid = a * kThird + b * kThird + c * kThird;
-            }
-            box_out[i] = box;
-            centroid_out[i] = centroid;
-          }
-        });
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, mesh.TriangleCount(), 8 * 1024),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                        for (size_t i = r.begin(); i < r.end(); ++i) {
+                          const uint32_t ia = mesh.i0[i], ib = mesh.i1[i], ic = mesh.i2[i];
+                          LANES_CHECK(ia < vertex_count && ib < vertex_count && ic < vertex_count);
+                          const Vec3 a = mesh.Position(ia), b = mesh.Position(ib),
+                                     c = mesh.Position(ic);
+                          BBox box;
+                          Vec3 centroid(0.0f);
+                          // A triangle with a non-finite corner can never be hit (the triangle test
+                          // turns it into NaN); an empty box keeps it from poisoning the bounds of
+                          // its node.
+                          if (IsFinite(a) && IsFinite(b) && IsFinite(c)) {
+                            box.Extend(a);
+                            box.Extend(b);
+                            box.Extend(c);
+                            // Scaled before summing so corners near FLT_MAX do not overflow.
+                            constexpr float kThird = 1.0f / 3.0f;
+                            centroid = a * kThird + b * kThird + c * kThird;
+                          }
+                          box_out[i] = box;
+                          centroid_out[i] = centroid;
+                        }
+                      });
   }
 }
 
@@ -70,18 +70,13 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes) {
     TreeVector<BBox> boxes;
     TreeVector<Vec3> centroids;
     ComputePrimitiveBounds(meshes, offsets, &boxes, &centroids);
-    fprintf(stderr, "TMP bounds %.1f\n", timer.Milliseconds());
     impl->bvh = BuildBinnedSah(boxes, centroids);
-    fprintf(stderr, "TMP build %.1f\n", timer.Milliseconds());
   }
-  fprintf(stderr, "TMP free %.1f\n", timer.Milliseconds());
   impl->tris = PackLeafTriangles(meshes, offsets, impl->bvh.prim_indices);
   impl->bvh.prim_indices = {};
-  fprintf(stderr, "TMP pack %.1f\n", timer.Milliseconds());
 
   BvhStats& stats = impl->stats;
   FillBvh2Stats(impl->bvh, &stats);
-  fprintf(stderr, "TMP stats %.1f\n", timer.Milliseconds());
   stats.triangles = offsets.back();
   stats.bvh_bytes += impl->tris.Bytes();
   stats.build_ms = timer.Milliseconds();

@@ -1,5 +1,10 @@
 #include "accel/binned_sah_builder.h"
 
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_reduce.h>
+#include <oneapi/tbb/task_group.h>
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -9,39 +14,28 @@
 #include <type_traits>
 #include <utility>
 
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/parallel_reduce.h>
-#include <oneapi/tbb/task_group.h>
-
 #include "core/error.h"
 
 namespace lanes {
 namespace {
 
-// Chunk size for the flat parallel loops (iota, root bounds, binning): big enough that a
-// chunk's work dwarfs the task overhead, small enough to balance two to sixteen threads.
-constexpr size_t kParallelGrain = 16 * 1024;
+// Chunk size for the flat parallel loops (setup, binning): big enough that a chunk's
+// work dwarfs the task overhead, small enough to balance two to sixteen threads.
+constexpr uint32_t kParallelGrain = 16 * 1024;
 // How far ahead the loops that reach boxes and centroids through the index array prefetch
-// them: enough primitives to cover a DRAM miss.
+// them: enough primitives to cover a cache miss.
 constexpr uint32_t kPrefetchAhead = 16;
 // Subtrees with more nodes than this are compacted as parallel tasks.
 constexpr uint32_t kCompactTaskNodes = 8 * 1024;
+// While building, an interior node's count holds this flag plus its left subtree's node count
+// (which Compact() needs); leaves hold their primitive count, at most max_leaf_size.
+constexpr uint32_t kInteriorFlag = 0x80000000u;
 
 // Levels a subtree of n primitives needs at least before leaves fit max_leaf: the depth
 // guard below keeps this many levels in reserve.
 int LevelsNeeded(uint64_t n, uint64_t max_leaf) {
-  uint64_t leaves = (n + max_leaf - 1) / max_leaf;
+  const uint64_t leaves = (n + max_leaf - 1) / max_leaf;
   return leaves <= 1 ? 0 : 64 - std::countl_zero(leaves - 1);
-}
-
-float Axis(const Vec3& v, int axis) { return axis == 0 ? v.x : (axis == 1 ? v.y : v.z); }
-
-template <int kAxis>
-float AxisOf(const Vec3& v) {
-  if constexpr (kAxis == 0) return v.x;
-  if constexpr (kAxis == 1) return v.y;
-  return v.z;
 }
 
 // Runs f(std::integral_constant<int, axis>) so the hot loops index the split axis at compile
@@ -49,30 +43,18 @@ float AxisOf(const Vec3& v) {
 template <typename F>
 decltype(auto) WithAxis(int axis, F&& f) {
   switch (axis) {
-    case 0: return f(std::integral_constant<int, 0>{});
-    case 1: return f(std::integral_constant<int, 1>{});
-    default: return f(std::integral_constant<int, 2>{});
+    case 0:
+      return f(std::integral_constant<int, 0>{});
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    default:
+      return f(std::integral_constant<int, 2>{});
   }
 }
 
-// Maps a centroid coordinate to its bin. Binning and partitioning both go through here, so a
-// primitive is counted in the same bin that later decides its side.
-struct BinMapping {
-  int axis = 0;
-  float origin = 0.0f;
-  float scale = 0.0f;
-  int last = 0;  // bin_count - 1
-
-  int operator()(float c) const {
-    // c >= origin, so the product is in [0, bin_count * (1 + eps)] and never NaN.
-    const int b = static_cast<int>((c - origin) * scale);
-    return b < last ? b : last;
-  }
-};
-
-// Four float lanes as a GCC/Clang vector extension: one SSE (or NEON) register, no intrinsics
-// and no per-target code. Lanes 0-2 hold x, y, z; lane 3 holds whatever the load put there
-// and is never read. Box arithmetic in the hot loops is then one min and one max per box.
+// Four float lanes as a GCC/Clang vector extension: one SSE (or NEON) register, without
+// intrinsics or per-target code. Lanes 0-2 hold x, y, z; lane 3 holds whatever the load put
+// there and is never read. Box arithmetic in the hot loops is one min and one max per box.
 typedef float F4 __attribute__((vector_size(16)));
 typedef double D2 __attribute__((vector_size(16)));
 
@@ -95,7 +77,7 @@ inline F4 LoadHi(const BBox& b) {
   std::memcpy(&r, reinterpret_cast<const char*>(&b) + 8, 16);
   return __builtin_shufflevector(r, r, 1, 2, 3, 0);
 }
-// (x, y, z, z) without reading past the 12 bytes (the last centroid ends its array).
+// (x, y, z, 0) without reading past the 12 bytes (the last centroid ends its array).
 inline F4 LoadVec3(const Vec3& v) {
   double xy;
   std::memcpy(&xy, &v, 8);
@@ -111,7 +93,6 @@ struct Box4 {
   F4 lo, hi;
 
   static Box4 Empty() { return {F4{kInf, kInf, kInf, kInf}, F4{-kInf, -kInf, -kInf, -kInf}}; }
-  static Box4 From(const BBox& b) { return {LoadLo(b), LoadHi(b)}; }
   void Extend(const Box4& o) {
     lo = Min4(lo, o.lo);
     hi = Max4(hi, o.hi);
@@ -121,13 +102,31 @@ struct Box4 {
     hi = Max4(hi, p);
   }
   BBox ToBBox() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
+  int LongestAxis() const {
+    const F4 e = hi - lo;
+    return (e[0] >= e[1] && e[0] >= e[2]) ? 0 : (e[1] >= e[2] ? 1 : 2);
+  }
   // In double: the SAH multiplies areas by primitive counts, which overflows float for
   // coordinates near 1e30 long before the areas themselves do.
   double HalfArea() const {
     if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return 0.0;
-    const double ex = double(hi[0]) - lo[0], ey = double(hi[1]) - lo[1],
-                 ez = double(hi[2]) - lo[2];
+    const double ex = double(hi[0]) - lo[0], ey = double(hi[1]) - lo[1], ez = double(hi[2]) - lo[2];
     return ex * ey + ey * ez + ez * ex;
+  }
+};
+
+// Maps a centroid coordinate to its bin. Binning and partitioning both go through here, so a
+// primitive is counted in the same bin that later decides its side.
+struct BinMapping {
+  int axis = 0;
+  float origin = 0.0f;
+  float scale = 0.0f;
+  int last = 0;  // bin_count - 1
+
+  int operator()(float c) const {
+    // c >= origin, so the product is in [0, bin_count * (1 + eps)] and never NaN.
+    const int b = static_cast<int>((c - origin) * scale);
+    return b < last ? b : last;
   }
 };
 
@@ -146,6 +145,12 @@ struct Bin {
     centroid = Box4::Empty();
     count = 0;
   }
+  void Add(const BBox& b, F4 c) {
+    box.lo = Min4(box.lo, LoadLo(b));
+    box.hi = Max4(box.hi, LoadHi(b));
+    centroid.Extend(c);
+    ++count;
+  }
   void Merge(const Bin& o) {
     box.Extend(o.box);
     centroid.Extend(o.centroid);
@@ -163,7 +168,7 @@ struct BinSet {
 };
 
 struct SahSplit {
-  int bin = -1;  // primitives in bins [0, bin] go left
+  int bin = -1;                                           // primitives in bins [0, bin] go left
   double cost = std::numeric_limits<double>::infinity();  // sum of area * count, both sides
   Bin left, right;
 };
@@ -177,38 +182,42 @@ struct SubtreeInfo {
 struct Bounds2 {
   Box4 box;       // union of the primitive boxes
   Box4 centroid;  // bounds of the centroids
+
+  static Bounds2 Empty() { return {Box4::Empty(), Box4::Empty()}; }
+  void Add(const BBox& b, const Vec3& c) {
+    box.lo = Min4(box.lo, LoadLo(b));
+    box.hi = Max4(box.hi, LoadHi(b));
+    centroid.Extend(LoadVec3(c));
+  }
+  void Merge(const Bounds2& o) {
+    box.Extend(o.box);
+    centroid.Extend(o.centroid);
+  }
 };
 
 class Builder {
  public:
   Builder(std::span<const BBox> boxes, std::span<const Vec3> centroids,
-          const BinnedSahConfig& config, uint32_t* prims, Bvh2Node* pool, uint32_t* left_sizes)
-      : boxes_(boxes),
-        centroids_(centroids),
-        config_(config),
-        prims_(prims),
-        pool_(pool),
-        left_sizes_(left_sizes) {}
+          const BinnedSahConfig& config, uint32_t* prims, Bvh2Node* pool)
+      : boxes_(boxes), centroids_(centroids), config_(config), prims_(prims), pool_(pool) {}
 
   // Builds the subtree over prims_[begin, end) into node slots [slot, slot + 2 n - 1): a
   // binary tree over n primitives has at most 2 n - 1 nodes, so the left child over
   // [begin, mid) gets [slot + 1, slot + 2 (mid - begin)) and the right child the rest. For
   // the root (slot 0) that is the [2 b, 2 e - 1) ownership rule. Siblings never share a slot
   // and no atomic node counter is needed, which makes the tree thread-count independent.
-  SubtreeInfo Build(uint32_t slot, uint32_t begin, uint32_t end, const Bounds2& bounds,
-                    int depth) {
+  SubtreeInfo Build(uint32_t slot, uint32_t begin, uint32_t end, const Bounds2& bounds, int depth) {
     const uint32_t n = end - begin;
     Bvh2Node& node = pool_[slot];
     node.SetBounds(bounds.box.ToBBox());
-    if (n == 1 || (n <= config_.max_leaf_size && depth >= config_.max_depth)) {
-      return MakeLeaf(node, begin, n, depth);
-    }
+    // The depth bound is what keeps traversal stacks from overflowing, so it wins over the
+    // leaf size (which only gives way for more than max_leaf_size * 2^max_depth primitives).
+    if (n == 1 || depth >= config_.max_depth) return MakeLeaf(node, begin, n, depth);
 
     // Keep enough levels in reserve for halving splits to reach max_leaf_size before
     // max_depth: SAH splits can peel off one primitive at a time (e.g. exponentially spaced
     // input), so without this an adversarial scene could exceed any fixed depth.
-    const bool depth_guard =
-        depth + LevelsNeeded(n, config_.max_leaf_size) >= config_.max_depth;
+    const bool depth_guard = depth + LevelsNeeded(n, config_.max_leaf_size) >= config_.max_depth;
 
     uint32_t mid = begin;
     Bounds2 left, right;
@@ -241,8 +250,6 @@ class Builder {
     }
 
     const uint32_t right_slot = slot + 2 * (mid - begin);
-    node.offset = right_slot;  // until Compact() renumbers it
-    node.count = 0;
     SubtreeInfo l, r;
     if (n > config_.task_threshold) {
       tbb::task_group group;
@@ -253,7 +260,8 @@ class Builder {
       l = Build(slot + 1, begin, mid, left, depth + 1);
       r = Build(right_slot, mid, end, right, depth + 1);
     }
-    left_sizes_[slot] = l.nodes;
+    node.offset = right_slot;  // until Compact() renumbers it
+    node.count = kInteriorFlag | l.nodes;
     return {1 + l.nodes + r.nodes, std::max(l.depth, r.depth)};
   }
 
@@ -264,15 +272,10 @@ class Builder {
     return {1, depth};
   }
 
-  static int LongestAxis(const Box4& b) {
-    const F4 e = b.hi - b.lo;
-    return (e[0] >= e[1] && e[0] >= e[2]) ? 0 : (e[1] >= e[2] ? 1 : 2);
-  }
-
   // False when the centroids cannot be binned: all coincide, or their extent is so large
   // (overflow) or so small (denormal, scale overflows) that the mapping is not finite.
   static bool MakeMapping(const Box4& centroid_bounds, int bin_count, BinMapping* mapping) {
-    const int axis = LongestAxis(centroid_bounds);
+    const int axis = centroid_bounds.LongestAxis();
     const float lo = centroid_bounds.lo[axis];
     const float extent = centroid_bounds.hi[axis] - lo;
     const float scale = float(bin_count) / extent;
@@ -290,11 +293,8 @@ class Builder {
         __builtin_prefetch(&centroids_[q]);
       }
       const uint32_t p = prims_[i];
-      const Vec3& c = centroids_[p];
-      Bin& bin = bins[mapping(AxisOf<kAxis>(c))];
-      bin.box.Extend(Box4::From(boxes_[p]));
-      bin.centroid.Extend(LoadVec3(c));
-      ++bin.count;
+      const F4 c = LoadVec3(centroids_[p]);
+      bins[mapping(c[kAxis])].Add(boxes_[p], c);
     }
   }
   void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
@@ -303,8 +303,7 @@ class Builder {
 
   // Bins [begin, end) and sweeps the bin boundaries for the cheapest split. Min/max and
   // integer counts are exact in any order, so parallel binning gives the same bins as serial.
-  bool FindSahSplit(uint32_t begin, uint32_t end, const BinMapping& mapping,
-                    SahSplit* best) const {
+  bool FindSahSplit(uint32_t begin, uint32_t end, const BinMapping& mapping, SahSplit* best) const {
     const int bin_count = mapping.last + 1;
     BinSet set(bin_count);
     if (end - begin > config_.parallel_binning_threshold) {
@@ -332,6 +331,7 @@ class Builder {
       right_cost[i] = acc.HalfArea() * double(count);
     }
     const uint32_t total = end - begin;
+    uint32_t best_imbalance = total;
     acc = Box4::Empty();
     count = 0;
     for (int i = 0; i < bin_count - 1; ++i) {
@@ -339,58 +339,59 @@ class Builder {
       count += set.bins[i].count;
       if (count == 0 || count == total) continue;
       const double cost = acc.HalfArea() * double(count) + right_cost[i + 1];
-      // Strict <: the first (leftmost) of equal-cost splits wins, deterministically. NaN or
-      // infinite costs (overflowing boxes) never win, leaving the median fallback.
-      if (cost < best->cost) {
+      // Of equal costs the more balanced split wins (zero-area input, e.g. triangles on a
+      // line, makes every cost 0), then the leftmost. NaN or infinite costs (overflowing
+      // boxes) never win, leaving the median fallback.
+      const uint32_t imbalance = count > total - count ? 2 * count - total : total - 2 * count;
+      if (cost < best->cost || (cost == best->cost && imbalance < best_imbalance)) {
         best->bin = i;
         best->cost = cost;
+        best_imbalance = imbalance;
       }
     }
     if (best->bin < 0) return false;
-    // The two sides of the winner only, not of every candidate.
+    // Both sides of the winner only, not of every candidate.
     best->left.Clear();
     best->right.Clear();
-    for (int i = 0; i < bin_count; ++i) (i <= best->bin ? best->left : best->right).Merge(set.bins[i]);
+    for (int i = 0; i < bin_count; ++i) {
+      (i <= best->bin ? best->left : best->right).Merge(set.bins[i]);
+    }
     return true;
   }
 
-  // Hoare-style in-place partition of prims_[begin, end): bins [0, split_bin] to the front.
+  // In-place partition of prims_[begin, end): bins [0, split_bin] to the front. Branch-free
+  // Lomuto: every index is swapped with the first right-side one and the boundary moves by
+  // the comparison's result. Below the top levels the side an index goes to is close to
+  // random, and a mispredicted branch per index (Hoare's scans) cost a third of the build.
   template <int kAxis>
-  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping,
-                     int split_bin) const {
-    uint32_t* lo = prims_ + begin;
-    uint32_t* hi = prims_ + end;
-    const auto goes_left = [&](uint32_t p) {
-      return mapping(AxisOf<kAxis>(centroids_[p])) <= split_bin;
-    };
-    while (true) {
-      while (lo < hi && goes_left(*lo)) ++lo;
-      while (lo < hi && !goes_left(*(hi - 1))) --hi;
-      if (lo == hi) break;
-      // *lo belongs right and *(hi - 1) left: swap them into place.
-      std::swap(*lo++, *--hi);
+  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping, int split_bin) const {
+    uint32_t* store = prims_ + begin;
+    for (uint32_t i = begin; i < end; ++i) {
+      if (i + kPrefetchAhead < end) __builtin_prefetch(&centroids_[prims_[i + kPrefetchAhead]]);
+      const uint32_t p = prims_[i];
+      const bool left = mapping(centroids_[p][kAxis]) <= split_bin;
+      prims_[i] = *store;
+      *store = p;
+      store += left;
     }
-    return uint32_t(lo - prims_);
+    return uint32_t(store - prims_);
   }
-  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping,
-                     int split_bin) const {
-    return WithAxis(mapping.axis, [&](auto axis) {
-      return Partition<axis()>(begin, end, mapping, split_bin);
-    });
+  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping, int split_bin) const {
+    return WithAxis(mapping.axis,
+                    [&](auto axis) { return Partition<axis()>(begin, end, mapping, split_bin); });
   }
 
   // Object median along the longest centroid axis (ties broken by primitive index, so the
   // result is fully determined), or the middle of the range when all centroids coincide.
   // Used when SAH finds no usable split and when the depth guard demands halving.
-  uint32_t MedianSplit(uint32_t begin, uint32_t end, const Box4& centroid_bounds,
-                       Bounds2* left, Bounds2* right) const {
+  uint32_t MedianSplit(uint32_t begin, uint32_t end, const Box4& centroid_bounds, Bounds2* left,
+                       Bounds2* right) const {
     const uint32_t mid = begin + (end - begin) / 2;
-    const int axis = LongestAxis(centroid_bounds);
+    const int axis = centroid_bounds.LongestAxis();
     if (centroid_bounds.hi[axis] > centroid_bounds.lo[axis]) {
       std::nth_element(prims_ + begin, prims_ + mid, prims_ + end,
                        [this, axis](uint32_t a, uint32_t b) {
-                         const float ca = Axis(centroids_[a], axis);
-                         const float cb = Axis(centroids_[b], axis);
+                         const float ca = centroids_[a][axis], cb = centroids_[b][axis];
                          return ca < cb || (ca == cb && a < b);
                        });
     }
@@ -400,47 +401,44 @@ class Builder {
   }
 
   Bounds2 RangeBounds(uint32_t begin, uint32_t end) const {
-    Bounds2 b{Box4::Empty(), Box4::Empty()};
-    for (uint32_t i = begin; i < end; ++i) {
-      b.box.Extend(Box4::From(boxes_[prims_[i]]));
-      b.centroid.Extend(LoadVec3(centroids_[prims_[i]]));
-    }
+    Bounds2 b = Bounds2::Empty();
+    for (uint32_t i = begin; i < end; ++i) b.Add(boxes_[prims_[i]], centroids_[prims_[i]]);
     return b;
   }
 
   std::span<const BBox> boxes_;
   std::span<const Vec3> centroids_;
   const BinnedSahConfig& config_;
-  uint32_t* prims_;
+  uint32_t* prims_;  // the one shared index array, partitioned in place
   Bvh2Node* pool_;
-  uint32_t* left_sizes_;
 };
 
 // Copies the slot-addressed tree into a dense depth-first array. Slot order is already
 // depth-first (left child right after its parent, right subtree after the left one's slots),
 // so this only closes the gaps and renumbers right-child offsets.
-void Compact(const Bvh2Node* pool, const uint32_t* left_sizes, Bvh2Node* dense, uint32_t slot,
-             uint32_t dst, uint32_t subtree_nodes) {
+void Compact(const Bvh2Node* pool, Bvh2Node* dense, uint32_t slot, uint32_t dst,
+             uint32_t subtree_nodes) {
   while (true) {
     Bvh2Node node = pool[slot];
-    if (node.IsLeaf()) {
+    if (!(node.count & kInteriorFlag)) {
       dense[dst] = node;
       return;
     }
-    const uint32_t left_nodes = left_sizes[slot];
+    const uint32_t left_nodes = node.count & ~kInteriorFlag;
     const uint32_t right_slot = node.offset;
     const uint32_t right_dst = dst + 1 + left_nodes;
     const uint32_t right_nodes = subtree_nodes - 1 - left_nodes;
     node.offset = right_dst;
+    node.count = 0;
     dense[dst] = node;
     if (subtree_nodes > kCompactTaskNodes) {
       tbb::task_group group;
-      group.run([=] { Compact(pool, left_sizes, dense, slot + 1, dst + 1, left_nodes); });
-      Compact(pool, left_sizes, dense, right_slot, right_dst, right_nodes);
+      group.run([=] { Compact(pool, dense, slot + 1, dst + 1, left_nodes); });
+      Compact(pool, dense, right_slot, right_dst, right_nodes);
       group.wait();
       return;
     }
-    Compact(pool, left_sizes, dense, slot + 1, dst + 1, left_nodes);
+    Compact(pool, dense, slot + 1, dst + 1, left_nodes);
     slot = right_slot;
     dst = right_dst;
     subtree_nodes = right_nodes;
@@ -453,45 +451,39 @@ Bvh2 BuildBinnedSah(std::span<const BBox> boxes, std::span<const Vec3> centroids
                     const BinnedSahConfig& config) {
   LANES_CHECK(boxes.size() == centroids.size());
   LANES_CHECK(config.bin_count >= 2 && config.bin_count <= BinnedSahConfig::kMaxBins);
-  LANES_CHECK(config.max_leaf_size >= 1);
+  LANES_CHECK(config.max_leaf_size >= 1 && config.max_leaf_size < kInteriorFlag);
   LANES_CHECK(config.max_depth >= 0 && config.max_depth <= kBvhMaxDepth);
-  // 2n - 1 slots must be addressable by uint32_t.
-  LANES_CHECK(boxes.size() < (size_t{1} << 31));
+  // 2n - 1 slots must be addressable by uint32_t, and left subtree sizes fit under the flag.
+  LANES_CHECK(boxes.size() < (size_t{1} << 30));
   Bvh2 bvh;
   const uint32_t n = uint32_t(boxes.size());
   if (n == 0) return bvh;
 
   bvh.prim_indices.resize(n);
   uint32_t* prims = bvh.prim_indices.data();
-  tbb::parallel_for(tbb::blocked_range<uint32_t>(0, n, kParallelGrain),
-                    [&](const tbb::blocked_range<uint32_t>& r) {
-                      for (uint32_t i = r.begin(); i < r.end(); ++i) prims[i] = i;
-                    });
-  Bounds2 root = tbb::parallel_reduce(
-      tbb::blocked_range<uint32_t>(0, n, kParallelGrain), Bounds2{Box4::Empty(), Box4::Empty()},
+  const Bounds2 root = tbb::parallel_reduce(
+      tbb::blocked_range<uint32_t>(0, n, kParallelGrain), Bounds2::Empty(),
       [&](const tbb::blocked_range<uint32_t>& r, Bounds2 acc) {
         for (uint32_t i = r.begin(); i < r.end(); ++i) {
-          acc.box.Extend(Box4::From(boxes[i]));
-          acc.centroid.Extend(LoadVec3(centroids[i]));
+          prims[i] = i;
+          acc.Add(boxes[i], centroids[i]);
         }
         return acc;
       },
       [](Bounds2 a, const Bounds2& b) {
-        a.box.Extend(b.box);
-        a.centroid.Extend(b.centroid);
+        a.Merge(b);
         return a;
       });
 
   // Uninitialised: Build() writes every slot it uses, and only those are read.
   TreeVector<Bvh2Node> pool(2 * size_t(n) - 1);
-  TreeVector<uint32_t> left_sizes(2 * size_t(n) - 1);
-  Builder builder(boxes, centroids, config, prims, pool.data(), left_sizes.data());
+  Builder builder(boxes, centroids, config, prims, pool.data());
   const SubtreeInfo info = builder.Build(0, 0, n, root, 0);
   LANES_CHECK(info.depth <= config.max_depth);
+  bvh.max_depth = info.depth;
 
   bvh.nodes.resize(info.nodes);
-  Compact(pool.data(), left_sizes.data(), bvh.nodes.data(), 0, 0, info.nodes);
-  bvh.max_depth = info.depth;
+  Compact(pool.data(), bvh.nodes.data(), 0, 0, info.nodes);
   return bvh;
 }
 

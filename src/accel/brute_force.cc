@@ -58,7 +58,9 @@ void BruteForceIntersect(std::span<const MeshSoA* const> meshes, const RayBatch&
 void BruteForceOccluded(std::span<const MeshSoA* const> meshes, const RayBatch& rays,
                         std::vector<uint8_t>* occluded) {
   occluded->resize(rays.size());
-  for (size_t i = 0; i < rays.size(); ++i) (*occluded)[i] = BruteForceAny(meshes, rays.Get(i)) ? 1 : 0;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    (*occluded)[i] = BruteForceAny(meshes, rays.Get(i)) ? 1 : 0;
+  }
 }
 
 }  // namespace lanes

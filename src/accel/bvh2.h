@@ -2,6 +2,7 @@
 // The binary BVH the builder produces: 32-byte nodes in a dense depth-first array. Later
 // layers collapse it into wide nodes; for now it is also what the scalar traversal walks.
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -26,8 +27,8 @@ inline constexpr int kBvhMaxDepth = 64;
 /// of the leaf-ordered triangle arrays.
 ///
 /// 32 bytes = half a 64-byte cache line: lo/offset and hi/count each fill one 16-byte lane
-/// group, so a later SIMD kernel loads a node with two aligned 128-bit loads, and a parent's
-/// left child usually shares its cache line.
+/// group, so a later SIMD kernel loads a node with two aligned 128-bit loads, and two nodes
+/// share each line (a parent and its left child, half the time).
 struct Bvh2Node {
   float lo[3];
   uint32_t offset;
@@ -37,8 +38,12 @@ struct Bvh2Node {
   bool IsLeaf() const { return count > 0; }
   BBox Bounds() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
   void SetBounds(const BBox& b) {
-    lo[0] = b.min.x; lo[1] = b.min.y; lo[2] = b.min.z;
-    hi[0] = b.max.x; hi[1] = b.max.y; hi[2] = b.max.z;
+    lo[0] = b.min.x;
+    lo[1] = b.min.y;
+    lo[2] = b.min.z;
+    hi[0] = b.max.x;
+    hi[1] = b.max.y;
+    hi[2] = b.max.z;
   }
 };
 static_assert(sizeof(Bvh2Node) == 32, "Bvh2Node must stay half a cache line");
@@ -58,12 +63,16 @@ struct TreeAllocator {
   TreeAllocator(const TreeAllocator<U>&) {}
 
   T* allocate(size_t n) {
+    if (n > size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
     const size_t bytes = n * sizeof(T);
     const size_t align = bytes >= kHugeThreshold ? kHugePage : 64;
-    void* p = std::aligned_alloc(align, (bytes + align - 1) / align * align);
+    // aligned_alloc wants a multiple of the alignment, and never 0 bytes.
+    const size_t rounded = std::max<size_t>(align, (bytes + align - 1) / align * align);
+    void* p = std::aligned_alloc(align, rounded);
     if (p == nullptr) throw std::bad_alloc();
 #if defined(MADV_HUGEPAGE)
-    if (align == kHugePage) madvise(p, (bytes + align - 1) / align * align, MADV_HUGEPAGE);
+    // Advice only: where THP is off this fails harmlessly and 4 KiB pages are used.
+    if (align == kHugePage) madvise(p, rounded, MADV_HUGEPAGE);
 #endif
     return static_cast<T*>(p);
   }
@@ -80,7 +89,9 @@ struct TreeAllocator {
   }
 
   template <typename U>
-  bool operator==(const TreeAllocator<U>&) const { return true; }
+  bool operator==(const TreeAllocator<U>&) const {
+    return true;
+  }
 
  private:
   static constexpr size_t kHugePage = size_t{2} << 20;

@@ -93,7 +93,7 @@ TriangleHit IntersectClosest(std::span<const Bvh2Node> nodes, const LeafTriangle
     do {
       if (size == 0) return hit;
       --size;
-    } while (stack[size].entry > best_t);
+    } while (stack[size].entry > WidenDistance(best_t));
     current = stack[size].node;
   }
 }

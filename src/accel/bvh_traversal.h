@@ -27,7 +27,7 @@ struct TriangleHit {
 /// A ray with everything the box and triangle tests precompute per ray.
 struct PreparedRay {
   float org[3];
-  float inv_dir[3];  ///< 1 / d, +-inf for a +-0 component
+  float inv_dir[3];   ///< 1 / d, +-inf for a +-0 component
   int near_is_hi[3];  ///< 1 where the direction's sign bit is set: that slab is entered at hi
   // Woop et al.'s shear: kz is the dominant axis, kx/ky the others (swapped for a negative
   // dz to keep the winding), s = (dx / dz, dy / dz, 1 / dz) in that permuted frame.
@@ -41,11 +41,13 @@ struct PreparedRay {
 bool PrepareRay(const Ray& ray, PreparedRay* out);
 
 /// Watertight ray/triangle test (Woop, Benthin, Wald 2013, "Watertight Ray/Triangle
-/// Intersection", JCGT 2(1)). Two-sided. Edge functions that come out exactly zero in float
-/// are redone in double, so a ray through a shared edge or vertex hits at least one of the
-/// triangles around it, and every triangle decides a shared edge identically. Returns true
-/// and fills t (unbounded; the caller checks its interval), u, v on a hit; degenerate
-/// triangles (det == 0) and NaN results never hit.
+/// Intersection", JCGT 2(1)). Two-sided. The vertices are sheared into a ray-aligned frame
+/// and the edge functions computed from them, so two triangles sharing an edge (bit-identical
+/// vertices) evaluate it identically up to sign: a ray through a shared edge or vertex cannot
+/// slip between them. Edge functions that come out exactly zero in float are redone in
+/// double to decide the side more precisely. Returns true and fills t (unbounded; the caller
+/// checks its interval), u, v on a hit; degenerate triangles (det == 0) and non-finite results
+/// (overflow, NaN input) never hit.
 inline bool IntersectTriangle(const PreparedRay& r, const float p0[3], const float p1[3],
                               const float p2[3], float* t, float* u, float* v) {
   const float ax = p0[r.kx] - r.org[r.kx], ay = p0[r.ky] - r.org[r.ky], az = p0[r.kz] - r.org[r.kz];
@@ -68,33 +70,41 @@ inline bool IntersectTriangle(const PreparedRay& r, const float p0[3], const flo
     return false;
   }
   const float det = eu + ev + ew;
-  if (!(det != 0.0f)) return false;  // also rejects a NaN det
+  // Overflowed (inf/NaN) edge functions would turn into hits at t = 0 with junk barycentrics.
+  if (det == 0.0f || !std::isfinite(det)) return false;
   const float tz = eu * (r.sz * az) + ev * (r.sz * bz) + ew * (r.sz * cz);
   const float inv_det = 1.0f / det;
   *t = tz * inv_det;
   *u = ev * inv_det;
   *v = ew * inv_det;
-  return !std::isnan(*t);
+  return std::isfinite(*t);
+}
+
+/// Widens a distance by 2 gamma(3) of its magnitude (Ize 2013, "Robust BVH Ray Traversal",
+/// JCGT 2(2)), whatever its sign, so that box distances rounded one way and triangle
+/// distances rounded the other never cull a hit.
+inline float WidenDistance(float t) {
+  constexpr float kGamma3x2 = 2.0f * (3.0f * 0x1.0p-24f) / (1.0f - 3.0f * 0x1.0p-24f);
+  return t + std::fabs(t) * kGamma3x2;
 }
 
 /// Slab test of one node's box against [r.tnear, tmax]; on a hit, *entry is where the ray
-/// enters it. Conservative: the exit distance is widened by 2 gamma(3) (Ize 2013, "Robust BVH
-/// Ray Traversal"), so rounding never culls a box a watertight triangle hit lies on, and a 0 *
-/// inf = NaN slab (origin on the slab plane, direction parallel to it) constrains nothing.
+/// enters it. Conservative: the exit distance (tmax included) is widened by WidenDistance(),
+/// and a 0 * inf = NaN slab (origin on a slab plane, direction parallel to it) constrains
+/// nothing, so a ray in the plane of a flat box still enters it.
 inline bool IntersectBox(const PreparedRay& r, const Bvh2Node& node, float tmax, float* entry) {
-  constexpr float kWiden = 1.0f + 2.0f * (3.0f * 0x1.0p-24f) / (1.0f - 3.0f * 0x1.0p-24f);
   float t0 = r.tnear, t1 = tmax;
   for (int a = 0; a < 3; ++a) {
     const float tlo = (node.lo[a] - r.org[a]) * r.inv_dir[a];
     const float thi = (node.hi[a] - r.org[a]) * r.inv_dir[a];
     const float tn = r.near_is_hi[a] ? thi : tlo;
-    const float tf = (r.near_is_hi[a] ? tlo : thi) * kWiden;
+    const float tf = r.near_is_hi[a] ? tlo : thi;
     // Written as compare-and-select so a NaN operand leaves the interval unchanged.
     t0 = tn > t0 ? tn : t0;
     t1 = tf < t1 ? tf : t1;
   }
   *entry = t0;
-  return t0 <= t1;
+  return t0 <= WidenDistance(t1);
 }
 
 /// Closest hit of one ray in [tnear, tfar] over the tree. Of hits at exactly equal t the lower

@@ -1,9 +1,9 @@
 #include "accel/leaf_triangles.h"
 
-#include <algorithm>
-
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
 
 #include "core/error.h"
 
@@ -41,13 +41,20 @@ LeafTriangles PackLeafTriangles(std::span<const MeshSoA* const> meshes,
           // The mesh whose range holds `global`: the last offset <= global. Empty meshes
           // share their offset with the next one, and upper_bound skips past them.
           const size_t k =
-              size_t(std::upper_bound(offsets.begin(), offsets.end(), global) - offsets.begin()) - 1;
+              size_t(std::upper_bound(offsets.begin(), offsets.end(), global) - offsets.begin()) -
+              1;
           const MeshSoA& mesh = *meshes[k];
           const uint32_t local = global - offsets[k];
           const uint32_t a = mesh.i0[local], b = mesh.i1[local], c = mesh.i2[local];
-          tris.v0x[j] = mesh.px[a]; tris.v0y[j] = mesh.py[a]; tris.v0z[j] = mesh.pz[a];
-          tris.v1x[j] = mesh.px[b]; tris.v1y[j] = mesh.py[b]; tris.v1z[j] = mesh.pz[b];
-          tris.v2x[j] = mesh.px[c]; tris.v2y[j] = mesh.py[c]; tris.v2z[j] = mesh.pz[c];
+          tris.v0x[j] = mesh.px[a];
+          tris.v0y[j] = mesh.py[a];
+          tris.v0z[j] = mesh.pz[a];
+          tris.v1x[j] = mesh.px[b];
+          tris.v1y[j] = mesh.py[b];
+          tris.v1z[j] = mesh.pz[b];
+          tris.v2x[j] = mesh.px[c];
+          tris.v2y[j] = mesh.py[c];
+          tris.v2z[j] = mesh.pz[c];
           tris.prim[j] = global;
         }
       });
