@@ -1,0 +1,165 @@
+// The integrators of this version against analytic answers, through the same t-test Nori
+// uses (<test type="ttest">), plus negative controls that show the test can fail.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/vec.h"
+#include "render/ttest_runner.h"
+#include "scene/scene_node.h"
+#include "scene/xml_reader.h"
+#include "test_util.h"
+
+namespace lanes {
+namespace {
+
+using testing::TempDir;
+using testing::WriteFile;
+
+constexpr double kPiD = 3.14159265358979323846;
+constexpr uint64_t kSamples = 100000;
+constexpr double kAlpha = 0.01;
+
+/// A square of half-size `half` at height z, facing +z (up) or -z (down), as OBJ text.
+std::string Square(double half, double z, bool up) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf, "v %g %g %g\nv %g %g %g\nv %g %g %g\nv %g %g %g\n%s\n", -half, -half, z, half, -half, z,
+                half, half, z, -half, half, z, up ? "f 1 2 3 4" : "f 4 3 2 1");
+  return buf;
+}
+
+TTestOutcome RunScene(const TempDir& dir, const std::string& body, double reference) {
+  const std::string path = dir.File("scene.xml");
+  auto root = ParseSceneText("<scene>" + body + "</scene>", path);
+  return RunSceneTTest(*root, path, kSamples, reference, 1);
+}
+
+/// Camera looking straight down -z from height `z`, square image, fov in degrees.
+std::string DownCamera(double z, double fov) {
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                R"(<camera type="perspective"><transform name="toWorld"><lookat origin="0,0,%g" target="0,0,0" up="0,1,0"/></transform>
+                   <float name="fov" value="%g"/><integer name="width" value="16"/><integer name="height" value="16"/></camera>)",
+                z, fov);
+  return buf;
+}
+
+/// Where the camera ray of image sample (u, v) in [0,1]² meets the plane z = 0 (camera at
+/// height h looking down, lookat up = +y): Nori's mapping ((1−2u)/c, (1−2v)/c, 1) in camera
+/// space, camera x = lookat's left = cross(up, dir) = cross(y, −z) = −x.
+void PlanePoint(double u, double v, double h, double fov, double* x, double* y) {
+  const double c = 1.0 / std::tan(0.5 * fov * kPiD / 180.0);
+  *x = -(1 - 2 * u) / c * h;
+  *y = (1 - 2 * v) / c * h;
+}
+
+/// Mean over the image of f(hit point on z = 0), by midpoint quadrature.
+template <typename F>
+double ImageMean(double h, double fov, F f) {
+  const int n = 600;
+  double sum = 0;
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      double x, y;
+      PlanePoint((i + 0.5) / n, (j + 0.5) / n, h, fov, &x, &y);
+      sum += f(x, y);
+    }
+  return sum / (double(n) * n);
+}
+
+TEST(IntegratorTTest, SimplePointLightOverPlane) {
+  // Light of power 4π² at (0.3, 0, 1) over the plane z = 0 facing up: L = cos θ / d² = 1/d³.
+  TempDir dir;
+  WriteFile(dir.File("ground.obj"), Square(50, 0, true));
+  const double h = 2, fov = 60;
+  const double reference = ImageMean(h, fov, [](double x, double y) {
+    const double d2 = (x - 0.3) * (x - 0.3) + y * y + 1;
+    return 1.0 / (d2 * std::sqrt(d2));
+  });
+  const double phi = 4 * kPiD * kPiD;
+  char integrator[256];
+  std::snprintf(integrator, sizeof integrator,
+                R"(<integrator type="simple"><point name="position" value="0.3,0,1"/><color name="energy" value="%.9g,%.9g,%.9g"/></integrator>)",
+                phi, phi, phi);
+  const std::string body = std::string(integrator) + DownCamera(h, fov) + R"(<mesh type="obj"><string name="filename" value="ground.obj"/></mesh>)";
+  const TTestOutcome ok = RunScene(dir, body, reference);
+  EXPECT_GT(ok.p_value, kAlpha) << "mean " << ok.mean << " reference " << reference;
+  const TTestOutcome off = RunScene(dir, body, reference * 1.02);
+  EXPECT_LT(off.p_value, kAlpha) << "a 2% wrong reference must fail; mean " << off.mean;
+}
+
+TEST(IntegratorTTest, AverageVisibilityBetweenParallelPlanes) {
+  // Ground at z = 0 facing up, ceiling at z = 1 facing down, av length 2: a uniform direction
+  // is blocked iff cos θ ≥ h/length, so av = h/length = 0.5 everywhere (planes ≫ length).
+  TempDir dir;
+  WriteFile(dir.File("ground.obj"), Square(200, 0, true));
+  WriteFile(dir.File("ceiling.obj"), Square(200, 1, false));
+  const std::string body = R"(<integrator type="av"><float name="length" value="2"/></integrator>)" + DownCamera(0.5, 40) +
+                           R"(<mesh type="obj"><string name="filename" value="ground.obj"/></mesh>
+                              <mesh type="obj"><string name="filename" value="ceiling.obj"/></mesh>)";
+  const TTestOutcome ok = RunScene(dir, body, 0.5);
+  EXPECT_GT(ok.p_value, kAlpha) << "mean " << ok.mean;
+  EXPECT_NEAR(ok.variance, 0.25, 0.01);  // Bernoulli(1/2)
+  EXPECT_LT(RunScene(dir, body, 0.51).p_value, kAlpha);
+}
+
+/// Unoccluded fraction (1/π)∫V cos θ dω at ground point (x, y) under a square of half-size a
+/// at height h: 1 − F, with the point-to-polygon form factor from Lambert's formula
+/// F = (1/2π) Σ_edges θ_i (n · (r_i × r_{i+1}) / |r_i × r_{i+1}|).
+double UnoccludedAo(double x, double y, double a, double h) {
+  const double cx[4] = {-a, a, a, -a}, cy[4] = {-a, -a, a, a};
+  double f = 0;
+  for (int i = 0; i < 4; ++i) {
+    const int k = (i + 1) % 4;
+    const double r0[3] = {cx[i] - x, cy[i] - y, h}, r1[3] = {cx[k] - x, cy[k] - y, h};
+    const double cr[3] = {r0[1] * r1[2] - r0[2] * r1[1], r0[2] * r1[0] - r0[0] * r1[2], r0[0] * r1[1] - r0[1] * r1[0]};
+    const double l0 = std::sqrt(r0[0] * r0[0] + r0[1] * r0[1] + r0[2] * r0[2]);
+    const double l1 = std::sqrt(r1[0] * r1[0] + r1[1] * r1[1] + r1[2] * r1[2]);
+    const double angle = std::acos((r0[0] * r1[0] + r0[1] * r1[1] + r0[2] * r1[2]) / (l0 * l1));
+    const double lc = std::sqrt(cr[0] * cr[0] + cr[1] * cr[1] + cr[2] * cr[2]);
+    f += angle * cr[2] / lc;  // n = +z
+  }
+  return 1.0 - std::fabs(f) / (2 * kPiD);
+}
+
+TEST(IntegratorTTest, AmbientOcclusionUnderASquareMatchesLambertsFormula) {
+  TempDir dir;
+  const double a = 0.5, h = 0.6;
+  WriteFile(dir.File("ground.obj"), Square(100, 0, true));
+  WriteFile(dir.File("roof.obj"), Square(a, h, false));
+  // The camera looks down from z = 0.3, under the roof.
+  const double cam = 0.3, fov = 90;
+  const double reference = ImageMean(cam, fov, [&](double x, double y) { return UnoccludedAo(x, y, a, h); });
+  const std::string body = R"(<integrator type="ao"/>)" + DownCamera(cam, fov) +
+                           R"(<mesh type="obj"><string name="filename" value="ground.obj"/></mesh>
+                              <mesh type="obj"><string name="filename" value="roof.obj"/></mesh>)";
+  const TTestOutcome ok = RunScene(dir, body, reference);
+  EXPECT_GT(ok.p_value, kAlpha) << "mean " << ok.mean << " reference " << reference;
+  EXPECT_LT(RunScene(dir, body, reference + 0.01).p_value, kAlpha);
+}
+
+TEST(IntegratorTTest, TestFileRootRunsThroughTheCommandLine) {
+  TempDir dir;
+  WriteFile(dir.File("ground.obj"), Square(200, 0, true));
+  WriteFile(dir.File("ceiling.obj"), Square(200, 1, false));
+  auto scene = [&](double length) {
+    return R"(<scene><integrator type="av"><float name="length" value=")" + std::to_string(length) + R"("/></integrator>)" +
+           DownCamera(0.5, 40) +
+           R"(<mesh type="obj"><string name="filename" value="ground.obj"/></mesh><mesh type="obj"><string name="filename" value="ceiling.obj"/></mesh></scene>)";
+  };
+  WriteFile(dir.File("pass.xml"), R"(<test type="ttest"><string name="references" value="0.5, 0.25"/>)" + scene(2) + scene(4) + "</test>");
+  auto pass = testing::RunLanesBinary("'" + dir.File("pass.xml") + "'");
+  EXPECT_EQ(pass.status, 0) << pass.output;
+  EXPECT_NE(pass.output.find("Passed 2/2"), std::string::npos) << pass.output;
+  WriteFile(dir.File("fail.xml"), R"(<test type="ttest"><string name="references" value="0.5, 0.3"/>)" + scene(2) + scene(4) + "</test>");
+  auto fail = testing::RunLanesBinary("render '" + dir.File("fail.xml") + "'");
+  EXPECT_EQ(fail.status, 1) << fail.output;
+  EXPECT_NE(fail.output.find("Passed 1/2"), std::string::npos) << fail.output;
+  WriteFile(dir.File("count.xml"), R"(<test type="ttest"><string name="references" value="0.5"/>)" + scene(2) + scene(4) + "</test>");
+  auto count = testing::RunLanesBinary("'" + dir.File("count.xml") + "'");
+  EXPECT_EQ(count.status, 1);
+  EXPECT_NE(count.output.find("'references' has 1 values for 2 scenes"), std::string::npos) << count.output;
+}
+
+}  // namespace
+}  // namespace lanes
