@@ -8,12 +8,14 @@
 #include <atomic>
 #include <memory>
 #include <cmath>
-#include <fstream>
+#include <istream>
+#include <streambuf>
 #include <limits>
 #include <sstream>
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/mapped_file.h"
 #include "core/log.h"
 #include "geometry/obj_validation.h"
 
@@ -23,18 +25,14 @@ namespace {
 // Meshes beyond this are refused up front rather than failing in an allocation later.
 constexpr uint64_t kMaxObjBytes = uint64_t(8) << 30;
 
-std::string ReadWholeFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) throw Error(SourceLocation{path}, "cannot open mesh file");
-  std::streamoff size = in.tellg();
-  if (size < 0) throw Error(SourceLocation{path}, "cannot read mesh file");
-  if (uint64_t(size) > kMaxObjBytes)
-    throw Error(SourceLocation{path}, "mesh file is larger than 8 GiB; refusing to load it");
-  std::string text(size_t(size), '\0');
-  in.seekg(0);
-  if (!in.read(text.data(), size)) throw Error(SourceLocation{path}, "cannot read mesh file");
-  return text;
-}
+/// A read-only istream over memory, so tinyobjloader parses the mapped file without a copy.
+class MemoryStreamBuffer : public std::streambuf {
+ public:
+  explicit MemoryStreamBuffer(std::string_view text) {
+    char* p = const_cast<char*>(text.data());  // get area only: never written through
+    setg(p, p, p + text.size());
+  }
+};
 
 /// "… (line 7.)" in tinyobjloader's messages, if present.
 int LineFromMessage(const std::string& message) {
@@ -65,8 +63,15 @@ bool IsZeroArea(Vec3 a, Vec3 b, Vec3 c) {
 
 
 /// tinyobjloader's output for a whole file, possibly parsed in pieces.
+struct ObjPiece {
+  tinyobj::attrib_t attrib;
+  std::vector<tinyobj::shape_t> shapes;
+  std::string warning;
+  bool out_of_bounds = false;
+};
+
 struct ParsedObj {
-  std::vector<std::unique_ptr<tinyobj::ObjReader>> readers;  // own the shapes
+  std::vector<std::unique_ptr<ObjPiece>> pieces;             // own the shapes
   std::vector<const tinyobj::shape_t*> shapes;                // in file order
   std::vector<float> vertices, normals, texcoords;            // concatenated over pieces
 };
@@ -74,24 +79,30 @@ struct ParsedObj {
 /// Files above this are parsed in pieces in parallel (when they use absolute indices only).
 constexpr size_t kPieceBytes = size_t(4) << 20;
 
-ParsedObj ParseWithTinyObj(const std::string& text, const std::string& path, bool relative_indices) {
+ParsedObj ParseWithTinyObj(std::string_view text, const std::string& path, bool relative_indices) {
   // Absolute face indices survive parsing a piece alone (tinyobjloader keeps an index past the
   // piece's own vertices as it is), so pieces concatenate into the same mesh as one parse.
   const size_t pieces = relative_indices ? 1 : std::max<size_t>(1, text.size() / kPieceBytes);
   const std::vector<size_t> starts = SplitAtLines(text, pieces);
   const size_t count = starts.size() - 1;
   ParsedObj out;
-  out.readers.resize(count);
+  out.pieces.resize(count);
   std::vector<std::string> errors(count);
   tbb::parallel_for(size_t(0), count, [&](size_t i) {
-    tinyobj::ObjReaderConfig config;
-    config.triangulate = false;  // we fan-triangulate, as Nori does
-    config.vertex_color = false;
-    auto reader = std::make_unique<tinyobj::ObjReader>();
-    // Materials are not used by lanes; an empty material text keeps mtllib lines harmless.
-    if (!reader->ParseFromString(text.substr(starts[i], starts[i + 1] - starts[i]), std::string(), config))
-      errors[i] = reader->Error().empty() ? "unknown parse failure" : reader->Error();
-    out.readers[i] = std::move(reader);
+    auto piece = std::make_unique<ObjPiece>();
+    MemoryStreamBuffer buffer(text.substr(starts[i], starts[i + 1] - starts[i]));
+    std::istream stream(&buffer);
+    std::vector<tinyobj::material_t> materials;  // lanes does not use materials
+    std::string warning;
+    // No material reader: mtllib lines are ignored. triangulate = false: we fan-triangulate,
+    // as Nori does. No vertex colours.
+    const bool ok = tinyobj::LoadObj(&piece->attrib, &piece->shapes, &materials, &warning, &errors[i], &stream,
+                                     nullptr, /*triangulate=*/false, /*default_vcols_fallback=*/false);
+    if (ok) errors[i].clear();  // only a failed parse is an error
+    else if (errors[i].empty()) errors[i] = "unknown parse failure";
+    piece->out_of_bounds = warning.find("out of bounds") != std::string::npos;
+    piece->warning = std::move(warning);
+    out.pieces[i] = std::move(piece);
   });
   for (size_t i = 0; i < count; ++i) {
     if (errors[i].empty()) continue;
@@ -103,15 +114,15 @@ ParsedObj ParseWithTinyObj(const std::string& text, const std::string& path, boo
     if (paren != std::string::npos) message = message.substr(0, paren);
     throw Error(SourceLocation{path, line}, "malformed OBJ: " + message);
   }
-  if (count == 1 && out.readers[0]->Warning().find("out of bounds") != std::string::npos)
-    throw Error(SourceLocation{path, LineFromMessage(out.readers[0]->Warning())},
+  if (count == 1 && out.pieces[0]->out_of_bounds)
+    throw Error(SourceLocation{path, LineFromMessage(out.pieces[0]->warning)},
                 "face refers to a vertex that does not exist");
-  for (const auto& reader : out.readers) {
-    const tinyobj::attrib_t& a = reader->GetAttrib();
+  for (const auto& piece : out.pieces) {
+    const tinyobj::attrib_t& a = piece->attrib;
     out.vertices.insert(out.vertices.end(), a.vertices.begin(), a.vertices.end());
     out.normals.insert(out.normals.end(), a.normals.begin(), a.normals.end());
     out.texcoords.insert(out.texcoords.end(), a.texcoords.begin(), a.texcoords.end());
-    for (const tinyobj::shape_t& shape : reader->GetShapes()) out.shapes.push_back(&shape);
+    for (const tinyobj::shape_t& shape : piece->shapes) out.shapes.push_back(&shape);
   }
   return out;
 }
@@ -119,7 +130,8 @@ ParsedObj ParseWithTinyObj(const std::string& text, const std::string& path, boo
 }  // namespace
 
 MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
-  const std::string text = ReadWholeFile(path);
+  const MappedFile file(path, kMaxObjBytes, "mesh file");
+  const std::string_view text = file.text();
   const ObjTextSummary summary = ValidateObjText(text, path);
   const ParsedObj parsed = ParseWithTinyObj(text, path, summary.has_relative_indices);
   const std::vector<float>& vertices = parsed.vertices;
