@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "app/arguments.h"
+#include "app/commands.h"
 #include "app/json_writer.h"
 #include "app/progress_bar.h"
 #include "app/stats_report.h"
@@ -25,6 +26,9 @@
 #include "render/integrator.h"
 #include "render/renderer.h"
 #include "render/scene_loader.h"
+#include "render/ttest_runner.h"
+#include "scene/scene_node.h"
+#include "scene/xml_reader.h"
 #include "simd/simd_targets.h"
 
 namespace lanes {
@@ -35,7 +39,14 @@ constexpr const char* kUsage =
     "  lanes render SCENE.xml [-o OUT.exr] [--spp N] [--threads N] [--seed N] [--quiet]\n"
     "                         [--stats-json FILE]\n"
     "  lanes SCENE.xml [--no-gui] [options as for render]   (Nori-style shorthand)\n"
-    "  lanes bvh MESH.obj [--threads N] [--json]\n"
+    "  lanes bvh MESH.obj [--threads N] [--bvh-width 2|4|8|16] [--simd TARGET] [--json]\n"
+    "  lanes rays MESH.obj --kind primary|shadow|diffuse [--width W] [--height H] [--seed N]\n"
+    "                      [--threads N] -o FILE.rays\n"
+    "  lanes trace MESH.obj FILE.rays [--kernel single|packet4|packet8|packet16|hybrid|auto]\n"
+    "                      [--bvh-width 2|4|8|16] [--simd auto|scalar|sse4|avx2|avx512]\n"
+    "                      [--threads N] [--min-time SECONDS] [-o FILE.hits] [--json]\n"
+    "  lanes bench-simd [MESH.obj] [--threads N] [--out-dir DIR] [--width W] [--height H]\n"
+    "                   [--bvh-width 2|4|8|16] [--triangles N] [--min-time SECONDS]\n"
     "  lanes --help | --version\n";
 
 std::atomic<bool> g_interrupted{false};
@@ -111,7 +122,12 @@ int RunRender(const std::vector<std::string>& argv_rest) {
   const auto [exr_path, png_path] = OutputPaths(args);
 
   Timer load_timer;
-  Scene scene = LoadScene(args.scene);
+  std::unique_ptr<SceneNode> root = ReadSceneFile(args.scene);
+  if (root->tag == "test") {
+    // Nori's statistical tests: exit status 1 when any test fails.
+    return RunStatisticalTest(*root, args.scene, args.seed, args.quiet) == 0 ? 0 : 1;
+  }
+  Scene scene = AssembleScene(*root, args.scene);
   const double load_ms = load_timer.Milliseconds();
   uint64_t dropped = 0;
   for (const MeshSoA& m : scene.meshes) dropped += m.dropped_degenerate;
@@ -179,22 +195,27 @@ int RunRender(const std::vector<std::string>& argv_rest) {
 int RunBvh(const std::vector<std::string>& args) {
   std::string mesh_path;
   int threads = 0;
+  int bvh_width = 2;
+  std::string simd = "auto";
   bool json_out = false;
   for (size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     if (a == "--threads") threads = int(ParseIntegerOption(a, TakeValue(args, i), 1, 4096));
+    else if (a == "--bvh-width") bvh_width = ParseBvhWidthOption(a, TakeValue(args, i));
+    else if (a == "--simd") simd = TakeValue(args, i);
     else if (a == "--json") json_out = true;
     else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "'"};
     else if (mesh_path.empty()) mesh_path = a;
     else throw UsageError{"more than one mesh given"};
   }
   if (mesh_path.empty()) throw UsageError{"no mesh file given"};
+  ApplySimdOption("--simd", simd);
   auto thread_limit = LimitThreads(threads);
   Timer load_timer;
   MeshSoA mesh = LoadObj(mesh_path);
   const double load_ms = load_timer.Milliseconds();
   const MeshSoA* list[] = {&mesh};
-  Accel accel = Accel::Build(list);
+  Accel accel = Accel::Build(list, AccelOptions{bvh_width});
   const BvhStats& s = accel.stats();
   if (json_out) {
     JsonObject json;
@@ -232,7 +253,12 @@ int RunLanes(int argc, char** argv) {
     std::vector<std::string> rest(args.begin() + 1, args.end());
     if (command == "render") return RunRender(rest);
     if (command == "bvh") return RunBvh(rest);
-    if (command.size() > 4 && command.substr(command.size() - 4) == ".xml") return RunRender(args);
+    if (command == "rays") return RunRaysCommand(rest);
+    if (command == "trace") return RunTraceCommand(rest);
+    if (command == "bench-simd") return RunBenchSimdCommand(rest);
+    // Nori-style `lanes scene.xml [--no-gui]`: any argument list naming an .xml file renders it.
+    for (const std::string& a : args)
+      if (a.size() > 4 && a.compare(a.size() - 4, 4, ".xml") == 0) return RunRender(args);
     throw UsageError{"unknown command '" + command + "'"};
   } catch (const UsageError& e) {
     std::fprintf(stderr, "lanes: %s\n%s", e.message.c_str(), kUsage);

@@ -1,0 +1,26 @@
+#pragma once
+// The parts of lanes_bench that main() wires together: the Google Benchmark families and the
+// two modes that run instead of them.
+
+#include <string>
+#include <vector>
+
+#include "bench/bench_inputs.h"
+
+namespace lanes::bench {
+
+/// Build/lanes/<mesh>/bvh:<w>/threads:<t> and Build/embree/<mesh>/threads:<t>: BVH build time
+/// (manual timing of the build call only) at 1 and 2 threads.
+void RegisterBuildBenchmarks(const std::vector<MeshSpec>& meshes);
+/// Trace/lanes/<mesh>/<kind>/<kernel>/bvh:<w>/simd:<target> and
+/// Trace/embree/<mesh>/<kind>/<call>: one iteration is one pass over the kind's rays.
+void RegisterTraceBenchmarks(const std::vector<MeshSpec>& meshes);
+
+/// --quick: the every-configuration checks on small inputs (and Embree's), no timing.
+/// Returns the exit status.
+int RunQuickMode();
+/// --simd-table [MESH.obj] [options as for `lanes bench-simd`]: the SIMD width table with
+/// Embree ratios, printed and written as simd.csv / simd.png. Returns the exit status.
+int RunSimdTableMode(const std::vector<std::string>& args);
+
+}  // namespace lanes::bench

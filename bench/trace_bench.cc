@@ -1,0 +1,135 @@
+// Trace benchmarks: primary, shadow and diffuse rays of each mesh, for every lanes kernel,
+// BVH width and SIMD target, and for Embree's single-ray and packet calls. One iteration is
+// one pass over all of the kind's valid rays (batches traced in parallel); Mrays/s is from the
+// median iteration, and vs_embree is that over Embree's figure for the matching call. Before
+// timing, every benchmark checks its answers against the brute-force reference.
+#include <benchmark/benchmark.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <chrono>
+#include <exception>
+
+#include "bench/bench_modes.h"
+#include "simd/simd_targets.h"
+
+namespace lanes::bench {
+namespace {
+
+constexpr RayKind kKinds[] = {RayKind::kPrimary, RayKind::kShadow, RayKind::kDiffuse};
+
+/// Times `pass` once per iteration and sets the counters both families report.
+template <typename Pass>
+double TimeIterations(benchmark::State& state, size_t rays, Pass&& pass) {
+  std::vector<double> seconds;
+  for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
+    pass();
+    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  }
+  const double median = Median(seconds);
+  const double mrays = median > 0 ? double(rays) / median * 1e-6 : 0.0;
+  state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rays));
+  state.counters["Mrays/s"] = mrays;
+  state.counters["rays"] = double(rays);
+  state.counters["threads"] = tbb::this_task_arena::max_concurrency();
+  return mrays;
+}
+
+void TraceLanes(benchmark::State& state, const MeshSpec& spec, RayKind kind, TraceKernel kernel, int bvh_width,
+                const std::string& target) {
+  try {
+    MeshInputs& in = InputsFor(spec);
+    const Accel& accel = in.accel(bvh_width);
+    const TraceWork& work = in.work(kind);
+    const ReferenceSubset& reference = in.reference(kind);
+#if defined(LANES_HAVE_EMBREE)
+    double embree[4];
+    for (int i = 0; i < 4; ++i) embree[i] = in.EmbreeMrays(kind, kEmbreeWidths[i]);  // before forcing a target
+#endif
+    if (!ForceSimdTarget(target)) {
+      state.SkipWithError(("SIMD target " + target + " is not available").c_str());
+      return;
+    }
+    const SimdTarget active = ActiveSimdTarget();
+    TraceResults results;
+    TracePass(accel, work, kernel, &results);
+    const CheckResult check = CheckTrace(work, results, reference);
+    if (!check.ok) {
+      ForceSimdTarget("auto");
+      state.SkipWithError(check.message.c_str());
+      return;
+    }
+    const double mrays = TimeIterations(state, work.rays, [&] { TracePass(accel, work, kernel, &results); });
+    ForceSimdTarget("auto");
+    state.counters["lanes"] = active.float_lanes;
+    state.counters["bvh_width"] = accel.stats().bvh_width;
+#if defined(LANES_HAVE_EMBREE)
+    const double peer = EmbreePeer(kernel, embree);
+    state.counters["embree_Mrays/s"] = peer;
+    state.counters["vs_embree"] = peer > 0 ? mrays / peer : 0.0;
+#else
+    (void)mrays;
+#endif
+    state.SetLabel(active.name);
+  } catch (const std::exception& e) {
+    ForceSimdTarget("auto");
+    state.SkipWithError(e.what());
+  }
+}
+
+#if defined(LANES_HAVE_EMBREE)
+void TraceEmbree(benchmark::State& state, const MeshSpec& spec, RayKind kind, int packet) {
+  try {
+    MeshInputs& in = InputsFor(spec);
+    const EmbreeScene& scene = in.embree();
+    const TraceWork& work = in.work(kind);
+    TraceResults results;
+    EmbreeTracePass(scene, work, packet, &results);
+    const CheckResult check = CheckHits(
+        in.reference(kind), work.occlusion(),
+        [&](size_t ray, float* t, uint32_t* prim) { ResultOf(work, results, ray, t, prim); }, kEmbreeTolerance);
+    if (!check.ok) {
+      state.SkipWithError(check.message.c_str());
+      return;
+    }
+    const double mrays = TimeIterations(state, work.rays, [&] { EmbreeTracePass(scene, work, packet, &results); });
+    state.counters["mismatches"] = double(check.mismatches);
+    in.RecordEmbreeMrays(kind, packet, mrays);
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+  }
+}
+#endif
+
+}  // namespace
+
+void RegisterTraceBenchmarks(const std::vector<MeshSpec>& meshes) {
+  const std::vector<std::string> targets = AvailableSimdTargetNames();
+  for (const MeshSpec& spec : meshes) {
+#if defined(LANES_HAVE_EMBREE)
+    for (RayKind kind : kKinds)
+      for (int packet : kEmbreeWidths)
+        benchmark::RegisterBenchmark(("Trace/embree/" + spec.name + "/" + RayKindName(kind) + "/" +
+                                      EmbreeCallName(packet, IsOcclusionKind(kind)))
+                                         .c_str(),
+                                     [spec, kind, packet](benchmark::State& s) { TraceEmbree(s, spec, kind, packet); })
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
+#endif
+    // Width outermost: the inputs keep one tree at a time.
+    for (int width : kBvhWidths)
+      for (RayKind kind : kKinds)
+        for (TraceKernel kernel : AllTraceKernels(true))
+          for (const std::string& target : targets)
+            benchmark::RegisterBenchmark(("Trace/lanes/" + spec.name + "/" + RayKindName(kind) + "/" +
+                                          TraceKernelName(kernel) + "/bvh:" + std::to_string(width) + "/simd:" + target)
+                                             .c_str(),
+                                         [spec, kind, kernel, width, target](benchmark::State& s) {
+                                           TraceLanes(s, spec, kind, kernel, width, target);
+                                         })
+                ->UseRealTime()
+                ->Unit(benchmark::kMillisecond);
+  }
+}
+
+}  // namespace lanes::bench

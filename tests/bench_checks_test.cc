@@ -1,0 +1,247 @@
+// The benchmarks' own machinery, run small so `make test` covers it: the generated meshes,
+// the check every benchmark does before timing (every kernel x BVH width x SIMD target x ray
+// kind against brute force), the median timer, the SIMD table with its CSV and chart, and
+// `lanes bench-simd` end to end.
+#include "render/bench_support.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <thread>
+
+#include "core/error.h"
+#include "io/plot_png.h"
+#include "simd/simd_targets.h"
+#include "test_util.h"
+
+namespace lanes {
+namespace {
+
+using testing::RunLanesBinary;
+using testing::TempDir;
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(BenchMesh, TriangleCountsNearTheTarget) {
+  for (uint64_t target : {10000ull, 100000ull}) {
+    const MeshSoA mesh = GenerateBlobMesh(target);
+    EXPECT_NEAR(double(mesh.TriangleCount()), double(target), 0.02 * double(target));
+    EXPECT_EQ(mesh.source_triangle.size(), mesh.TriangleCount());
+    EXPECT_EQ(mesh.name, "blob-" + ShortCount(target));
+  }
+  EXPECT_EQ(ShortCount(4000000), "4M");
+  EXPECT_EQ(ShortCount(10000), "10k");
+  EXPECT_EQ(ShortCount(1234), "1234");
+}
+
+TEST(BenchMesh, ClosedConsistentlyWoundAndDeterministic) {
+  const MeshSoA mesh = GenerateBlobMesh(3000);
+  // Watertight with shared vertices: every directed edge appears once and its reverse once.
+  std::map<std::pair<uint32_t, uint32_t>, int> edges;
+  for (size_t t = 0; t < mesh.TriangleCount(); ++t) {
+    const uint32_t v[3] = {mesh.i0[t], mesh.i1[t], mesh.i2[t]};
+    for (int k = 0; k < 3; ++k) ++edges[{v[k], v[(k + 1) % 3]}];
+  }
+  for (const auto& [edge, count] : edges) {
+    ASSERT_EQ(count, 1);
+    ASSERT_EQ(edges.count({edge.second, edge.first}), 1u);
+  }
+  // Euler characteristic of a sphere.
+  EXPECT_EQ(int64_t(mesh.VertexCount()) - int64_t(edges.size() / 2) + int64_t(mesh.TriangleCount()), 2);
+  // Outward winding: normals point away from the centre (the surface is star-shaped).
+  for (size_t t = 0; t < mesh.TriangleCount(); t += 7) {
+    const Vec3 a = mesh.Position(mesh.i0[t]), b = mesh.Position(mesh.i1[t]), c = mesh.Position(mesh.i2[t]);
+    EXPECT_GT(Dot(Cross(b - a, c - a), a + b + c), 0.0f) << t;
+  }
+  const MeshSoA again = GenerateBlobMesh(3000);
+  EXPECT_EQ(again.px, mesh.px);
+  EXPECT_EQ(again.i2, mesh.i2);
+  EXPECT_NE(GenerateBlobMesh(3000, 8).px, mesh.px);
+}
+
+TEST(BenchChecks, EveryKernelWidthAndTargetAgreesWithBruteForce) {
+  const std::string auto_target = ActiveSimdTarget().name;
+  int configurations = 0;
+  const std::vector<std::string> failures = RunQuickChecks(QuickCheckOptions{}, &configurations);
+  for (const std::string& f : failures) ADD_FAILURE() << f;
+  EXPECT_EQ(configurations, 4 * int(AvailableSimdTargetNames().size()) * 3 * 6);
+  EXPECT_EQ(ActiveSimdTarget().name, auto_target);  // dispatch is left on auto
+}
+
+TEST(BenchChecks, DetectsAWrongAnswer) {
+  const MeshSoA mesh = GenerateBlobMesh(2000);
+  const MeshSoA* meshes[] = {&mesh};
+  const Accel accel = Accel::Build(meshes);
+  const RaySets sets = MakeRaySets(mesh, accel, 24, 24);
+  for (RayKind kind : {RayKind::kPrimary, RayKind::kShadow}) {
+    const TraceWork work = PrepareTraceWork(sets.Get(kind), kind, 50);
+    ASSERT_GT(work.batches.size(), 2u);
+    const ReferenceSubset reference = ComputeReference(mesh, work, 40);
+    ASSERT_EQ(reference.rays.size(), 40u);
+    TraceResults results;
+    TracePass(accel, work, TraceKernel::kAuto, &results);
+    EXPECT_TRUE(CheckTrace(work, results, reference).ok);
+    // Corrupt one checked ray's answer.
+    const size_t ray = reference.rays[7];
+    if (kind == RayKind::kShadow) {
+      uint8_t& flag = results.occluded[ray / work.batch_size][ray % work.batch_size];
+      flag = flag ? 0 : 1;
+    } else {
+      HitBatch& h = results.hits[ray / work.batch_size];
+      h.prim[ray % work.batch_size] = h.prim[ray % work.batch_size] == kInvalidPrim ? 0 : kInvalidPrim;
+    }
+    const CheckResult check = CheckTrace(work, results, reference);
+    EXPECT_FALSE(check.ok);
+    EXPECT_EQ(check.mismatches, 1u);
+    EXPECT_NE(check.message.find("ray " + std::to_string(ray)), std::string::npos) << check.message;
+  }
+}
+
+TEST(BenchChecks, TiesAndToleranceInCheckHits) {
+  ReferenceSubset ref;
+  ref.rays = {0, 1, 2, 3};
+  ref.t = {1.0f, 2.0f, std::numeric_limits<float>::infinity(), 4.0f};
+  ref.prim = {10, 20, kInvalidPrim, 40};
+  const float t[4] = {1.0f, 2.0f * (1 + 1e-7f), std::numeric_limits<float>::infinity(), 4.5f};
+  const uint32_t prim[4] = {10, 21, kInvalidPrim, 41};
+  auto got = [&](size_t i, float* tt, uint32_t* pp) {
+    *tt = t[i];
+    *pp = prim[i];
+  };
+  const CheckResult strict = CheckHits(ref, false, got);
+  EXPECT_EQ(strict.mismatches, 1u);  // ray 1 is a tie; ray 3 is a different hit
+  EXPECT_FALSE(strict.ok);
+  EXPECT_TRUE(CheckHits(ref, false, got, CheckTolerance{1e-5, 0.25}).ok);
+}
+
+TEST(BenchChecks, MedianTimerMeetsBothBounds) {
+  int calls = 0;
+  const TraceTiming t = TimePasses([&] { ++calls; std::this_thread::sleep_for(std::chrono::milliseconds(2)); }, 1000000,
+                                   TimingOptions{0.02, 3});
+  EXPECT_EQ(t.passes, calls);
+  EXPECT_GE(t.passes, 3);
+  EXPECT_GE(t.total_s, 0.02);
+  EXPECT_LE(t.min_s, t.median_s);
+  EXPECT_LE(t.median_s, t.max_s);
+  EXPECT_NEAR(t.mrays_per_s, 1.0 / t.median_s, 1e-9);
+  EXPECT_EQ(TimePasses([] {}, 1, TimingOptions{0.0, 5}).passes, 5);
+}
+
+TEST(BenchSimd, TableCsvAndPlot) {
+  TempDir dir;
+  const MeshSoA mesh = GenerateBlobMesh(2000);
+  SimdTableOptions options;
+  options.width = 32;
+  options.height = 24;
+  options.bvh_width = 4;
+  options.timing = TimingOptions{0.0, 3};
+  int progress_lines = 0;
+  options.progress = [&](const std::string&) { ++progress_lines; };
+  const SimdBench bench = PrepareSimdBench(mesh, options);
+  const SimdTable table = MeasureSimdTable(bench, options);
+  const size_t targets = AvailableSimdTargetNames().size();
+  ASSERT_EQ(table.rows.size(), targets * 3 * 5);
+  EXPECT_EQ(progress_lines, int(table.rows.size()));
+  for (const SimdTableRow& row : table.rows) {
+    EXPECT_GT(row.mrays_per_s, 0.0);
+    EXPECT_GT(row.speedup_vs_scalar, 0.0);
+    EXPECT_GE(row.lanes, 1);
+    if (row.target == "scalar") {
+      EXPECT_DOUBLE_EQ(row.speedup_vs_scalar, 1.0);
+    }
+    if (row.target == "avx2") {
+      EXPECT_EQ(row.lanes, 8);
+    }
+    EXPECT_TRUE(std::isnan(row.vs_embree));
+  }
+  const std::string text = FormatSimdTable(table);
+  for (const char* s : {"primary", "shadow", "diffuse", "packet16", "hybrid", "scalar", "speed-up"})
+    EXPECT_NE(text.find(s), std::string::npos) << s << " in\n" << text;
+  EXPECT_EQ(text.find("Embree"), std::string::npos);
+
+  WriteSimdCsv(dir.File("simd.csv"), table);
+  const std::string csv = ReadText(dir.File("simd.csv"));
+  EXPECT_EQ(csv.substr(0, csv.find('\n')),
+            "kind,target,hwy_target,lanes,kernel,mrays_per_s,speedup_vs_scalar,embree_mrays_per_s,vs_embree");
+  EXPECT_EQ(size_t(std::count(csv.begin(), csv.end(), '\n')), table.rows.size() + 1);
+  WriteSimdPlot(dir.File("simd.png"), table);
+  EXPECT_EQ(ReadText(dir.File("simd.png")).substr(1, 3), "PNG");
+}
+
+TEST(BenchSimd, EmbreeColumnsWhenFilledIn) {
+  SimdTable table;
+  table.mesh = "m";
+  for (const char* target : {"avx2", "scalar"})
+    for (RayKind kind : {RayKind::kPrimary, RayKind::kShadow, RayKind::kDiffuse})
+      for (TraceKernel kernel : AllTraceKernels(false)) {
+        SimdTableRow row;
+        row.target = target;
+        row.kind = kind;
+        row.kernel = kernel;
+        row.mrays_per_s = 10;
+        row.embree_mrays_per_s = 20;
+        row.vs_embree = 0.5;
+        table.rows.push_back(row);
+      }
+  table.embree_notes = {"single: rtcIntersect1"};
+  const std::string text = FormatSimdTable(table);
+  EXPECT_NE(text.find("lanes / Embree"), std::string::npos) << text;
+  EXPECT_NE(text.find("0.50x"), std::string::npos) << text;
+  EXPECT_NE(text.find("rtcIntersect1"), std::string::npos) << text;
+}
+
+TEST(BenchPlot, BarsInSeriesColoursAndLabels) {
+  BarChart chart;
+  chart.title = "Test chart";
+  chart.y_label = "Mrays/s";
+  chart.series = {"a", "b"};
+  chart.groups = {{"x", "one", {10.0, 5.0}}, {"y", "one", {2.0, std::nan("")}}, {"z", "two", {0.0, 4.0}}};
+  const RgbImage image = RenderBarChart(chart, 400, 300);
+  ASSERT_EQ(image.width, 400);
+  ASSERT_EQ(image.rgb.size(), 400u * 300 * 3);
+  std::map<int, int> pixels_of_series;
+  float colors[2][3];
+  SeriesColor(0, colors[0]);
+  SeriesColor(1, colors[1]);
+  size_t black = 0;
+  for (size_t p = 0; p < image.rgb.size(); p += 3) {
+    for (int s = 0; s < 2; ++s)
+      if (image.rgb[p] == colors[s][0] && image.rgb[p + 1] == colors[s][1] && image.rgb[p + 2] == colors[s][2])
+        ++pixels_of_series[s];
+    black += image.rgb[p] == 0 && image.rgb[p + 1] == 0 && image.rgb[p + 2] == 0;
+  }
+  // Series a has the tallest bar (10 of a 10 axis); b is drawn too; text is drawn in black.
+  EXPECT_GT(pixels_of_series[0], pixels_of_series[1]);
+  EXPECT_GT(pixels_of_series[1], 100);
+  EXPECT_GT(black, 300u);
+  EXPECT_EQ(TextWidth("ab", 2), 22);
+  TempDir dir;
+  WriteBarChartPng(dir.File("c.png"), chart, 400, 300);
+  EXPECT_EQ(ReadText(dir.File("c.png")).substr(1, 3), "PNG");
+  EXPECT_THROW(WriteBarChartPng(dir.File("no/dir/c.png"), chart, 400, 300), Error);
+}
+
+TEST(BenchSimd, CommandWritesTableCsvAndPng) {
+  TempDir dir;
+  const auto r = RunLanesBinary("bench-simd --triangles 1500 --width 24 --height 16 --min-time 0 --threads 2 --out-dir '" +
+                                dir.File("out") + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("speed-up over scalar"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("lanes_bench --simd-table"), std::string::npos) << r.output;
+  const std::string csv = ReadText(dir.File("out/simd.csv"));
+  EXPECT_EQ(size_t(std::count(csv.begin(), csv.end(), '\n')), AvailableSimdTargetNames().size() * 15 + 1) << csv;
+  EXPECT_EQ(ReadText(dir.File("out/simd.png")).substr(1, 3), "PNG");
+}
+
+}  // namespace
+}  // namespace lanes
