@@ -764,7 +764,9 @@ TEST(BvhFacadeTest, NonFiniteVerticesDoNotBreakTheRest) {
 
 TEST(BvhFacadeTest, StatsAreConsistent) {
   const MeshSoA mesh = Soup(5000, 10);
-  const Accel accel = BuildOne(mesh);
+  // The binary tree's figures (wide trees: WideBvhTest.FacadeStatsForEachWidth).
+  const MeshSoA* list[] = {&mesh};
+  const Accel accel = Accel::Build(list, AccelOptions{2});
   const BvhStats& s = accel.stats();
   EXPECT_EQ(s.triangles, 5000u);
   EXPECT_EQ(s.interior_nodes + 1, s.leaf_nodes);

@@ -3,22 +3,17 @@
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
 
+#include "accel/accel_impl.h"
 #include "accel/binned_sah_builder.h"
 #include "accel/bvh2.h"
 #include "accel/bvh_stats.h"
 #include "accel/bvh_traversal.h"
 #include "accel/leaf_triangles.h"
+#include "accel/wide_bvh.h"
 #include "core/error.h"
 #include "core/timer.h"
 
 namespace lanes {
-
-class AccelImpl {
- public:
-  Bvh2 bvh;  // prim_indices dropped after packing: tris.prim carries the global ids
-  LeafTriangles tris;
-  BvhStats stats;
-};
 
 namespace {
 
@@ -63,6 +58,12 @@ void ComputePrimitiveBounds(std::span<const MeshSoA* const> meshes,
 }  // namespace
 
 Accel Accel::Build(std::span<const MeshSoA* const> meshes) {
+  return Build(meshes, AccelOptions{});
+}
+
+Accel Accel::Build(std::span<const MeshSoA* const> meshes, const AccelOptions& options) {
+  const int width = options.bvh_width;
+  LANES_CHECK(width == 2 || width == 4 || width == 8 || width == 16);
   Timer timer;
   auto impl = std::make_unique<AccelImpl>();
   const std::vector<uint32_t> offsets = MeshTriangleOffsets(meshes);
@@ -76,9 +77,18 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes) {
   impl->bvh.prim_indices = {};
 
   BvhStats& stats = impl->stats;
-  FillBvh2Stats(impl->bvh, &stats);
+  if (width == 2) {
+    FillBvh2Stats(impl->bvh, &stats);
+    stats.bvh_bytes += impl->tris.Bytes();
+  } else {
+    CollapseOptions collapse;
+    collapse.width = width;
+    impl->wide = CollapseBvh(impl->bvh, impl->tris, collapse);
+    impl->bvh = {};
+    impl->tris = {};
+    FillWideBvhStats(impl->wide, &stats);
+  }
   stats.triangles = offsets.back();
-  stats.bvh_bytes += impl->tris.Bytes();
   stats.build_ms = timer.Milliseconds();
   return Accel(std::move(impl));
 }
@@ -89,23 +99,11 @@ Accel& Accel::operator=(Accel&&) noexcept = default;
 Accel::~Accel() = default;
 
 void Accel::Intersect(const RayBatch& rays, HitBatch* hits) const {
-  const size_t n = rays.size();
-  hits->Resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    const TriangleHit h = IntersectClosest(impl_->bvh.nodes, impl_->tris, rays.Get(i));
-    hits->t[i] = h.t;
-    hits->u[i] = h.u;
-    hits->v[i] = h.v;
-    hits->prim[i] = h.prim;
-  }
+  Intersect(rays, hits, TraceKernel::kAuto);
 }
 
 void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded) const {
-  const size_t n = rays.size();
-  occluded->resize(n);
-  for (size_t i = 0; i < n; ++i) {
-    (*occluded)[i] = IntersectAny(impl_->bvh.nodes, impl_->tris, rays.Get(i)) ? 1 : 0;
-  }
+  Occluded(rays, occluded, TraceKernel::kAuto);
 }
 
 const BvhStats& Accel::stats() const { return impl_->stats; }

@@ -35,8 +35,11 @@ enum class TraceKernel { kAuto, kSingle, kPacket4, kPacket8, kPacket16, kHybrid 
 
 /// Build-time choices.
 struct AccelOptions {
-  /// Children per node: 2 (the binary tree) or 4, 8, 16 (collapsed wide nodes).
-  int bvh_width = 2;
+  /// Children per node: 2 (the binary tree, scalar traversal only) or 4, 8, 16 (collapsed
+  /// wide nodes, SIMD kernels). 16 by measurement: on the 871k-triangle dragon it traced
+  /// every ray kind at least as fast as 8 (and 4) with every kernel, on AVX-512, AVX2 and
+  /// SSE4 alike, and rendered the dragon scene as fast.
+  int bvh_width = 16;
 };
 
 /// "single", "packet4", ... "hybrid", "auto"; false for an unknown name.

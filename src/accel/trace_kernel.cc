@@ -1,6 +1,9 @@
-// Kernel selection for the Accel facade. Until the wide-BVH SIMD kernels land, every kernel
-// name maps onto the binary tree's scalar traversal.
+// Kernel selection for the Accel facade: wide trees go to the SIMD kernels of simd/traverse.h
+// (one dynamic dispatch per batch), the binary tree to the scalar traversal.
 #include "accel/accel.h"
+#include "accel/accel_impl.h"
+#include "accel/bvh_traversal.h"
+#include "simd/traverse.h"
 
 namespace lanes {
 
@@ -27,16 +30,79 @@ const char* TraceKernelName(TraceKernel kernel) {
   return "?";
 }
 
-Accel Accel::Build(std::span<const MeshSoA* const> meshes, const AccelOptions& options) {
-  return Build(meshes);
+namespace {
+
+RaySpans SpansOf(const RayBatch& rays) {
+  RaySpans s;
+  s.ox = rays.ox.data();
+  s.oy = rays.oy.data();
+  s.oz = rays.oz.data();
+  s.dx = rays.dx.data();
+  s.dy = rays.dy.data();
+  s.dz = rays.dz.data();
+  s.tnear = rays.tnear.data();
+  s.tfar = rays.tfar.data();
+  s.count = rays.size();
+  return s;
 }
+
+// What kAuto runs: the hybrid kernel, for every kind of ray. It adapts per packet and per
+// node, which is what the batches need (a camera tile's rays are coherent, diffuse bounces
+// are not, shadow rays are in between): on the dragon's 1024^2 ray sets at 2 threads
+// (AVX-512, BVH16) it was the fastest kernel for shadow and diffuse rays and within 1.5% of
+// 16-ray packets for primary ones, while packets lost 18% on diffuse rays and single rays
+// half the speed on primary ones. No per-batch coherence guess is needed on top.
+SimdKernel SimdKernelFor(TraceKernel kernel) {
+  switch (kernel) {
+    case TraceKernel::kSingle:
+      return SimdKernel::kSingle;
+    case TraceKernel::kPacket4:
+      return SimdKernel::kPacket4;
+    case TraceKernel::kPacket8:
+      return SimdKernel::kPacket8;
+    case TraceKernel::kPacket16:
+      return SimdKernel::kPacket16;
+    case TraceKernel::kHybrid:
+      return SimdKernel::kHybrid;
+    case TraceKernel::kAuto:
+      break;
+  }
+  return SimdKernel::kHybrid;
+}
+
+}  // namespace
 
 void Accel::Intersect(const RayBatch& rays, HitBatch* hits, TraceKernel kernel) const {
-  Intersect(rays, hits);
+  const size_t n = rays.size();
+  hits->Resize(n);
+  const AccelImpl& impl = *impl_;
+  if (impl.wide.width != 0) {
+    TraceClosest(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel),
+                 {hits->t.data(), hits->u.data(), hits->v.data(), hits->prim.data()});
+    return;
+  }
+  // The binary tree has only the scalar walk, whatever the kernel.
+  for (size_t i = 0; i < n; ++i) {
+    const TriangleHit h = IntersectClosest(impl.bvh.nodes, impl.tris, rays.Get(i));
+    hits->t[i] = h.t;
+    hits->u[i] = h.u;
+    hits->v[i] = h.v;
+    hits->prim[i] = h.prim;
+  }
 }
 
-void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, TraceKernel kernel) const {
-  Occluded(rays, occluded);
+void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded,
+                     TraceKernel kernel) const {
+  const size_t n = rays.size();
+  occluded->resize(n);
+  const AccelImpl& impl = *impl_;
+  if (impl.wide.width != 0) {
+    TraceAny(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel), occluded->data());
+    return;
+  }
+  for (size_t i = 0; i < n; ++i) {
+    (*occluded)[i] = IntersectAny(impl.bvh.nodes, impl.tris, rays.Get(i)) ? 1 : 0;
+  }
 }
 
 }  // namespace lanes

@@ -1,0 +1,67 @@
+#pragma once
+// Wide-BVH ray traversal kernels, compiled once per Highway target and chosen at run time.
+// Plain C++: structure-of-arrays rays in, structure-of-arrays hits out; the per-target code
+// lives in traverse-inl.h.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "simd/wide_bvh_layout.h"
+
+namespace lanes {
+
+/// How a batch is walked.
+enum class SimdKernel {
+  /// One ray at a time: a node's children (or a block's triangles) in the SIMD lanes.
+  kSingle,
+  /// K consecutive rays in the lanes, one child box or triangle at a time (Wald et al. 2001,
+  /// "Interactive Rendering with Coherent Ray Tracing"), with an active-ray mask per node.
+  kPacket4,
+  kPacket8,
+  kPacket16,
+  /// Packets that hand their rays to single-ray traversal below any node that few of them
+  /// still enter (Benthin et al. 2012, "Combining Single and Packet-Ray Tracing for
+  /// Arbitrary Ray Distributions on the Intel MIC Architecture").
+  kHybrid,
+};
+
+/// Rays as separate arrays (the layout of RayBatch). A ray is traced when tfar >= tnear and
+/// its origin and direction are finite with a non-zero direction; other rays miss.
+struct RaySpans {
+  const float* ox = nullptr;
+  const float* oy = nullptr;
+  const float* oz = nullptr;
+  const float* dx = nullptr;
+  const float* dy = nullptr;
+  const float* dz = nullptr;
+  const float* tnear = nullptr;
+  const float* tfar = nullptr;
+  size_t count = 0;
+};
+
+/// Where closest hits go: t (+inf on a miss), barycentrics u, v of corners 1 and 2 (0 on a
+/// miss) and the primitive id (kPaddingPrim, i.e. kInvalidPrim, on a miss).
+struct HitSpans {
+  float* t = nullptr;
+  float* u = nullptr;
+  float* v = nullptr;
+  uint32_t* prim = nullptr;
+};
+
+/// Closest hit in [tnear, tfar] of every ray; of hits at exactly the same t the lowest
+/// primitive id wins, so every kernel and target returns the same hits as the scalar
+/// brute-force reference. One dynamic dispatch per call.
+void TraceClosest(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel,
+                  const HitSpans& hits);
+
+/// occluded[i] = 1 if ray i hits anything in [tnear, tfar], else 0.
+void TraceAny(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel, uint8_t* occluded);
+
+/// Active rays at or below which the hybrid kernel finishes a node's subtree with single-ray
+/// traversal of each of them (packets whose rays point into different octants go single
+/// from the root whatever this is). Default 1, by measurement (traverse.cc); exposed so
+/// tests and benchmarks can sweep it. Process-wide: set it before tracing starts.
+void SetHybridSwitchThreshold(int active_rays);
+int HybridSwitchThreshold();
+
+}  // namespace lanes

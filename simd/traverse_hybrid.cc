@@ -1,0 +1,42 @@
+// The hybrid traversal kernel, compiled for every Highway target (see traverse-inl.h).
+// Contraction off before anything is included: the triangle test must round exactly as the
+// scalar reference does (traverse-inl.h explains why), and every function of this file has
+// to carry the same optimisation options for Highway's always-inline ops to inline.
+#pragma GCC optimize("fp-contract=off")
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "simd/traverse_hybrid.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "simd/traverse-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace lanes {
+namespace HWY_NAMESPACE {
+
+// Rays per hybrid packet. 16 on every target: on the dragon's primary and shadow rays it
+// beat 8 on AVX2 as well as on AVX-512 (a 16-ray frustum culls as well as an 8-ray one,
+// for half the per-node overhead per ray), and rays that go separate ways leave the
+// packet anyway.
+constexpr int kHybridPacketSize = 16;
+
+void TraceHybridBatch(const simd_detail::TraceRequest& q) {
+  traverse::PacketKernel<kHybridPacketSize, true>(q);
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace lanes
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace lanes {
+
+HWY_EXPORT(TraceHybridBatch);
+
+void simd_detail::RunHybridKernel(const TraceRequest& request) {
+  HWY_DYNAMIC_DISPATCH(TraceHybridBatch)(request);
+}
+
+}  // namespace lanes
+#endif  // HWY_ONCE

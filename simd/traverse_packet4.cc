@@ -1,0 +1,34 @@
+// The packet4 traversal kernel, compiled for every Highway target (see traverse-inl.h).
+// Contraction off before anything is included: the triangle test must round exactly as the
+// scalar reference does (traverse-inl.h explains why), and every function of this file has
+// to carry the same optimisation options for Highway's always-inline ops to inline.
+#pragma GCC optimize("fp-contract=off")
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "simd/traverse_packet4.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "simd/traverse-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace lanes {
+namespace HWY_NAMESPACE {
+
+void TracePacket4Batch(const simd_detail::TraceRequest& q) { traverse::PacketKernel<4, false>(q); }
+
+}  // namespace HWY_NAMESPACE
+}  // namespace lanes
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace lanes {
+
+HWY_EXPORT(TracePacket4Batch);
+
+void simd_detail::RunPacket4Kernel(const TraceRequest& request) {
+  HWY_DYNAMIC_DISPATCH(TracePacket4Batch)(request);
+}
+
+}  // namespace lanes
+#endif  // HWY_ONCE

@@ -1,0 +1,108 @@
+#pragma once
+// The memory layout the wide-BVH traversal kernels read: N-wide nodes stored
+// structure-of-arrays over their children, and leaf triangles in SoA blocks of
+// kTriBlockSize. Plain C++ so that the builder (src/accel) and the kernels (simd/) share it
+// without either seeing the other's types. The idea of keeping each child coordinate in
+// its own array, so that one vector load fetches one coordinate of all children, is that of
+// Embree's BVHN AABB nodes and tinybvh's BVH8_CPU; the (v0, v1, v2) leaf blocks follow
+// Embree's Triangle4v, the variant Embree's robust mode uses, widened to a whole leaf.
+
+#include <cstddef>
+#include <cstdint>
+
+namespace lanes {
+
+/// Granularity of leaf storage: a leaf's rows are a multiple of this many lanes (one 128-bit
+/// vector), so a leaf of 4, 8, 12 or 16 triangles wastes at most three lanes to padding.
+inline constexpr int kTriBlockSize = 4;
+
+/// Most triangles a single leaf reference can name (a four-bit count); the collapse splits
+/// bigger leaves over several children.
+inline constexpr uint32_t kMaxLeafTriangles = 16;
+
+/// A child reference: an interior node index (leaf bit clear) or a leaf (leaf bit set) whose
+/// triangles fill blocks [first_block, first_block + ceil(count / kTriBlockSize)).
+/// Layout of a leaf: bit 31 set, bits 4..30 the first block, bits 0..3 count - 1.
+inline constexpr uint32_t kLeafBit = 0x80000000u;
+inline constexpr uint32_t kMaxLeafBlock = (1u << 27) - 1;
+
+/// What an unused child slot refers to: a one-triangle leaf in block 0, which the builder
+/// fills with a never-hit triangle. Its box is inverted as well, so no ray gets there; if
+/// flush-to-zero arithmetic ever turned that slab test into NaN, the visit is still harmless.
+inline constexpr uint32_t kEmptyChild = kLeafBit;
+
+/// Whether a child reference names a leaf (else an interior node index).
+inline constexpr bool IsLeafRef(uint32_t ref) { return (ref & kLeafBit) != 0; }
+/// The first storage unit of leaf `ref`.
+inline constexpr uint32_t LeafFirstBlock(uint32_t ref) { return (ref & ~kLeafBit) >> 4; }
+/// Triangles in leaf `ref`, 1..kMaxLeafTriangles.
+inline constexpr uint32_t LeafTriangleCount(uint32_t ref) { return (ref & 15u) + 1; }
+/// The reference of a leaf of `triangle_count` (1..16) triangles starting at unit
+/// `first_block` (at most kMaxLeafBlock).
+inline constexpr uint32_t MakeLeafRef(uint32_t first_block, uint32_t triangle_count) {
+  return kLeafBit | (first_block << 4) | (triangle_count - 1);
+}
+
+/// One N-wide node. bounds[a][i] is child i's minimum along axis a (a = 0, 1, 2) and
+/// bounds[3 + a][i] its maximum, so a ray picks the near and far planes of each axis by its
+/// direction's sign once per ray, not per child. Unused slots hold kEmptyChild and the
+/// inverted box (+inf, -inf), which every slab test misses. Children are packed: the
+/// first child_count slots are used.
+///
+/// Cache lines: 28 N bytes of payload rounded up to 32 N (N = 4: 2 lines, N = 8: 4 lines,
+/// N = 16: 8 lines); every coordinate row starts on a 16 N byte boundary, so each row is a
+/// single aligned vector load (or N / lanes of them) and never straddles a line.
+template <int N>
+struct alignas(64) WideNode {
+  static_assert(N == 4 || N == 8 || N == 16, "wide nodes have 4, 8 or 16 children");
+  float bounds[6][N];
+  uint32_t child[N];
+  uint32_t child_count;  ///< used slots, 1..N
+  uint32_t reserved[N - 1];
+};
+static_assert(sizeof(WideNode<4>) == 128, "BVH4 node: two cache lines");
+static_assert(sizeof(WideNode<8>) == 256, "BVH8 node: four cache lines");
+static_assert(sizeof(WideNode<16>) == 512, "BVH16 node: eight cache lines");
+
+/// The storage unit of leaf triangles: room for kTriBlockSize triangles' nine coordinates
+/// and primitive ids. A leaf of c triangles fills ceil(c / 4) consecutive units, read as ten
+/// rows of W = 4 ceil(c / 4) lanes: row 3 corner + axis holds that coordinate of the leaf's
+/// triangles, row 9 their scene-global primitive ids (uint32 bits), so a leaf of up to 16
+/// triangles is one SoA block whose rows are single vector loads of 4, 8 or 16 lanes.
+/// Lanes past c hold NaN corners, which every triangle test rejects, and kPaddingPrim.
+/// The corners stay v0, v1, v2 (not v0 and two edges): the watertight test is only crack-free
+/// when triangles that share an edge see bit-identical vertices (see leaf_triangles.h).
+///
+/// 160 bytes (2.5 cache lines), 32-byte aligned: W = 8 rows are aligned 256-bit loads.
+struct alignas(32) TriBlock {
+  float data[10 * kTriBlockSize];
+};
+static_assert(sizeof(TriBlock) == 160, "TriBlock: 9 coordinate rows + ids of 16 bytes");
+
+/// Lanes per row of a leaf (its triangle count rounded up to a multiple of kTriBlockSize).
+inline constexpr uint32_t LeafLanes(uint32_t ref) {
+  return (LeafTriangleCount(ref) + kTriBlockSize - 1) / kTriBlockSize * kTriBlockSize;
+}
+/// Storage units of a leaf.
+inline constexpr uint32_t LeafBlocks(uint32_t ref) { return LeafLanes(ref) / kTriBlockSize; }
+/// Row `row` (0..9) of leaf `ref`: 3 * corner + axis for coordinates, 9 for primitive ids.
+inline const float* LeafRow(const TriBlock* blocks, uint32_t ref, int row) {
+  return blocks[LeafFirstBlock(ref)].data + size_t(row) * LeafLanes(ref);
+}
+/// The row of primitive ids (uint32 bits; read them with memcpy).
+inline constexpr int kPrimRow = 9;
+
+/// The id of padding lanes, and of misses (the facade's kInvalidPrim).
+inline constexpr uint32_t kPaddingPrim = 0xFFFFFFFFu;
+
+/// What a kernel needs of a wide BVH: untyped node storage of the given width (an array of
+/// WideNode<width>, 64-byte aligned), the blocks, and the root reference (a node index, a
+/// leaf, or kEmptyChild for an empty scene).
+struct WideBvhView {
+  int width = 0;
+  const void* nodes = nullptr;
+  const TriBlock* blocks = nullptr;
+  uint32_t root = kEmptyChild;
+};
+
+}  // namespace lanes

@@ -1,0 +1,320 @@
+#include "accel/wide_bvh.h"
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+#include "simd/traverse_internal.h"
+
+namespace lanes {
+namespace {
+
+constexpr float kInf = std::numeric_limits<float>::infinity();
+
+static_assert(simd_detail::kWideMaxDepth >= kBvhMaxDepth,
+              "a collapsed tree is never deeper than its binary tree");
+
+// Half area in double, as FillBvh2Stats computes it, so huge scenes do not overflow.
+double HalfArea(const float lo[3], const float hi[3]) {
+  const double ex = double(hi[0]) - lo[0], ey = double(hi[1]) - lo[1], ez = double(hi[2]) - lo[2];
+  if (!(ex >= 0 && ey >= 0 && ez >= 0)) return 0.0;
+  return ex * ey + ey * ez + ez * ex;
+}
+double HalfArea(const Bvh2Node& n) { return HalfArea(n.lo, n.hi); }
+
+constexpr uint32_t kNaNBits = 0x7FC00000u;
+
+// A leaf span of `blocks` units with rows of 4 * blocks lanes: NaN corners, padding ids.
+void FillNeverHit(TriBlock* first, uint32_t blocks) {
+  const uint32_t width = blocks * kTriBlockSize;
+  float* data = first->data;
+  for (uint32_t k = 0; k < 10 * width; ++k) {
+    const uint32_t bits = k < uint32_t(kPrimRow) * width ? kNaNBits : kPaddingPrim;
+    std::memcpy(data + k, &bits, sizeof(bits));
+  }
+}
+
+template <int N>
+class Collapser {
+ public:
+  Collapser(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options)
+      : bvh_(bvh), tris_(tris), merge_(options.merge_leaf_triangles) {}
+
+  void Run(WideBvh* out) {
+    if (!bvh_.nodes.empty()) {
+      ComputeSubtrees();
+      root_area_ = HalfArea(bvh_.nodes[0]);
+      if (LeafLike(0)) {
+        const Bvh2Node& r = bvh_.nodes[0];
+        root_ = EmitLeaf(first_[0], count_[0], r.lo, r.hi, 0);
+      } else {
+        root_ = uint32_t(nodes_.size());
+        nodes_.emplace_back();
+        FillNode(0, root_, 0);
+      }
+    }
+    if (max_depth_ > simd_detail::kWideMaxDepth) {
+      throw Error("wide BVH deeper than " + std::to_string(simd_detail::kWideMaxDepth) + " levels");
+    }
+    out->width = N;
+    out->node_count = nodes_.size();
+    out->node_storage.resize(nodes_.size() * sizeof(WideNode<N>) / sizeof(NodeLine));
+    std::copy(nodes_.begin(), nodes_.end(),
+              reinterpret_cast<WideNode<N>*>(out->node_storage.data()));
+    FillBlocks(&out->blocks);
+    out->root = root_;
+    out->leaf_count = leaf_count_;
+    out->leaf_triangles = leaf_triangles_;
+    out->max_depth = max_depth_;
+    out->sah_cost = root_area_ > 0 && std::isfinite(root_area_) && std::isfinite(cost_)
+                        ? cost_ / root_area_
+                        : 0.0;
+  }
+
+ private:
+  // Triangle range of every binary subtree, and whether it is one contiguous range (the
+  // in-place builder makes it so; checked rather than assumed, since merging relies on it).
+  void ComputeSubtrees() {
+    const size_t n = bvh_.nodes.size();
+    first_.resize(n);
+    count_.resize(n);
+    contiguous_.resize(n);
+    // Children come after their parent in the array, so one backward pass sees them first.
+    for (size_t i = n; i-- > 0;) {
+      const Bvh2Node& node = bvh_.nodes[i];
+      if (node.IsLeaf()) {
+        first_[i] = node.offset;
+        count_[i] = node.count;
+        contiguous_[i] = 1;
+      } else {
+        const uint32_t l = uint32_t(i + 1), r = node.offset;
+        first_[i] = first_[l];
+        count_[i] = count_[l] + count_[r];
+        contiguous_[i] = contiguous_[l] && contiguous_[r] && first_[r] == first_[l] + count_[l];
+      }
+    }
+  }
+
+  bool LeafLike(uint32_t b) const {
+    return bvh_.nodes[b].IsLeaf() || (count_[b] <= merge_ && contiguous_[b]);
+  }
+
+  // Fills wide node `index` from the binary interior node `b` at depth `depth`.
+  void FillNode(uint32_t b, uint32_t index, int depth) {
+    cost_ += HalfArea(bvh_.nodes[b]);  // traversal cost 1 per wide node
+    uint32_t children[N];
+    int n = 0;
+    children[n++] = b + 1;
+    children[n++] = bvh_.nodes[b].offset;
+    // Open the largest child until the node is full (the larger a box, the likelier a ray
+    // enters it, and so the more a visit saved by pulling its children up is worth).
+    while (n < N) {
+      int best = -1;
+      double best_area = -1.0;
+      for (int k = 0; k < n; ++k) {
+        if (LeafLike(children[k])) continue;
+        const double area = HalfArea(bvh_.nodes[children[k]]);
+        if (area > best_area) {
+          best_area = area;
+          best = k;
+        }
+      }
+      if (best < 0) break;
+      const uint32_t opened = children[best];
+      children[best] = opened + 1;
+      children[n++] = bvh_.nodes[opened].offset;
+    }
+
+    WideNode<N> node;
+    for (int k = 0; k < N; ++k) {
+      for (int a = 0; a < 3; ++a) {
+        node.bounds[a][k] = kInf;
+        node.bounds[3 + a][k] = -kInf;
+      }
+      node.child[k] = kEmptyChild;
+    }
+    node.child_count = uint32_t(n);
+    for (uint32_t& r : node.reserved) r = 0;
+    for (int k = 0; k < n; ++k) {
+      const Bvh2Node& c = bvh_.nodes[children[k]];
+      for (int a = 0; a < 3; ++a) {
+        node.bounds[a][k] = c.lo[a];
+        node.bounds[3 + a][k] = c.hi[a];
+      }
+    }
+    // Leaves first, then the interior children as one contiguous run of nodes, so a node's
+    // children sit side by side in memory before their own subtrees.
+    uint32_t pending[N];
+    int pending_count = 0;
+    for (int k = 0; k < n; ++k) {
+      const uint32_t c = children[k];
+      if (LeafLike(c)) {
+        node.child[k] =
+            EmitLeaf(first_[c], count_[c], bvh_.nodes[c].lo, bvh_.nodes[c].hi, depth + 1);
+      } else {
+        node.child[k] = uint32_t(nodes_.size());
+        nodes_.emplace_back();
+        pending[pending_count++] = uint32_t(k);
+      }
+    }
+    nodes_[index] = node;
+    for (int p = 0; p < pending_count; ++p) {
+      const int k = int(pending[p]);
+      FillNode(children[k], node.child[k], depth + 1);
+    }
+  }
+
+  // A leaf over triangles [first, first + count) at `depth` with box (lo, hi): one reference
+  // if it fits, else a node splitting it into references that do.
+  uint32_t EmitLeaf(uint32_t first, uint32_t count, const float lo[3], const float hi[3],
+                    int depth) {
+    if (count > kMaxLeafTriangles) return SplitLeaf(first, count, lo, hi, depth);
+    max_depth_ = std::max(max_depth_, depth);
+    ++leaf_count_;
+    leaf_triangles_ += count;
+    cost_ += HalfArea(lo, hi) * count;  // intersection cost 1 per triangle
+    // Only the place is decided here; FillBlocks() writes all leaves at once, in parallel.
+    const uint32_t block = block_count_;
+    const uint32_t units = (count + kTriBlockSize - 1) / kTriBlockSize;
+    if (uint64_t(block) + units - 1 > kMaxLeafBlock) {
+      throw Error("scene too large for the wide BVH's leaf references (" +
+                  std::to_string(tris_.size()) + " triangles)");
+    }
+    block_count_ += units;
+    leaves_.push_back({first, count, block});
+    return MakeLeafRef(block, count);
+  }
+
+  // Binary leaves never exceed the builder's max_leaf_size (8), so this only runs for
+  // builder settings with bigger leaves: the range is cut into up to N equal parts.
+  uint32_t SplitLeaf(uint32_t first, uint32_t count, const float lo[3], const float hi[3],
+                     int depth) {
+    cost_ += HalfArea(lo, hi);
+    const uint32_t index = uint32_t(nodes_.size());
+    nodes_.emplace_back();
+    const uint32_t parts =
+        std::min<uint32_t>(N, (count + kMaxLeafTriangles - 1) / kMaxLeafTriangles);
+    const uint32_t part = (count + parts - 1) / parts;
+    WideNode<N> node;
+    for (int k = 0; k < N; ++k) {
+      for (int a = 0; a < 3; ++a) {
+        node.bounds[a][k] = kInf;
+        node.bounds[3 + a][k] = -kInf;
+      }
+      node.child[k] = kEmptyChild;
+    }
+    for (uint32_t& r : node.reserved) r = 0;
+    uint32_t k = 0;
+    for (uint32_t begin = first; begin < first + count; begin += part, ++k) {
+      const uint32_t n = std::min(part, first + count - begin);
+      float plo[3] = {kInf, kInf, kInf}, phi[3] = {-kInf, -kInf, -kInf};
+      for (uint32_t t = begin; t < begin + n; ++t) {
+        const float p[3][3] = {{tris_.v0x[t], tris_.v0y[t], tris_.v0z[t]},
+                               {tris_.v1x[t], tris_.v1y[t], tris_.v1z[t]},
+                               {tris_.v2x[t], tris_.v2y[t], tris_.v2z[t]}};
+        bool finite = true;
+        for (const auto& c : p)
+          for (float x : c) finite = finite && std::isfinite(x);
+        if (!finite) continue;  // never hit, as in the builder's bounds
+        for (const auto& c : p)
+          for (int a = 0; a < 3; ++a) {
+            plo[a] = std::min(plo[a], c[a]);
+            phi[a] = std::max(phi[a], c[a]);
+          }
+      }
+      for (int a = 0; a < 3; ++a) {
+        node.bounds[a][k] = plo[a];
+        node.bounds[3 + a][k] = phi[a];
+      }
+      node.child[k] = EmitLeaf(begin, n, plo, phi, depth + 1);
+    }
+    node.child_count = k;
+    nodes_[index] = node;
+    return index;
+  }
+
+  // Copies every leaf's triangles into its units, rows of 4 ceil(count / 4) lanes.
+  void FillBlocks(TreeVector<TriBlock>* blocks) const {
+    blocks->resize(block_count_);
+    FillNeverHit(blocks->data(), 1);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves_.size(), 1024),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        for (size_t i = range.begin(); i < range.end(); ++i) {
+                          const PendingLeaf& leaf = leaves_[i];
+                          const uint32_t units = (leaf.count + kTriBlockSize - 1) / kTriBlockSize;
+                          const uint32_t width = units * kTriBlockSize;
+                          FillNeverHit(blocks->data() + leaf.block, units);
+                          float* rows = (*blocks)[leaf.block].data;
+                          for (uint32_t j = 0; j < leaf.count; ++j) {
+                            const uint32_t t = leaf.first + j;
+                            const float corner[9] = {tris_.v0x[t], tris_.v0y[t], tris_.v0z[t],
+                                                     tris_.v1x[t], tris_.v1y[t], tris_.v1z[t],
+                                                     tris_.v2x[t], tris_.v2y[t], tris_.v2z[t]};
+                            for (int r = 0; r < 9; ++r) rows[r * width + j] = corner[r];
+                            std::memcpy(rows + kPrimRow * width + j, &tris_.prim[t],
+                                        sizeof(uint32_t));
+                          }
+                        }
+                      });
+  }
+
+  struct PendingLeaf {
+    uint32_t first, count, block;
+  };
+
+  const Bvh2& bvh_;
+  const LeafTriangles& tris_;
+  const uint32_t merge_;
+  std::vector<uint32_t> first_, count_;
+  std::vector<uint8_t> contiguous_;
+  TreeVector<WideNode<N>> nodes_;
+  std::vector<PendingLeaf> leaves_;
+  uint32_t block_count_ = 1;  // unit 0: the never-hit block
+  uint32_t root_ = kEmptyChild;
+  uint64_t leaf_count_ = 0, leaf_triangles_ = 0;
+  int max_depth_ = 0;
+  double cost_ = 0, root_area_ = 0;
+};
+
+}  // namespace
+
+WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options) {
+  LANES_CHECK(options.merge_leaf_triangles >= 1 &&
+              options.merge_leaf_triangles <= kMaxLeafTriangles);
+  WideBvh out;
+  switch (options.width) {
+    case 4:
+      Collapser<4>(bvh, tris, options).Run(&out);
+      break;
+    case 8:
+      Collapser<8>(bvh, tris, options).Run(&out);
+      break;
+    case 16:
+      Collapser<16>(bvh, tris, options).Run(&out);
+      break;
+    default:
+      LANES_CHECK(false && "wide BVH width must be 4, 8 or 16");
+  }
+  return out;
+}
+
+void FillWideBvhStats(const WideBvh& wide, BvhStats* stats) {
+  stats->bvh_width = wide.width;
+  stats->interior_nodes = wide.node_count;
+  stats->leaf_nodes = wide.leaf_count;
+  stats->avg_tris_per_leaf =
+      wide.leaf_count ? double(wide.leaf_triangles) / double(wide.leaf_count) : 0.0;
+  stats->bytes_per_node = wide.NodeBytes();
+  stats->bvh_bytes = wide.Bytes();
+  stats->sah_cost = wide.sah_cost;
+  stats->max_depth = wide.max_depth;
+}
+
+}  // namespace lanes

@@ -1,0 +1,72 @@
+#pragma once
+// Collapsing the binary tree into N-wide nodes (N = 4, 8, 16) and repacking its leaves into
+// SoA triangle blocks, in the layout simd/wide_bvh_layout.h defines for the kernels.
+
+#include <cstddef>
+#include <cstdint>
+
+#include "accel/accel.h"
+#include "accel/bvh2.h"
+#include "accel/leaf_triangles.h"
+#include "simd/wide_bvh_layout.h"
+
+namespace lanes {
+
+/// Knobs of the collapse. The defaults are the ones the facade uses.
+struct CollapseOptions {
+  /// Children per node: 4, 8 or 16.
+  int width = 8;
+  /// A binary subtree of at most this many triangles becomes one wide leaf. The binary
+  /// builder's SAH (traversal and intersection cost 1) splits down to under two triangles
+  /// per leaf, but a wide leaf tests up to 16 triangles in one or a few vector steps, and
+  /// every level saved is a cache miss saved on large meshes: on the 1M-triangle test mesh,
+  /// merging up to 16 beat 4, 8 and 12 on every ray kind and kernel, and 24 and 32 (with a
+  /// wider count field) were slower again. At most kMaxLeafTriangles.
+  uint32_t merge_leaf_triangles = kMaxLeafTriangles;
+};
+
+/// One 64-byte unit of node storage (what keeps the node array line-aligned).
+struct alignas(64) NodeLine {
+  unsigned char bytes[64];
+};
+
+/// An N-wide BVH with leaf-ordered triangle blocks.
+struct WideBvh {
+  int width = 0;
+  TreeVector<NodeLine> node_storage;  ///< WideNode<width>[node_count]
+  size_t node_count = 0;
+  /// Block 0 is the never-hit block empty child slots refer to; leaves follow in the
+  /// order the collapse meets them.
+  TreeVector<TriBlock> blocks;
+  uint32_t root = kEmptyChild;  ///< node 0, a leaf (tiny scenes), or kEmptyChild (empty ones)
+
+  uint64_t leaf_count = 0;
+  uint64_t leaf_triangles = 0;  ///< triangles over all leaves (each triangle is in one)
+  int max_depth = 0;            ///< depth of the deepest leaf, root = 0
+  double sah_cost = 0;          ///< as BvhStats::sah_cost, with a wide node costing 1
+
+  size_t NodeBytes() const { return size_t(width) * 32; }
+  /// Node and block storage.
+  size_t Bytes() const {
+    return node_storage.size() * sizeof(NodeLine) + blocks.size() * sizeof(TriBlock);
+  }
+  WideBvhView View() const { return {width, node_storage.data(), blocks.data(), root}; }
+  template <int N>
+  const WideNode<N>* Nodes() const {
+    return reinterpret_cast<const WideNode<N>*>(node_storage.data());
+  }
+};
+
+/// Collapses `bvh` (whose leaves index `tris`, in leaf order) into options.width-wide nodes:
+/// from each binary node, the child with the largest surface area is opened until N
+/// children remain or all are leaves (the greedy collapse of Wald, Benthin, Boulos 2008,
+/// "Getting Rid of Packets", and of Embree's BVHN builders). Leaves become blocks of
+/// kTriBlockSize triangles padded with never-hit triangles. Throws Error if the tree is
+/// deeper than the kernels' stacks allow or has more blocks than a leaf reference can name.
+WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options);
+
+/// Fills the node counts, leaf fill, node size, bytes (nodes and blocks), SAH cost, depth and
+/// width of `stats` from `wide`; leaves triangles and build_ms alone.
+void FillWideBvhStats(const WideBvh& wide, BvhStats* stats);
+
+}  // namespace lanes

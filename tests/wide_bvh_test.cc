@@ -1,0 +1,255 @@
+// The collapse of the binary tree into wide nodes: structure, leaf blocks, bounds, stats,
+// and the facade's wide builds.
+
+#include "accel/wide_bvh.h"
+
+#include <gtest/gtest.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <vector>
+
+#include "accel/accel.h"
+#include "simd/wide_bvh_layout.h"
+#include "tests/wide_test_scenes.h"
+
+namespace lanes {
+namespace {
+
+using namespace wide_testing;
+
+template <int N>
+struct Walk {
+  const WideBvh& wide;
+  std::vector<uint32_t> prims;  // every leaf lane's primitive, in visiting order
+  std::vector<uint32_t> leaf_sizes;
+  size_t nodes_seen = 0;
+  int deepest = 0;
+
+  uint32_t Prim(uint32_t ref, uint32_t k) const {
+    uint32_t prim;
+    std::memcpy(&prim, LeafRow(wide.blocks.data(), ref, kPrimRow) + k, sizeof(prim));
+    return prim;
+  }
+
+  // Visits `ref`, which its parent bounds by [lo, hi]; checks what it can on the way.
+  void Visit(uint32_t ref, const float lo[3], const float hi[3], int depth) {
+    if (IsLeafRef(ref)) {
+      deepest = std::max(deepest, depth);
+      const uint32_t first = LeafFirstBlock(ref), count = LeafTriangleCount(ref);
+      ASSERT_GE(first, 1u) << "block 0 is the never-hit block";
+      ASSERT_LE(first + LeafBlocks(ref), wide.blocks.size());
+      ASSERT_EQ(LeafLanes(ref) % kTriBlockSize, 0u);
+      leaf_sizes.push_back(count);
+      for (uint32_t k = 0; k < LeafLanes(ref); ++k) {
+        const uint32_t prim = Prim(ref, k);
+        if (k >= count) {  // padding
+          EXPECT_EQ(prim, kPaddingPrim);
+          EXPECT_TRUE(std::isnan(LeafRow(wide.blocks.data(), ref, 0)[k]));
+          continue;
+        }
+        prims.push_back(prim);
+        float p[9];
+        bool finite = true;
+        for (int row = 0; row < 9; ++row) {
+          p[row] = LeafRow(wide.blocks.data(), ref, row)[k];
+          finite = finite && std::isfinite(p[row]);
+        }
+        if (!finite) continue;
+        for (int row = 0; row < 9; ++row) {
+          EXPECT_GE(p[row], lo[row % 3]);
+          EXPECT_LE(p[row], hi[row % 3]);
+        }
+      }
+      return;
+    }
+    ASSERT_LT(ref, wide.node_count);
+    ++nodes_seen;
+    const WideNode<N>& node = wide.Nodes<N>()[ref];
+    ASSERT_GE(node.child_count, 1u);
+    ASSERT_LE(node.child_count, uint32_t(N));
+    for (uint32_t k = 0; k < uint32_t(N); ++k) {
+      float clo[3], chi[3];
+      for (int a = 0; a < 3; ++a) {
+        clo[a] = node.bounds[a][k];
+        chi[a] = node.bounds[3 + a][k];
+      }
+      if (k >= node.child_count) {
+        EXPECT_EQ(node.child[k], kEmptyChild);
+        for (int a = 0; a < 3; ++a) {
+          EXPECT_EQ(clo[a], kInf);
+          EXPECT_EQ(chi[a], -kInf);
+        }
+        continue;
+      }
+      // A child's box lies within its parent's (empty boxes of never-hit triangles aside).
+      if (clo[0] <= chi[0]) {
+        for (int a = 0; a < 3; ++a) {
+          EXPECT_GE(clo[a], lo[a]);
+          EXPECT_LE(chi[a], hi[a]);
+        }
+      }
+      Visit(node.child[k], clo, chi, depth + 1);
+    }
+  }
+};
+
+template <int N>
+Walk<N> WalkTree(const WideBvh& wide) {
+  Walk<N> walk{wide, {}, {}, 0, 0};
+  const float lo[3] = {-kInf, -kInf, -kInf}, hi[3] = {kInf, kInf, kInf};
+  if (wide.root != kEmptyChild) walk.Visit(wide.root, lo, hi, 0);
+  return walk;
+}
+
+template <int N>
+void CheckCollapse(const MeshSoA& mesh, const CollapseOptions& options) {
+  const MeshSoA* list[] = {&mesh};
+  const BinaryScene binary = BuildBinary(list);
+  const WideBvh wide = CollapseBvh(binary.bvh, binary.tris, options);
+  EXPECT_EQ(wide.width, N);
+  const Walk<N> walk = WalkTree<N>(wide);
+  // Every triangle in exactly one leaf lane.
+  std::vector<uint32_t> prims = walk.prims;
+  std::sort(prims.begin(), prims.end());
+  ASSERT_EQ(prims.size(), mesh.TriangleCount());
+  for (size_t i = 0; i < prims.size(); ++i) ASSERT_EQ(prims[i], i);
+  EXPECT_EQ(walk.nodes_seen, wide.node_count);  // no unreachable nodes
+  EXPECT_EQ(walk.leaf_sizes.size(), wide.leaf_count);
+  EXPECT_EQ(wide.leaf_triangles, mesh.TriangleCount());
+  EXPECT_EQ(walk.deepest, wide.max_depth);
+  EXPECT_LE(wide.max_depth, binary.bvh.max_depth);
+  for (uint32_t s : walk.leaf_sizes) {
+    EXPECT_LE(s, std::max<uint32_t>(8, options.merge_leaf_triangles));
+  }
+  // The never-hit block that empty slots refer to.
+  for (uint32_t j = 0; j < uint32_t(kTriBlockSize); ++j) {
+    EXPECT_EQ(walk.Prim(kEmptyChild, j), kPaddingPrim);
+    EXPECT_TRUE(std::isnan(LeafRow(wide.blocks.data(), kEmptyChild, 5)[j]));
+  }
+  EXPECT_EQ(wide.View().nodes, static_cast<const void*>(wide.node_storage.data()));
+  EXPECT_EQ(reinterpret_cast<uintptr_t>(wide.node_storage.data()) % 64, 0u);
+}
+
+TEST(WideBvhTest, CollapseKeepsEveryTriangleOnceInsideItsBoxes) {
+  const MeshSoA soup = RandomSoup(5000, 31);
+  CheckCollapse<4>(soup, CollapseOptions{4});
+  CheckCollapse<8>(soup, CollapseOptions{8});
+  CheckCollapse<16>(soup, CollapseOptions{16});
+  CheckCollapse<8>(soup, CollapseOptions{8, 1});   // no merging: binary leaves as they are
+  CheckCollapse<8>(soup, CollapseOptions{8, 16});  // merging up to four blocks
+  const MeshSoA sphere = ClosedSphere(30, 60);
+  CheckCollapse<4>(sphere, CollapseOptions{4});
+  CheckCollapse<16>(sphere, CollapseOptions{16});
+}
+
+TEST(WideBvhTest, NodesFillUpWithChildren) {
+  const MeshSoA soup = RandomSoup(20000, 32);
+  const MeshSoA* list[] = {&soup};
+  const BinaryScene binary = BuildBinary(list);
+  double previous_sah = 1e30;
+  for (int width : kWideWidths) {
+    const WideBvh wide = CollapseBvh(binary.bvh, binary.tris, CollapseOptions{width});
+    // A node has fewer than N children only when none of them was left to open.
+    size_t children = 0;
+    for (size_t i = 0; i < wide.node_count; ++i) {
+      uint32_t count = 0;
+      const uint32_t* child = nullptr;
+      if (width == 4) {
+        count = wide.Nodes<4>()[i].child_count;
+        child = wide.Nodes<4>()[i].child;
+      } else if (width == 8) {
+        count = wide.Nodes<8>()[i].child_count;
+        child = wide.Nodes<8>()[i].child;
+      } else {
+        count = wide.Nodes<16>()[i].child_count;
+        child = wide.Nodes<16>()[i].child;
+      }
+      children += count;
+      if (count < uint32_t(width)) {
+        for (uint32_t k = 0; k < count; ++k) EXPECT_TRUE(IsLeafRef(child[k])) << width << " " << i;
+      }
+    }
+    EXPECT_EQ(children, wide.node_count + wide.leaf_count - 1) << width;  // a tree
+    // Wider nodes mean fewer levels and, with a wide node costing one step, a lower SAH.
+    EXPECT_GT(wide.sah_cost, 1.0);
+    EXPECT_LT(wide.sah_cost, previous_sah) << width;
+    previous_sah = wide.sah_cost;
+  }
+}
+
+TEST(WideBvhTest, TinyAndEmptyTrees) {
+  MeshSoA one;
+  Triangle(&one, Vertex(&one, {0, 0, 0}), Vertex(&one, {1, 0, 0}), Vertex(&one, {0, 1, 0}));
+  const MeshSoA* list[] = {&one};
+  const BinaryScene binary = BuildBinary(list);
+  for (int width : kWideWidths) {
+    const WideBvh wide = CollapseBvh(binary.bvh, binary.tris, CollapseOptions{width});
+    EXPECT_TRUE(IsLeafRef(wide.root));
+    EXPECT_EQ(LeafTriangleCount(wide.root), 1u);
+    EXPECT_EQ(wide.node_count, 0u);
+    EXPECT_EQ(wide.leaf_count, 1u);
+    const WideBvh empty = CollapseBvh(Bvh2{}, LeafTriangles{}, CollapseOptions{width});
+    EXPECT_EQ(empty.root, kEmptyChild);
+    EXPECT_EQ(empty.node_count, 0u);
+    EXPECT_EQ(empty.blocks.size(), 1u);
+  }
+}
+
+TEST(WideBvhTest, LayoutSizes) {
+  static_assert(alignof(WideNode<4>) == 64 && alignof(WideNode<16>) == 64);
+  EXPECT_EQ(sizeof(WideNode<4>), 128u);
+  EXPECT_EQ(sizeof(WideNode<8>), 256u);
+  EXPECT_EQ(sizeof(WideNode<16>), 512u);
+  EXPECT_EQ(sizeof(TriBlock), 160u);
+  EXPECT_EQ(LeafFirstBlock(MakeLeafRef(kMaxLeafBlock, 16)), kMaxLeafBlock);
+  EXPECT_EQ(LeafTriangleCount(MakeLeafRef(kMaxLeafBlock, 16)), 16u);
+  EXPECT_EQ(LeafTriangleCount(MakeLeafRef(7, 1)), 1u);
+  EXPECT_TRUE(IsLeafRef(kEmptyChild));
+  EXPECT_FALSE(IsLeafRef(kMaxLeafBlock));
+}
+
+TEST(WideBvhTest, FacadeStatsForEachWidth) {
+  const MeshSoA soup = RandomSoup(6000, 33);
+  const MeshSoA* list[] = {&soup};
+  const Accel binary = Accel::Build(list, AccelOptions{2});
+  EXPECT_EQ(binary.stats().bvh_width, 2);
+  for (int width : kWideWidths) {
+    const Accel accel = Accel::Build(list, AccelOptions{width});
+    const BvhStats& s = accel.stats();
+    EXPECT_EQ(s.bvh_width, width);
+    EXPECT_EQ(s.triangles, 6000u);
+    EXPECT_EQ(s.bytes_per_node, uint64_t(32 * width));
+    EXPECT_GT(s.leaf_nodes, s.interior_nodes);
+    EXPECT_GT(s.avg_tris_per_leaf, 2.0);  // small binary leaves merged
+    EXPECT_LE(s.avg_tris_per_leaf, double(kMaxLeafTriangles));
+    // Nodes, plus at least one 160-byte block per leaf and the never-hit block.
+    EXPECT_GE(s.bvh_bytes, s.interior_nodes * s.bytes_per_node + (s.leaf_nodes + 1) * 160);
+    // Merged leaves cost more triangle tests than the binary tree's (what the SAH counts),
+    // and save node visits (what it underrates): no order between the two is implied.
+    EXPECT_GT(s.sah_cost, 1.0);
+    EXPECT_LT(s.sah_cost, 6000.0);
+    EXPECT_LT(s.max_depth, binary.stats().max_depth);
+    EXPECT_GT(s.build_ms, 0.0);
+  }
+}
+
+TEST(WideBvhTest, SameTreeForAnyThreadCount) {
+  const MeshSoA soup = RandomSoup(30000, 34);
+  const MeshSoA* list[] = {&soup};
+  BvhStats stats[2];
+  for (int threads : {1, 2}) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] { stats[threads - 1] = Accel::Build(list, AccelOptions{8}).stats(); });
+  }
+  EXPECT_EQ(stats[0].interior_nodes, stats[1].interior_nodes);
+  EXPECT_EQ(stats[0].leaf_nodes, stats[1].leaf_nodes);
+  EXPECT_EQ(stats[0].sah_cost, stats[1].sah_cost);
+  EXPECT_EQ(stats[0].max_depth, stats[1].max_depth);
+}
+
+}  // namespace
+}  // namespace lanes

@@ -1,0 +1,378 @@
+#pragma once
+// Generated meshes and ray sets for the wide-BVH and SIMD kernel tests, and the comparison
+// of a batch's answers with the brute-force reference.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <span>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "accel/accel.h"
+#include "accel/binned_sah_builder.h"
+#include "accel/brute_force.h"
+#include "accel/leaf_triangles.h"
+#include "accel/ray_batch.h"
+#include "core/rng.h"
+#include "geometry/mesh_soa.h"
+#include "simd/simd_targets.h"
+
+namespace lanes::wide_testing {
+
+inline constexpr float kInf = std::numeric_limits<float>::infinity();
+inline constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// ---- Meshes ---------------------------------------------------------------------------------
+
+inline uint32_t Vertex(MeshSoA* m, Vec3 p) {
+  m->px.push_back(p.x);
+  m->py.push_back(p.y);
+  m->pz.push_back(p.z);
+  return uint32_t(m->px.size() - 1);
+}
+
+inline void Triangle(MeshSoA* m, uint32_t a, uint32_t b, uint32_t c) {
+  m->i0.push_back(a);
+  m->i1.push_back(b);
+  m->i2.push_back(c);
+}
+
+inline Vec3 Uniform3(Pcg32& rng) { return {rng.NextFloat(), rng.NextFloat(), rng.NextFloat()}; }
+
+inline Vec3 OnSphere(Pcg32& rng) {
+  const float z = 2.0f * rng.NextFloat() - 1.0f;
+  const float phi = 6.2831853f * rng.NextFloat();
+  const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+/// `n` unconnected triangles of edge about `size` in origin + [0, scale]^3.
+inline MeshSoA RandomSoup(size_t n, uint64_t seed, float scale = 1.0f, Vec3 origin = Vec3(0.0f),
+                          float size = 0.12f) {
+  Pcg32 rng(seed, 17);
+  MeshSoA m;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3 c = Uniform3(rng);
+    uint32_t v[3];
+    for (uint32_t& k : v)
+      k = Vertex(&m, origin + (c + (Uniform3(rng) - Vec3(0.5f)) * size) * scale);
+    Triangle(&m, v[0], v[1], v[2]);
+  }
+  return m;
+}
+
+/// The closed surface of [-1, 1]^3 with k x k quads per face and shared vertices, so the
+/// edges between triangles, and between faces, are shared exactly.
+inline MeshSoA ClosedCube(int k) {
+  MeshSoA m;
+  std::map<std::tuple<int, int, int>, uint32_t> ids;
+  auto at = [&](int x, int y, int z) {
+    auto [it, fresh] = ids.try_emplace({x, y, z}, 0u);
+    if (fresh) {
+      it->second = Vertex(&m, {2.0f * float(x) / float(k) - 1.0f, 2.0f * float(y) / float(k) - 1.0f,
+                               2.0f * float(z) / float(k) - 1.0f});
+    }
+    return it->second;
+  };
+  for (int axis = 0; axis < 3; ++axis) {
+    for (int side : {0, k}) {
+      for (int a = 0; a < k; ++a) {
+        for (int b = 0; b < k; ++b) {
+          auto corner = [&](int u, int v) {
+            int c[3];
+            c[axis] = side;
+            c[(axis + 1) % 3] = u;
+            c[(axis + 2) % 3] = v;
+            return at(c[0], c[1], c[2]);
+          };
+          Triangle(&m, corner(a, b), corner(a + 1, b), corner(a + 1, b + 1));
+          Triangle(&m, corner(a, b), corner(a + 1, b + 1), corner(a, b + 1));
+        }
+      }
+    }
+  }
+  return m;
+}
+
+/// A closed latitude-longitude sphere of radius 1: `rings` x `segments` quads, poles shared.
+inline MeshSoA ClosedSphere(int rings, int segments) {
+  MeshSoA m;
+  const uint32_t north = Vertex(&m, {0, 0, 1});
+  std::vector<uint32_t> ring_start;
+  for (int r = 1; r < rings; ++r) {
+    const float theta = 3.14159265f * float(r) / float(rings);
+    ring_start.push_back(uint32_t(m.VertexCount()));
+    for (int s = 0; s < segments; ++s) {
+      const float phi = 6.2831853f * float(s) / float(segments);
+      Vertex(&m,
+             {std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta)});
+    }
+  }
+  const uint32_t south = Vertex(&m, {0, 0, -1});
+  auto ring = [&](int r, int s) { return ring_start[size_t(r)] + uint32_t(s % segments); };
+  for (int s = 0; s < segments; ++s) {
+    Triangle(&m, north, ring(0, s), ring(0, s + 1));
+    Triangle(&m, south, ring(rings - 2, s + 1), ring(rings - 2, s));
+  }
+  for (int r = 0; r + 1 < rings - 1; ++r) {
+    for (int s = 0; s < segments; ++s) {
+      Triangle(&m, ring(r, s), ring(r + 1, s), ring(r + 1, s + 1));
+      Triangle(&m, ring(r, s), ring(r + 1, s + 1), ring(r, s + 1));
+    }
+  }
+  return m;
+}
+
+/// A g x g grid of unit quads in the z = 0 plane (integer coordinates: rays along lattice
+/// lines hit shared edges and vertices exactly).
+inline MeshSoA FlatGrid(int g) {
+  MeshSoA m;
+  for (int y = 0; y <= g; ++y)
+    for (int x = 0; x <= g; ++x) Vertex(&m, {float(x), float(y), 0.0f});
+  for (int y = 0; y < g; ++y) {
+    for (int x = 0; x < g; ++x) {
+      const uint32_t a = uint32_t(y * (g + 1) + x), b = a + 1, c = a + uint32_t(g + 1), d = c + 1;
+      Triangle(&m, a, b, d);
+      Triangle(&m, a, d, c);
+    }
+  }
+  return m;
+}
+
+// ---- Rays -----------------------------------------------------------------------------------
+
+inline BBox BoundsOf(std::span<const MeshSoA* const> meshes) {
+  BBox b;
+  for (const MeshSoA* m : meshes) b.Extend(m->Bounds());
+  return b;
+}
+
+/// From a shell around `b` (grown by its size) towards random points in it, with varied
+/// direction lengths; every fourth ray gets a short [tnear, tfar].
+inline std::vector<Ray> TowardsBox(const BBox& b, size_t n, uint64_t seed) {
+  Pcg32 rng(seed, 23);
+  const Vec3 e = b.Extent();
+  std::vector<Ray> rays;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3 from = b.min - e + Uniform3(rng) * e * 3.0f;
+    const Vec3 to = b.min + Uniform3(rng) * e;
+    Ray r{from, (to - from) * (0.3f + 3.0f * rng.NextFloat())};
+    if (i % 4 == 3) {
+      r.tnear = 0.2f * rng.NextFloat();
+      r.tfar = r.tnear + 0.8f * rng.NextFloat();
+    }
+    rays.push_back(r);
+  }
+  return rays;
+}
+
+/// From random points inside `b`, uniformly random directions.
+inline std::vector<Ray> FromInside(const BBox& b, size_t n, uint64_t seed) {
+  Pcg32 rng(seed, 29);
+  std::vector<Ray> rays;
+  for (size_t i = 0; i < n; ++i)
+    rays.push_back({b.min + Uniform3(rng) * b.Extent(), OnSphere(rng)});
+  return rays;
+}
+
+/// Rays with one or two direction components exactly +0 or -0.
+inline std::vector<Ray> AxisAligned(const BBox& b, size_t n, uint64_t seed) {
+  Pcg32 rng(seed, 31);
+  std::vector<Ray> rays;
+  for (size_t i = 0; i < n; ++i) {
+    Vec3 d = OnSphere(rng);
+    for (size_t z = 0; z < 1 + i % 2; ++z) d[int((i / 2 + z) % 3)] = (i / 3) % 2 ? -0.0f : 0.0f;
+    if (d.x == 0 && d.y == 0 && d.z == 0) d.z = -1.0f;
+    rays.push_back({b.min - b.Extent() * 0.25f + Uniform3(rng) * b.Extent() * 1.5f, d});
+  }
+  return rays;
+}
+
+/// A pinhole camera's rays, `w` x `h` in row order, from `eye` through a window centred on
+/// `at`: coherent neighbours, as the renderer's camera batches are.
+inline std::vector<Ray> Pinhole(Vec3 eye, Vec3 at, Vec3 up, float fov_tan, int w, int h) {
+  const Vec3 f = Normalize(at - eye), r = Normalize(Cross(f, up)), u = Cross(r, f);
+  std::vector<Ray> rays;
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const float sx = (2.0f * (float(x) + 0.5f) / float(w) - 1.0f) * fov_tan;
+      const float sy = (1.0f - 2.0f * (float(y) + 0.5f) / float(h)) * fov_tan;
+      rays.push_back({eye, f + r * sx + u * sy});
+    }
+  }
+  return rays;
+}
+
+/// `rays` with invalid ones interleaved: tfar < tnear, NaN or infinite components, a zero
+/// direction, NaN interval ends. All of them must miss.
+inline std::vector<Ray> WithInvalid(const std::vector<Ray>& rays) {
+  std::vector<Ray> out;
+  for (size_t i = 0; i < rays.size(); ++i) {
+    out.push_back(rays[i]);
+    if (i % 3 != 0) continue;
+    Ray bad = rays[i];
+    switch ((i / 3) % 8) {
+      case 0:
+        bad.tnear = 1.0f, bad.tfar = 0.5f;
+        break;
+      case 1:
+        bad.origin.y = kNaN;
+        break;
+      case 2:
+        bad.direction.x = kNaN;
+        break;
+      case 3:
+        bad.direction.z = kInf;
+        break;
+      case 4:
+        bad.origin.x = -kInf;
+        break;
+      case 5:
+        bad.direction = Vec3(0.0f);
+        break;
+      case 6:
+        bad.tnear = kNaN;
+        break;
+      default:
+        bad.tfar = kNaN;
+        break;
+    }
+    out.push_back(bad);
+  }
+  return out;
+}
+
+inline RayBatch ToRayBatch(const std::vector<Ray>& rays) {
+  RayBatch batch;
+  batch.Resize(rays.size());
+  for (size_t i = 0; i < rays.size(); ++i) batch.Set(i, rays[i]);
+  return batch;
+}
+
+// ---- Building without the facade -------------------------------------------------------------
+
+/// The binary tree and leaf triangles of `meshes`, as the facade builds them.
+struct BinaryScene {
+  Bvh2 bvh;
+  LeafTriangles tris;
+};
+
+inline BinaryScene BuildBinary(std::span<const MeshSoA* const> meshes,
+                               const BinnedSahConfig& config = {}) {
+  const std::vector<uint32_t> offsets = MeshTriangleOffsets(meshes);
+  TreeVector<BBox> boxes(offsets.back());
+  TreeVector<Vec3> centroids(offsets.back());
+  for (size_t k = 0; k < meshes.size(); ++k) {
+    const MeshSoA& m = *meshes[k];
+    for (size_t i = 0; i < m.TriangleCount(); ++i) {
+      const Vec3 a = m.Position(m.i0[i]), b = m.Position(m.i1[i]), c = m.Position(m.i2[i]);
+      BBox box;
+      Vec3 centroid(0.0f);
+      if (IsFinite(a) && IsFinite(b) && IsFinite(c)) {
+        box.Extend(a);
+        box.Extend(b);
+        box.Extend(c);
+        centroid = a * (1.0f / 3.0f) + b * (1.0f / 3.0f) + c * (1.0f / 3.0f);
+      }
+      boxes[offsets[k] + i] = box;
+      centroids[offsets[k] + i] = centroid;
+    }
+  }
+  BinaryScene s;
+  s.bvh = BuildBinnedSah(boxes, centroids, config);
+  s.tris = PackLeafTriangles(meshes, offsets, s.bvh.prim_indices);
+  return s;
+}
+
+// ---- Comparing with the reference ------------------------------------------------------------
+
+/// The reference's answers for a ray set.
+struct Reference {
+  RayBatch rays;
+  HitBatch hits;
+  std::vector<uint8_t> occluded;
+};
+
+inline Reference MakeReference(std::span<const MeshSoA* const> meshes,
+                               const std::vector<Ray>& rays) {
+  Reference ref;
+  ref.rays = ToRayBatch(rays);
+  BruteForceIntersect(meshes, ref.rays, &ref.hits);
+  BruteForceOccluded(meshes, ref.rays, &ref.occluded);
+  return ref;
+}
+
+/// Counts of what a comparison saw, so a test can insist its rays did hit things.
+struct Agreement {
+  size_t hits = 0, occluded = 0, ties = 0;
+};
+
+/// Closest hits must equal the reference's (t, u, v, prim), except at a tie: another prim at
+/// the same t within 1e-6 relative, both hits. Any-hit answers must be equal. Reports at
+/// most a few failures per call.
+inline Agreement ExpectSameAnswers(const Reference& ref, const HitBatch& hits,
+                                   const std::vector<uint8_t>& occluded, const std::string& what) {
+  Agreement a;
+  EXPECT_EQ(hits.size(), ref.rays.size()) << what;
+  EXPECT_EQ(occluded.size(), ref.rays.size()) << what;
+  if (hits.size() != ref.rays.size() || occluded.size() != ref.rays.size()) return a;
+  int failures = 0;
+  for (size_t i = 0; i < ref.rays.size() && failures < 5; ++i) {
+    const HitBatch& want = ref.hits;
+    bool ok = occluded[i] == ref.occluded[i];
+    if (hits.prim[i] == want.prim[i]) {
+      ok = ok && (hits.prim[i] == kInvalidPrim
+                      ? hits.t[i] == kInf && hits.u[i] == 0.0f && hits.v[i] == 0.0f
+                      : hits.t[i] == want.t[i] && hits.u[i] == want.u[i] && hits.v[i] == want.v[i]);
+    } else {
+      const bool tie = hits.prim[i] != kInvalidPrim && want.prim[i] != kInvalidPrim &&
+                       std::fabs(hits.t[i] - want.t[i]) <= 1e-6f * std::fabs(want.t[i]);
+      ok = ok && tie;
+      a.ties += tie;
+    }
+    a.hits += want.prim[i] != kInvalidPrim;
+    a.occluded += ref.occluded[i];
+    if (!ok) {
+      ++failures;
+      const Ray r = ref.rays.Get(i);
+      ADD_FAILURE() << what << ": ray " << i << " o=(" << r.origin.x << ", " << r.origin.y << ", "
+                    << r.origin.z << ") d=(" << r.direction.x << ", " << r.direction.y << ", "
+                    << r.direction.z << ") [" << r.tnear << ", " << r.tfar << "]: got prim "
+                    << hits.prim[i] << " t " << hits.t[i] << " u " << hits.u[i] << " v "
+                    << hits.v[i] << " occluded " << int(occluded[i]) << ", want prim "
+                    << want.prim[i] << " t " << want.t[i] << " u " << want.u[i] << " v "
+                    << want.v[i] << " occluded " << int(ref.occluded[i]);
+    }
+  }
+  return a;
+}
+
+/// Runs `body(name)` with dynamic dispatch forced to each SIMD target this machine runs,
+/// restoring "auto" afterwards even when the body fails.
+template <typename Body>
+void ForEachSimdTarget(Body&& body) {
+  struct Restore {
+    ~Restore() { ForceSimdTarget("auto"); }
+  } restore;
+  const std::vector<std::string> names = AvailableSimdTargetNames();
+  ASSERT_FALSE(names.empty());
+  for (const std::string& name : names) {
+    ASSERT_TRUE(ForceSimdTarget(name)) << name;
+    SCOPED_TRACE("SIMD target " + name);
+    body(name);
+  }
+}
+
+inline constexpr int kWideWidths[] = {4, 8, 16};
+inline constexpr TraceKernel kAllKernels[] = {TraceKernel::kSingle,  TraceKernel::kPacket4,
+                                              TraceKernel::kPacket8, TraceKernel::kPacket16,
+                                              TraceKernel::kHybrid,  TraceKernel::kAuto};
+
+}  // namespace lanes::wide_testing
