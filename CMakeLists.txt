@@ -33,6 +33,9 @@ endfunction()
 
 lanes_layer(lanes_core src/core TBB::tbb)
 lanes_layer(lanes_simd simd lanes_core hwy::hwy)
+# The kernels must round exactly like the scalar reference (bit-identical hits, watertight
+# edges): no fused multiply-adds behind our back.
+target_compile_options(lanes_simd PRIVATE -ffp-contract=off)
 lanes_layer(lanes_geometry src/geometry lanes_core tinyobjloader::tinyobjloader)
 lanes_layer(lanes_accel src/accel lanes_geometry lanes_simd TBB::tbb)
 lanes_layer(lanes_io src/io lanes_core OpenEXR::OpenEXR PNG::PNG)

@@ -11,6 +11,8 @@ PerspectiveCamera::PerspectiveCamera(int width, int height, float fov_degrees, f
   inv_cot_ = std::tan(0.5f * fov_degrees * kPi / 180.0f);
   aspect_ = float(width) / float(height);
   origin_ = to_world_.ApplyPoint(Vec3(0, 0, 0));
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) linear_[3 * r + c] = float(to_world_.matrix()(r, c));
 }
 
 Ray PerspectiveCamera::GenerateRay(Vec2 s) const {
@@ -20,7 +22,9 @@ Ray PerspectiveCamera::GenerateRay(Vec2 s) const {
   const float inv_z = 1.0f / d.z;
   Ray ray;
   ray.origin = origin_;
-  ray.direction = Normalize(to_world_.ApplyVector(d));
+  const float* m = linear_;
+  ray.direction = Normalize(Vec3(m[0] * d.x + m[1] * d.y + m[2] * d.z, m[3] * d.x + m[4] * d.y + m[5] * d.z,
+                                 m[6] * d.x + m[7] * d.y + m[8] * d.z));
   ray.tnear = near_clip_ * inv_z;
   ray.tfar = far_clip_ * inv_z;
   return ray;

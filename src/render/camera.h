@@ -36,6 +36,7 @@ class PerspectiveCamera {
   float inv_cot_ = 0, aspect_ = 1;
   Transform to_world_;
   Vec3 origin_;
+  float linear_[9];  // to_world's 3x3 part in float: GenerateRay runs once per sample
 };
 
 }  // namespace lanes
