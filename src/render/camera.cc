@@ -1,5 +1,6 @@
 #include "render/camera.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace lanes {
@@ -13,20 +14,32 @@ PerspectiveCamera::PerspectiveCamera(int width, int height, float fov_degrees, f
   origin_ = to_world_.ApplyPoint(Vec3(0, 0, 0));
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) linear_[3 * r + c] = float(to_world_.matrix()(r, c));
+  // Orthonormal columns (lookat gives these) need no renormalisation after the transform.
+  double worst = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) {
+      double d = 0;
+      for (int r = 0; r < 3; ++r) d += to_world_.matrix()(r, a) * to_world_.matrix()(r, b);
+      worst = std::max(worst, std::fabs(d - (a == b ? 1.0 : 0.0)));
+    }
+  rigid_ = worst < 1e-6;
 }
 
 Ray PerspectiveCamera::GenerateRay(Vec2 s) const {
   Vec3 d((1.0f - 2.0f * s.x / float(width_)) * inv_cot_,
          (1.0f - 2.0f * s.y / float(height_)) * inv_cot_ / aspect_, 1.0f);
-  d = Normalize(d);
-  const float inv_z = 1.0f / d.z;
+  // d has z = 1, so the unit direction's z is 1/|d| and [near, far]/dz = [near, far]·|d|.
+  const float length = Length(d);
+  d = d * (1.0f / length);
+  const float* m = linear_;
+  Vec3 w(m[0] * d.x + m[1] * d.y + m[2] * d.z, m[3] * d.x + m[4] * d.y + m[5] * d.z,
+         m[6] * d.x + m[7] * d.y + m[8] * d.z);
+  if (!rigid_) w = Normalize(w);
   Ray ray;
   ray.origin = origin_;
-  const float* m = linear_;
-  ray.direction = Normalize(Vec3(m[0] * d.x + m[1] * d.y + m[2] * d.z, m[3] * d.x + m[4] * d.y + m[5] * d.z,
-                                 m[6] * d.x + m[7] * d.y + m[8] * d.z));
-  ray.tnear = near_clip_ * inv_z;
-  ray.tfar = far_clip_ * inv_z;
+  ray.direction = w;
+  ray.tnear = near_clip_ * length;
+  ray.tfar = far_clip_ * length;
   return ray;
 }
 

@@ -37,6 +37,7 @@ class PerspectiveCamera {
   Transform to_world_;
   Vec3 origin_;
   float linear_[9];  // to_world's 3x3 part in float: GenerateRay runs once per sample
+  bool rigid_ = false;  // linear_ is a rotation, so it keeps unit vectors unit
 };
 
 }  // namespace lanes

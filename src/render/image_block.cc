@@ -4,6 +4,20 @@
 #include <cmath>
 
 namespace lanes {
+namespace {
+
+// floor/ceil without libm calls: the baseline x86-64 target has no SSE4.1 round instruction,
+// so std::floor would be a function call, four of them per splatted sample.
+inline int FloorToInt(float x) {
+  const int i = int(x);
+  return float(i) > x ? i - 1 : i;
+}
+inline int CeilToInt(float x) {
+  const int i = int(x);
+  return float(i) < x ? i + 1 : i;
+}
+
+}  // namespace
 
 ImageBlock::ImageBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter)
     : x0_(x0), y0_(y0), width_(width), height_(height),
@@ -13,12 +27,12 @@ ImageBlock::ImageBlock(int x0, int y0, int width, int height, const Reconstructi
 
 void ImageBlock::Put(Vec2 pos, Vec3 radiance) {
   // Pixel centres are at i + 0.5; move to stored coordinates where centre i sits at i.
-  const float px = pos.x - 0.5f - float(x0())  , py = pos.y - 0.5f - float(y0());
+  const float px = pos.x - 0.5f - float(x0()), py = pos.y - 0.5f - float(y0());
   const float r = filter_->radius();
-  const int xmin = std::max(0, int(std::ceil(px - r)));
-  const int xmax = std::min(stored_width() - 1, int(std::floor(px + r)));
-  const int ymin = std::max(0, int(std::ceil(py - r)));
-  const int ymax = std::min(stored_height() - 1, int(std::floor(py + r)));
+  const int xmin = std::max(0, CeilToInt(px - r));
+  const int xmax = std::min(stored_width() - 1, FloorToInt(px + r));
+  const int ymin = std::max(0, CeilToInt(py - r));
+  const int ymax = std::min(stored_height() - 1, FloorToInt(py + r));
   float wx[16];
   const int nx = std::min(16, xmax - xmin + 1);
   for (int i = 0; i < nx; ++i) wx[i] = filter_->EvalTabulated(float(xmin + i) - px);
