@@ -8,7 +8,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Never -march=native: Highway compiles every x86 target into one binary and picks at run time.
+# No host-specific -march flag: Highway compiles every x86 target into one binary and picks at run time.
 # -Wno-restrict: GCC 12 false positives inside std::string concatenation (GCC bug 105651).
 add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
 
