@@ -257,7 +257,7 @@ HWY_NOINLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* block
           iz = hn::Set(d, r.inv_dir[2]);
   const V tnear = hn::Set(d, r.tnear);
   // Rows of WideNode::bounds holding each axis's entry and exit planes for this ray.
-  const int near_x = r.neg[0] ? 3 : 0, near_y = r.neg[1] ? 4 : 1, near_z = r.neg[2] ? 5 : 2;
+  const int near_x = r.near_is_hi[0] ? 3 : 0, near_y = r.near_is_hi[1] ? 4 : 1, near_z = r.near_is_hi[2] ? 5 : 2;
   const int far_x = 3 - near_x, far_y = 5 - near_y, far_z = 7 - near_z;
 
   struct Entry {
@@ -411,7 +411,7 @@ HWY_INLINE PreparedRay RayOfLane(const Packet<K>& p, int l) {
   r.inv_dir[0] = p.ix[l];
   r.inv_dir[1] = p.iy[l];
   r.inv_dir[2] = p.iz[l];
-  for (int a = 0; a < 3; ++a) r.neg[a] = std::signbit(r.inv_dir[a]) ? 1 : 0;
+  for (int a = 0; a < 3; ++a) r.near_is_hi[a] = std::signbit(r.inv_dir[a]) ? 1 : 0;
   const int cls = p.shear_class[l];
   r.kx = kShearAxes[cls][0];
   r.ky = kShearAxes[cls][1];

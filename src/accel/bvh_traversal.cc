@@ -5,29 +5,9 @@
 namespace lanes {
 
 bool PrepareRay(const Ray& ray, PreparedRay* out) {
-  const Vec3 o = ray.origin, d = ray.direction;
-  // NaN intervals fail the >= comparison; tfar = +inf and tnear = -inf stay valid.
-  if (!(ray.tfar >= ray.tnear) || !IsFinite(o) || !IsFinite(d)) return false;
-  if (d.x == 0.0f && d.y == 0.0f && d.z == 0.0f) return false;
-  for (int a = 0; a < 3; ++a) {
-    out->org[a] = o[a];
-    out->inv_dir[a] = 1.0f / d[a];
-    out->near_is_hi[a] = std::signbit(d[a]) ? 1 : 0;
-  }
-  const Vec3 ad = Abs(d);
-  int kz = (ad.x >= ad.y && ad.x >= ad.z) ? 0 : (ad.y >= ad.z ? 1 : 2);
-  int kx = (kz + 1) % 3;
-  int ky = (kx + 1) % 3;
-  if (d[kz] < 0.0f) std::swap(kx, ky);
-  out->kx = kx;
-  out->ky = ky;
-  out->kz = kz;
-  out->sx = d[kx] / d[kz];
-  out->sy = d[ky] / d[kz];
-  out->sz = 1.0f / d[kz];
-  out->tnear = ray.tnear;
-  out->tfar = ray.tfar;
-  return true;
+  const float o[3] = {ray.origin.x, ray.origin.y, ray.origin.z};
+  const float d[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
+  return PrepareRay(o, d, ray.tnear, ray.tfar, out);
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include "accel/bvh2.h"
 #include "accel/leaf_triangles.h"
 #include "accel/ray_batch.h"
+#include "simd/prepared_ray.h"
 
 namespace lanes {
 
@@ -22,18 +23,6 @@ struct TriangleHit {
   uint32_t prim = kInvalidPrim;
 
   bool Hit() const { return prim != kInvalidPrim; }
-};
-
-/// A ray with everything the box and triangle tests precompute per ray.
-struct PreparedRay {
-  float org[3];
-  float inv_dir[3];   ///< 1 / d, +-inf for a +-0 component
-  int near_is_hi[3];  ///< 1 where the direction's sign bit is set: that slab is entered at hi
-  // Woop et al.'s shear: kz is the dominant axis, kx/ky the others (swapped for a negative
-  // dz to keep the winding), s = (dx / dz, dy / dz, 1 / dz) in that permuted frame.
-  int kx, ky, kz;
-  float sx, sy, sz;
-  float tnear, tfar;
 };
 
 /// Fills `out` from `ray`. Returns false for rays that must miss everything: a NaN or infinite

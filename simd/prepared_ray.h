@@ -1,0 +1,51 @@
+#pragma once
+// Per-ray set-up shared by the scalar reference traversal (src/accel) and every SIMD kernel
+// (simd/): the slab-test reciprocals and the shear of the watertight triangle test. One
+// definition, so all of them see bit-identical numbers. Plain C++.
+
+#include <cmath>
+#include <utility>
+
+namespace lanes {
+
+/// One ray, ready for the box and triangle tests.
+struct PreparedRay {
+  float org[3];
+  float inv_dir[3];   ///< 1 / d, +-inf for a +-0 component (its sign the direction's sign bit)
+  int near_is_hi[3];  ///< 1 where the direction's sign bit is set: that slab is entered at hi
+  // Woop, Benthin, Wald 2013: kz is the dominant axis, kx, ky the others (swapped for a
+  // negative d[kz] to keep the winding), s = (d[kx] / d[kz], d[ky] / d[kz], 1 / d[kz]).
+  int kx, ky, kz;
+  float sx, sy, sz;
+  float tnear, tfar;
+};
+
+/// Fills `out`. Returns false for rays that must miss everything: tfar < tnear or either NaN,
+/// a non-finite origin or direction component, or a zero direction.
+inline bool PrepareRay(const float o[3], const float d[3], float tnear, float tfar, PreparedRay* out) {
+  if (!(tfar >= tnear)) return false;
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(o[a]) || !std::isfinite(d[a])) return false;
+  if (d[0] == 0.0f && d[1] == 0.0f && d[2] == 0.0f) return false;
+  for (int a = 0; a < 3; ++a) {
+    out->org[a] = o[a];
+    out->inv_dir[a] = 1.0f / d[a];
+    out->near_is_hi[a] = std::signbit(d[a]) ? 1 : 0;
+  }
+  const float ax = std::fabs(d[0]), ay = std::fabs(d[1]), az = std::fabs(d[2]);
+  const int kz = (ax >= ay && ax >= az) ? 0 : (ay >= az ? 1 : 2);
+  int kx = (kz + 1) % 3;
+  int ky = (kx + 1) % 3;
+  if (d[kz] < 0.0f) std::swap(kx, ky);
+  out->kx = kx;
+  out->ky = ky;
+  out->kz = kz;
+  out->sx = d[kx] / d[kz];
+  out->sy = d[ky] / d[kz];
+  out->sz = 1.0f / d[kz];
+  out->tnear = tnear;
+  out->tfar = tfar;
+  return true;
+}
+
+}  // namespace lanes
