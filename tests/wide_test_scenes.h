@@ -19,6 +19,7 @@
 #include "accel/binned_sah_builder.h"
 #include "accel/brute_force.h"
 #include "accel/leaf_triangles.h"
+#include "accel/primitive_bounds.h"
 #include "accel/ray_batch.h"
 #include "core/rng.h"
 #include "geometry/mesh_soa.h"
@@ -267,24 +268,9 @@ struct BinaryScene {
 inline BinaryScene BuildBinary(std::span<const MeshSoA* const> meshes,
                                const BinnedSahConfig& config = {}) {
   const std::vector<uint32_t> offsets = MeshTriangleOffsets(meshes);
-  TreeVector<BBox> boxes(offsets.back());
-  TreeVector<Vec3> centroids(offsets.back());
-  for (size_t k = 0; k < meshes.size(); ++k) {
-    const MeshSoA& m = *meshes[k];
-    for (size_t i = 0; i < m.TriangleCount(); ++i) {
-      const Vec3 a = m.Position(m.i0[i]), b = m.Position(m.i1[i]), c = m.Position(m.i2[i]);
-      BBox box;
-      Vec3 centroid(0.0f);
-      if (IsFinite(a) && IsFinite(b) && IsFinite(c)) {
-        box.Extend(a);
-        box.Extend(b);
-        box.Extend(c);
-        centroid = a * (1.0f / 3.0f) + b * (1.0f / 3.0f) + c * (1.0f / 3.0f);
-      }
-      boxes[offsets[k] + i] = box;
-      centroids[offsets[k] + i] = centroid;
-    }
-  }
+  TreeVector<BBox> boxes;
+  TreeVector<Vec3> centroids;
+  ComputePrimitiveBounds(meshes, offsets, &boxes, &centroids);
   BinaryScene s;
   s.bvh = BuildBinnedSah(boxes, centroids, config);
   s.tris = PackLeafTriangles(meshes, offsets, s.bvh.prim_indices);
