@@ -18,6 +18,7 @@
 #include "app/json_writer.h"
 #include "app/progress_bar.h"
 #include "app/stats_report.h"
+#include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "core/timer.h"
@@ -93,16 +94,7 @@ std::pair<std::string, std::string> OutputPaths(const RenderArgs& args) {
 }
 
 void WriteTextFile(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out || !(out << text << "\n") || !out.flush()) {
-      std::error_code ignored;
-      std::filesystem::remove(tmp, ignored);
-      throw Error(SourceLocation{path}, "cannot write file");
-    }
-  }
-  std::filesystem::rename(tmp, path);
+  WriteFileAtomically(path, [&](std::ostream& out) { return bool(out << text << "\n"); });
 }
 
 std::optional<tbb::global_control> LimitThreads(int threads) {

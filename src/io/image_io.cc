@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace lanes {
@@ -83,8 +84,8 @@ void WritePng(const std::string& path, const RgbImage& image) {
 }
 
 void WriteImagePair(const std::string& exr_path, const std::string& png_path, const RgbImage& image) {
-  const std::string suffix = ".tmp-" + std::to_string(::getpid());
-  const std::string exr_tmp = exr_path + suffix, png_tmp = png_path + suffix;
+  // The libraries write by file name, so the pair shares the temporary naming, not the writer.
+  const std::string exr_tmp = TemporaryPathFor(exr_path), png_tmp = TemporaryPathFor(png_path);
   try {
     WriteExr(exr_tmp, image);
     WritePng(png_tmp, image);

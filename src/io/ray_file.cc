@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 
+#include "core/atomic_file.h"
 #include "core/error.h"
 
 namespace lanes {
@@ -73,35 +74,20 @@ void WriteRecords(const std::string& path, const char magic[4], const Header& he
                   size_t record_bytes, Encode&& encode) {
   LANES_CHECK((header.width == 0 && header.height == 0) ||
               uint64_t(header.width) * header.height == header.count);
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  bool ok = false;
-  int saved_errno = 0;
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (out) {
-      unsigned char head[kHeaderBytes];
-      EncodeHeader(magic, header, head);
-      out.write(reinterpret_cast<const char*>(head), kHeaderBytes);
-      // Encoded in chunks: a record-at-a-time write is slow, a whole-file buffer wasteful.
-      constexpr size_t kChunkRecords = 4096;
-      std::vector<unsigned char> chunk(kChunkRecords * record_bytes);
-      for (size_t begin = 0; begin < header.count && out; begin += kChunkRecords) {
-        const size_t end = std::min<size_t>(header.count, begin + kChunkRecords);
-        for (size_t i = begin; i < end; ++i) encode(i, &chunk[(i - begin) * record_bytes]);
-        out.write(reinterpret_cast<const char*>(chunk.data()), std::streamsize((end - begin) * record_bytes));
-      }
-      out.flush();
-      ok = bool(out);
+  WriteFileAtomically(path, [&](std::ostream& out) {
+    unsigned char head[kHeaderBytes];
+    EncodeHeader(magic, header, head);
+    out.write(reinterpret_cast<const char*>(head), kHeaderBytes);
+    // Encoded in chunks: a record-at-a-time write is slow, a whole-file buffer wasteful.
+    constexpr size_t kChunkRecords = 4096;
+    std::vector<unsigned char> chunk(kChunkRecords * record_bytes);
+    for (size_t begin = 0; begin < header.count && out; begin += kChunkRecords) {
+      const size_t end = std::min<size_t>(header.count, begin + kChunkRecords);
+      for (size_t i = begin; i < end; ++i) encode(i, &chunk[(i - begin) * record_bytes]);
+      out.write(reinterpret_cast<const char*>(chunk.data()), std::streamsize((end - begin) * record_bytes));
     }
-    saved_errno = errno;
-  }
-  std::error_code ec;
-  if (ok) std::filesystem::rename(tmp, path, ec);
-  if (!ok || ec) {
-    std::filesystem::remove(tmp, ec);
-    Fail(path, std::string("cannot write file: ") +
-                   (saved_errno != 0 ? std::strerror(saved_errno) : "I/O error"));
-  }
+    return bool(out);
+  });
 }
 
 /// Reads and checks the header of `path` and returns the record bytes that follow.
