@@ -159,6 +159,11 @@ TEST(IntegratorTTest, TestFileRootRunsThroughTheCommandLine) {
   auto count = testing::RunLanesBinary("'" + dir.File("count.xml") + "'");
   EXPECT_EQ(count.status, 1);
   EXPECT_NE(count.output.find("'references' has 1 values for 2 scenes"), std::string::npos) << count.output;
+  WriteFile(dir.File("nan.xml"), R"(<test type="ttest"><string name="references" value="0.5, nan"/>)" + scene(2) + scene(4) + "</test>");
+  auto nan = testing::RunLanesBinary("'" + dir.File("nan.xml") + "'");
+  EXPECT_EQ(nan.status, 1);
+  EXPECT_NE(nan.output.find("nan.xml:1:"), std::string::npos) << nan.output;
+  EXPECT_NE(nan.output.find("'references'"), std::string::npos) << nan.output;
 }
 
 }  // namespace

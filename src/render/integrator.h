@@ -24,6 +24,7 @@ struct TraceScratch {
   RayBatch shadow_rays;
   std::vector<uint8_t> occluded;
   std::vector<uint32_t> shadow_owner;  ///< which camera ray each shadow ray belongs to
+  std::vector<Vec3> pending;           ///< per camera ray: radiance if its shadow ray is clear
 };
 
 class Integrator {

@@ -18,7 +18,7 @@ class SimpleIntegrator final : public Integrator {
               std::span<Vec3> radiance) const override {
     scene.accel->Intersect(rays, &s.hits);
     BeginShadowBatch(s, rays.size());
-    std::vector<Vec3> unshadowed(rays.size());
+    s.pending.resize(rays.size());
     size_t count = 0;
     for (size_t i = 0; i < rays.size(); ++i) {
       radiance[i] = Vec3(0.0f);
@@ -30,7 +30,7 @@ class SimpleIntegrator final : public Integrator {
       to_light = to_light / dist;
       const float cos_theta = std::max(0.0f, Dot(sp.ns, to_light));
       if (!(cos_theta > 0) || !(dist2 > 0)) continue;
-      unshadowed[i] = energy_ * (cos_theta / (4.0f * kPi * kPi * dist2));
+      s.pending[i] = energy_ * (cos_theta / (4.0f * kPi * kPi * dist2));
       const Vec3 origin = OffsetRayOrigin(sp, to_light, scene.scale());
       const float length = Length(position_ - origin);
       s.shadow_rays.Set(count, Ray{origin, to_light, 0.0f, length * (1.0f - 1e-4f)});
@@ -38,7 +38,7 @@ class SimpleIntegrator final : public Integrator {
     }
     TraceShadowBatch(scene, s, count);
     for (size_t k = 0; k < count; ++k)
-      if (!s.occluded[k]) radiance[s.shadow_owner[k]] = unshadowed[s.shadow_owner[k]];
+      if (!s.occluded[k]) radiance[s.shadow_owner[k]] = s.pending[s.shadow_owner[k]];
     return rays.size() + count;
   }
 

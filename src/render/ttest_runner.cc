@@ -49,12 +49,12 @@ RunningStats SampleScene(const Scene& scene, uint64_t sample_count, uint64_t see
 std::vector<double> ParseReferences(const SceneNode& root) {
   const std::string text = root.properties.GetString("references");
   std::vector<double> refs;
-  for (const ValueToken& value : SplitValueList(text)) {
-    const std::string token(value.text);
-    char* end = nullptr;
-    const double v = std::strtod(token.c_str(), &end);
-    if (end == token.c_str() || *end != '\0' || !std::isfinite(v))
-      throw Error(root.properties.LocationOf("references"), "'references' must be a list of numbers, got '" + token + "'");
+  for (const ValueToken& token : SplitValueList(text)) {
+    // The same number rules as every other scene value (finite floats only).
+    float v = 0;
+    ValueError error;
+    if (!ParseFloatToken(token.text, &v, &error))
+      throw Error(root.properties.LocationOf("references"), "'references': " + error.message);
     refs.push_back(v);
   }
   return refs;
