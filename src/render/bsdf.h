@@ -1,0 +1,65 @@
+#pragma once
+// Surface scattering in Nori's conventions. Directions are in the local shading frame
+// (z = shading normal). wi points back along the incoming ray (toward the viewer or the
+// previous vertex), wo is the sampled or queried outgoing direction (toward the light).
+// Eval returns f alone (no cosine); Sample returns f·|cos θo|/pdf, the sampling weight.
+//
+// A Bsdf is a plain tagged value (switch on type, no virtual call per hit): integrators
+// shade a batch of hits by looping over them with one of these per mesh.
+
+#include <cstdint>
+#include <memory>
+
+#include "core/vec.h"
+
+namespace lanes {
+
+class Texture;
+struct SceneNode;
+
+enum class BsdfType : uint8_t {
+  kDiffuse,         ///< Lambertian, albedo (or an albedo texture)
+  kMirror,          ///< perfect specular reflection
+  kDielectric,      ///< smooth glass: exact Fresnel, reflect or refract
+  kMicrofacet,      ///< Nori's Beckmann specular lobe over a diffuse base (alpha, intIOR, extIOR, kd)
+  kRoughConductor,  ///< lanes' extension: GGX metal, visible-normal sampling (alpha, eta, k)
+};
+
+/// One sampled scattering direction.
+struct BsdfSample {
+  Vec3 wo;                ///< local frame
+  Vec3 weight{0.0f};      ///< f·|cos θo|/pdf; for a delta lobe its throughput
+  float pdf = 0.0f;       ///< solid-angle density of wo (for a delta lobe: the lobe's discrete probability)
+  float eta = 1.0f;       ///< relative index of refraction crossed (1 unless the sample refracted)
+  bool delta = false;     ///< true if wo came from a delta lobe (no emitter-sampling MIS possible)
+};
+
+struct Bsdf {
+  BsdfType type = BsdfType::kDiffuse;
+  Vec3 albedo{0.5f};                              ///< diffuse
+  std::shared_ptr<const Texture> albedo_texture;  ///< diffuse; overrides albedo when set
+  float int_ior = 1.5046f, ext_ior = 1.000277f;   ///< dielectric, microfacet
+  float alpha = 0.1f;                             ///< microfacet, roughconductor roughness
+  Vec3 kd{0.5f};                                  ///< microfacet diffuse base
+  Vec3 eta{0.2f, 0.92f, 1.1f};                    ///< roughconductor (default: gold)
+  Vec3 k{3.9f, 2.45f, 2.14f};                     ///< roughconductor absorption
+
+  /// True when every lobe is a delta (mirror, dielectric): Eval and Pdf are 0 everywhere.
+  bool IsDelta() const { return type == BsdfType::kMirror || type == BsdfType::kDielectric; }
+  /// f(wi, wo), without the cosine. uv: texture coordinates of the hit (0 if the mesh has none).
+  Vec3 Eval(Vec3 wi, Vec3 wo, Vec2 uv) const;
+  /// Solid-angle pdf of Sample choosing wo given wi.
+  float Pdf(Vec3 wi, Vec3 wo) const;
+  /// Samples wo from two uniform numbers in [0,1)². Returns false (and a zero weight) when
+  /// no direction can be produced (e.g. wi below the surface for a reflection-only BSDF).
+  bool Sample(Vec3 wi, Vec2 u, Vec2 uv, BsdfSample* out) const;
+  /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, or 1 for specular).
+  Vec3 Albedo(Vec2 uv) const;
+};
+
+/// Reads a <bsdf> node with Nori's defaults; a nested <texture name="albedo"> sets
+/// albedo_texture. Throws Error at the offending location for an unknown type or a bad value
+/// (negative albedo, IOR <= 0, alpha outside (0, 1]...).
+Bsdf LoadBsdf(const SceneNode& node);
+
+}  // namespace lanes

@@ -1,0 +1,108 @@
+#pragma once
+// Light sources and the scene's set of them. Emitter sampling, the density of a BSDF-sampled
+// direction under emitter sampling (for MIS), and photon emission all go through LightSet, so
+// integrators never look at a particular emitter type.
+//
+// Types (Nori's, plus envmap):
+//  - area        inside a <mesh>: `radiance`; emits from the side its shading normal faces.
+//  - point       `position`, `power` (radiant flux; intensity = power / 4π).
+//  - distantdisk `radiance`, `thetaA` (degrees), `toWorld`: radiance arriving from every
+//                direction within thetaA of the toWorld z axis (180 = constant environment).
+//  - envmap      lanes' extension: `filename` (a lat-long EXR), `scale` (1), `toWorld`;
+//                importance-sampled by luminance·sin θ.
+// Selection: one emitter is chosen uniformly (as Nori does), so every pdf includes 1/N.
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/bbox.h"
+#include "core/transform.h"
+#include "core/vec.h"
+#include "io/image_io.h"
+
+namespace lanes {
+
+struct MeshSoA;
+struct SceneNode;
+
+enum class EmitterType : uint8_t { kArea, kPoint, kDistantDisk, kEnvMap };
+
+/// An emitter as the scene file describes it.
+struct EmitterDesc {
+  EmitterType type = EmitterType::kPoint;
+  Vec3 radiance{0.0f};    ///< area, distantdisk
+  Vec3 position{0.0f};    ///< point
+  Vec3 power{0.0f};       ///< point
+  float theta_a = 180.0f; ///< distantdisk, degrees
+  Transform to_world;     ///< distantdisk, envmap
+  std::shared_ptr<const RgbImage> image;  ///< envmap
+  float scale = 1.0f;     ///< envmap
+  uint32_t mesh = 0;      ///< area: the mesh it belongs to (set by the scene loader)
+};
+
+/// Reads an <emitter> node (any type; the loader decides where each may appear). Relative
+/// file names resolve against the node's base directory. Throws Error at the offending
+/// location for a missing or invalid property (negative radiance, thetaA outside (0, 180]...).
+EmitterDesc LoadEmitter(const SceneNode& node);
+
+/// An emitter sample seen from a reference point.
+struct LightSample {
+  Vec3 wi;                 ///< unit direction from the reference point toward the light
+  float distance = 0.0f;   ///< to the sampled light point; +inf for environment lights
+  Vec3 value{0.0f};        ///< emitted radiance / pdf (delta lights: intensity / distance²)
+  float pdf = 0.0f;        ///< solid-angle density including selection; 0 for delta lights
+  bool delta = false;
+};
+
+/// A photon leaving a light: its ray and the flux it carries (already divided by every pdf).
+struct PhotonSample {
+  Vec3 origin, direction;
+  Vec3 power{0.0f};
+};
+
+class LightSet {
+ public:
+  LightSet();
+  ~LightSet();
+  LightSet(LightSet&&) noexcept;
+  LightSet& operator=(LightSet&&) noexcept;
+
+  /// Prepares sampling for the emitters. Area emitters copy their mesh's triangles, so the
+  /// set does not keep references into meshes. scene_bounds sizes the disk photons leave from
+  /// for environment lights. Throws Error for an area emitter on a mesh of zero area.
+  static LightSet Build(std::vector<EmitterDesc> emitters, const std::vector<MeshSoA>& meshes,
+                        const BBox& scene_bounds);
+
+  size_t size() const;
+  bool empty() const { return size() == 0; }
+  /// True if some emitter is seen by rays that escape the scene (distantdisk, envmap).
+  bool HasEnvironment() const;
+
+  /// Samples an emitter and a point or direction on it, seen from ref_p. u_select picks the
+  /// emitter; u picks the point. A sample with zero value (back side, outside the cone) is valid.
+  LightSample Sample(Vec3 ref_p, float u_select, Vec2 u) const;
+
+  /// True if mesh has an area emitter.
+  bool IsEmissive(uint32_t mesh) const;
+  /// Radiance leaving an emissive mesh's point with shading normal n toward direction
+  /// to_viewer (zero on the back side, and for meshes that do not emit).
+  Vec3 AreaRadiance(uint32_t mesh, Vec3 n, Vec3 to_viewer) const;
+  /// Solid-angle density, selection included, with which Sample(ref_p, ...) would produce the
+  /// point p_light (shading normal n_light) of emissive mesh `mesh`.
+  float AreaPdf(uint32_t mesh, Vec3 ref_p, Vec3 p_light, Vec3 n_light) const;
+
+  /// Radiance arriving along a ray that leaves the scene in unit direction d (sum over the
+  /// environment emitters), and the density, selection included, of sampling d by Sample.
+  Vec3 Background(Vec3 d) const;
+  float BackgroundPdf(Vec3 d) const;
+
+  /// A photon from the emitters (uniform selection), from five uniform numbers.
+  PhotonSample SamplePhoton(float u_select, Vec2 u_position, Vec2 u_direction) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace lanes
