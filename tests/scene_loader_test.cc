@@ -62,10 +62,14 @@ TEST(SceneLoader, FullSceneWithRelativeMeshPath) {
   ASSERT_EQ(s.meshes.size(), 1u);
   EXPECT_EQ(s.TriangleCount(), 2u);
   EXPECT_FLOAT_EQ(s.meshes[0].pz[0], 5.0f);
-  EXPECT_EQ(s.materials[0].bsdf_type, "microfacet");
-  EXPECT_FLOAT_EQ(s.materials[0].alpha, 0.3f);
-  EXPECT_TRUE(s.materials[0].is_emitter);
-  EXPECT_FLOAT_EQ(s.materials[0].radiance.z, 3.0f);
+  ASSERT_EQ(s.bsdfs.size(), 1u);
+  EXPECT_EQ(s.bsdfs[0].type, BsdfType::kMicrofacet);
+  EXPECT_FLOAT_EQ(s.bsdfs[0].alpha, 0.3f);
+  ASSERT_EQ(s.emitters.size(), 2u);  // the mesh's area light, then the point light
+  EXPECT_EQ(s.emitters[0].type, EmitterType::kArea);
+  EXPECT_EQ(s.emitters[0].mesh, 0u);
+  EXPECT_FLOAT_EQ(s.emitters[0].radiance.z, 3.0f);
+  EXPECT_EQ(s.emitters[1].type, EmitterType::kPoint);
   EXPECT_STREQ(s.integrator->name(), "av");
 }
 

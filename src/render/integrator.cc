@@ -1,5 +1,6 @@
 #include "render/integrator.h"
 
+#include "render/path_strategy.h"
 #include "scene/property_list.h"
 
 namespace lanes {
@@ -17,14 +18,12 @@ std::unique_ptr<Integrator> MakeIntegrator(const std::string& type, const Proper
     if (!(length > 0)) throw Error(props.LocationOf("length"), "av 'length' must be positive");
     return MakeAvIntegrator(length);
   }
-  static const char* kLater[] = {"direct", "direct_ems", "direct_mats", "direct_mis", "whitted",
-                                 "path_simple", "path", "path_mats", "path_ems", "path_mis",
-                                 "mipath", "photonmapper"};
-  for (const char* t : kLater)
-    if (type == t)
-      throw Error(where, "integrator '" + type +
-                             "' is not implemented in this version of lanes (available: normals, simple, ao, av)");
-  throw Error(where, "unknown integrator type '" + type + "' (expected normals, simple, ao or av)");
+  PathStrategy strategy;
+  if (PathStrategyFor(type, props, &strategy)) return MakePathIntegrator(strategy);
+  if (type == "photonmapper") return MakePhotonMapper(props);
+  throw Error(where, "unknown integrator type '" + type +
+                         "' (expected normals, simple, ao, av, direct, direct_ems, direct_mats, direct_mis, whitted, "
+                         "path_simple, path, path_mats, path_ems, path_mis, mipath or photonmapper)");
 }
 
 }  // namespace lanes

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/vec.h"
+#include "render/path_state.h"
 
 namespace lanes {
 
@@ -25,6 +26,8 @@ struct TraceScratch {
   std::vector<uint8_t> occluded;
   std::vector<uint32_t> shadow_owner;  ///< which camera ray each shadow ray belongs to
   std::vector<Vec3> pending;           ///< per camera ray: radiance if its shadow ray is clear
+  std::vector<Vec3> shadow_value;      ///< per shadow ray: what it adds if clear (path tracers)
+  PathState paths, next_paths;         ///< the wavefront of the path tracers
 };
 
 class Integrator {
@@ -32,6 +35,8 @@ class Integrator {
   virtual ~Integrator() = default;
   /// Nori's type name.
   virtual const char* name() const = 0;
+  /// Work that needs the built scene (the photon map); Scene::BuildAccel calls it last.
+  virtual void Preprocess(const Scene& scene) { (void)scene; }
   /// radiance[i] = Li for camera ray i; rngs[i] is that sample's own generator.
   /// Returns the number of rays traced (camera rays included).
   virtual uint64_t Li(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs,
@@ -47,5 +52,8 @@ std::unique_ptr<Integrator> MakeNormalsIntegrator();
 std::unique_ptr<Integrator> MakeSimpleIntegrator(Vec3 position, Vec3 energy);
 std::unique_ptr<Integrator> MakeAoIntegrator();
 std::unique_ptr<Integrator> MakeAvIntegrator(float length);
+/// Nori's photon mapper (`photonCount`, `photonRadius`; 0 = automatic); photons are traced
+/// when the scene's accel is ready, on the first call (see photon_mapper.cc).
+std::unique_ptr<Integrator> MakePhotonMapper(const PropertyList& props);
 
 }  // namespace lanes

@@ -21,6 +21,8 @@ void Scene::BuildAccel() {
   }
   scale_ = bounds.Empty() ? 1.0f : std::max(Length(bounds.Extent()), 1e-30f);
   accel.emplace(Accel::Build(list));
+  lights = LightSet::Build(emitters, meshes, bounds);
+  if (integrator) integrator->Preprocess(*this);
 }
 
 SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
@@ -44,6 +46,7 @@ SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
   } else {
     s.ns = s.ng;
   }
+  if (m.HasUvs()) s.uv = Vec2(m.u[a] * w + m.u[b] * u + m.u[c] * v, m.v[a] * w + m.v[b] * u + m.v[c] * v);
   return s;
 }
 

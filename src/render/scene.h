@@ -10,7 +10,8 @@
 #include "geometry/mesh_soa.h"
 #include "render/camera.h"
 #include "render/filter.h"
-#include "render/materials.h"
+#include "render/bsdf.h"
+#include "render/emitter.h"
 
 namespace lanes {
 
@@ -21,6 +22,7 @@ struct SurfacePoint {
   Vec3 p;           ///< hit position, from the barycentrics
   Vec3 ng;          ///< unit geometric normal, cross(p1 − p0, p2 − p0) (winding decides its side)
   Vec3 ns;          ///< unit shading normal: interpolated vertex normals, else ng
+  Vec2 uv;          ///< interpolated texture coordinates (0 when the mesh has none)
   uint32_t mesh = 0;
 };
 
@@ -32,7 +34,9 @@ struct Scene {
   int sample_count = 1;
   std::unique_ptr<Integrator> integrator;
   std::vector<MeshSoA> meshes;
-  std::vector<MeshMaterial> materials;     ///< one per mesh
+  std::vector<Bsdf> bsdfs;                 ///< one per mesh
+  std::vector<EmitterDesc> emitters;       ///< as read; BuildAccel() prepares `lights` from them
+  LightSet lights;
   std::vector<uint32_t> triangle_offsets;  ///< first global prim of each mesh, plus the total
   std::optional<Accel> accel;              ///< set by BuildAccel()
 
@@ -42,7 +46,7 @@ struct Scene {
   Scene& operator=(Scene&&) noexcept;
 
   uint64_t TriangleCount() const { return triangle_offsets.empty() ? 0 : triangle_offsets.back(); }
-  /// Builds the BVH over all meshes (in the current oneTBB arena).
+  /// Builds the BVH over all meshes and the light sampling tables (in the current oneTBB arena).
   void BuildAccel();
   /// The surface at barycentrics (u, v) of global triangle prim.
   SurfacePoint Surface(uint32_t prim, float u, float v) const;

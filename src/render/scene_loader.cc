@@ -2,9 +2,12 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "core/log.h"
 #include "geometry/obj_loader.h"
+#include "render/bsdf.h"
+#include "render/emitter.h"
 #include "render/integrator.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
@@ -105,44 +108,12 @@ void LoadCamera(const SceneNode& node, Scene* scene) {
   }
 }
 
-MeshMaterial LoadBsdf(const SceneNode& node, MeshMaterial m) {
+/// Scene-level emitters are the ones that need no mesh.
+void LoadSceneEmitter(const SceneNode& node, Scene* scene) {
   CheckChildren(node, {});
-  const PropertyList& p = node.properties;
-  m.bsdf_type = node.type;
-  if (node.type == "diffuse") {
-    m.albedo = p.GetColor("albedo", Vec3(0.5f));
-  } else if (node.type == "mirror") {
-  } else if (node.type == "dielectric") {
-    m.int_ior = p.GetFloat("intIOR", 1.5046f);
-    m.ext_ior = p.GetFloat("extIOR", 1.000277f);
-  } else if (node.type == "microfacet") {
-    m.alpha = p.GetFloat("alpha", 0.1f);
-    m.int_ior = p.GetFloat("intIOR", 1.5046f);
-    m.ext_ior = p.GetFloat("extIOR", 1.000277f);
-    m.kd = p.GetColor("kd", Vec3(0.5f));
-  } else {
-    UnknownType(node, "diffuse, mirror, dielectric or microfacet");
-  }
-  return m;
-}
-
-/// Scene-level emitters are checked for the properties Nori reads; they light nothing in the
-/// integrators this version has.
-void CheckSceneEmitter(const SceneNode& node) {
-  CheckChildren(node, {});
-  const PropertyList& p = node.properties;
-  if (node.type == "point") {
-    p.GetPoint("position");
-    p.GetColor("power");
-  } else if (node.type == "distantdisk") {
-    p.GetColor("radiance");
-    p.GetFloat("thetaA");
-    CheckedTransform(p, "toWorld");
-  } else if (node.type == "area") {
+  if (node.type == "area")
     throw Error(node.location, "an 'area' emitter must be inside the <mesh> it makes emissive");
-  } else {
-    UnknownType(node, "point or distantdisk (or area inside a mesh)");
-  }
+  scene->emitters.push_back(LoadEmitter(node));
 }
 
 void LoadMesh(const SceneNode& node, const std::string& base_directory, Scene* scene) {
@@ -152,15 +123,15 @@ void LoadMesh(const SceneNode& node, const std::string& base_directory, Scene* s
   std::filesystem::path file = p.GetString("filename");
   if (file.is_relative()) file = std::filesystem::path(base_directory) / file;
   const Transform to_world = CheckedTransform(p, "toWorld");
-  MeshMaterial material;
+  Bsdf bsdf;  // Nori's default: diffuse, albedo 0.5
+  std::optional<EmitterDesc> emitter;
   for (const auto& child : node.children) {
     if (child->tag == "bsdf") {
-      material = LoadBsdf(*child, material);
+      bsdf = LoadBsdf(*child);
     } else {
       if (child->type != "area") UnknownType(*child, "area (the only emitter a mesh can have)");
       CheckChildren(*child, {});
-      material.is_emitter = true;
-      material.radiance = child->properties.GetColor("radiance");
+      emitter = LoadEmitter(*child);
     }
     WarnUnread(*child);
   }
@@ -170,7 +141,11 @@ void LoadMesh(const SceneNode& node, const std::string& base_directory, Scene* s
     // Say which scene line asked for the mesh, too.
     throw Error(std::string(e.what()) + "\n  (mesh requested at " + node.location.ToString() + ")");
   }
-  scene->materials.push_back(material);
+  scene->bsdfs.push_back(std::move(bsdf));
+  if (emitter) {
+    emitter->mesh = uint32_t(scene->meshes.size() - 1);
+    scene->emitters.push_back(std::move(*emitter));
+  }
 }
 
 }  // namespace
@@ -205,7 +180,7 @@ Scene AssembleScene(const SceneNode& root, const std::string& path) {
     } else if (c.tag == "mesh") {
       LoadMesh(c, root.base_directory, &scene);
     } else if (c.tag == "emitter") {
-      CheckSceneEmitter(c);
+      LoadSceneEmitter(c, &scene);
     }
     WarnUnread(c);
   }
