@@ -38,7 +38,7 @@ namespace {
 constexpr const char* kUsage =
     "usage:\n"
     "  lanes render SCENE.xml [-o OUT.exr] [--spp N] [--threads N] [--seed N] [--quiet]\n"
-    "                         [--stats-json FILE]\n"
+    "                         [--stats-json FILE] [--aov albedo,normal,depth]\n"
     "  lanes SCENE.xml [--no-gui] [options as for render]   (Nori-style shorthand)\n"
     "  lanes bvh MESH.obj [--threads N] [--bvh-width 2|4|8|16] [--simd TARGET] [--json]\n"
     "  lanes rays MESH.obj --kind primary|shadow|diffuse [--width W] [--height H] [--seed N]\n"
@@ -58,6 +58,7 @@ struct RenderArgs {
   int spp = 0, threads = 0;
   uint64_t seed = 0;
   bool quiet = false;
+  AovRequest aovs;
 };
 
 /// Takes the value after option `args[i]`, advancing i.
@@ -75,6 +76,10 @@ RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
     else if (a == "--threads") r.threads = int(ParseIntegerOption(a, TakeValue(args, i), 1, 4096));
     else if (a == "--seed") r.seed = ParseSeedOption(a, TakeValue(args, i));
     else if (a == "--stats-json") r.stats_json = TakeValue(args, i);
+    else if (a == "--aov") {
+      std::string error;
+      if (!ParseAovList(TakeValue(args, i), &r.aovs, &error)) throw UsageError{"--aov: " + error};
+    }
     else if (a == "--quiet" || a == "-q") r.quiet = true;
     else if (a == "--no-gui") {}  // Nori's flag: lanes never opens a window
     else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "'"};
@@ -133,6 +138,7 @@ int RunRender(const std::vector<std::string>& argv_rest) {
   options.spp = args.spp;
   options.seed = args.seed;
   options.cancel = &g_interrupted;
+  options.aovs = args.aovs;
   options.progress = [&bar](double f) { bar.Update(f); };
   RenderResult result = Render(scene, options);
   bar.Finish();
@@ -142,7 +148,10 @@ int RunRender(const std::vector<std::string>& argv_rest) {
     return 130;
   }
 
-  RgbImage image{result.width, result.height, std::move(result.rgb)};
+  RgbImage image{result.width, result.height, std::move(result.rgb), {}};
+  if (args.aovs.albedo) image.layers.push_back({"albedo", {"R", "G", "B"}, std::move(result.albedo)});
+  if (args.aovs.normal) image.layers.push_back({"normal", {"X", "Y", "Z"}, std::move(result.normal)});
+  if (args.aovs.depth) image.layers.push_back({"depth", {"Z"}, std::move(result.depth)});
   WriteImagePair(exr_path, png_path, image);
 
   const SimdTarget simd = ActiveSimdTarget();

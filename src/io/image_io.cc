@@ -33,9 +33,22 @@ void WriteExr(const std::string& path, const RgbImage& image) {
     fb.insert("R", Imf::Slice(Imf::FLOAT, base, xs, ys));
     fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys));
     fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys));
+    for (const ImageLayer& layer : image.layers) {
+      const size_t stride = layer.channels.size() * sizeof(float);
+      if (layer.values.size() != layer.channels.size() * size_t(image.width) * image.height)
+        throw Error(SourceLocation{path}, "layer '" + layer.name + "' does not match the image size");
+      char* layer_base = reinterpret_cast<char*>(const_cast<float*>(layer.values.data()));
+      for (size_t c = 0; c < layer.channels.size(); ++c) {
+        const std::string channel = layer.name + "." + layer.channels[c];
+        header.channels().insert(channel, Imf::Channel(Imf::FLOAT));
+        fb.insert(channel, Imf::Slice(Imf::FLOAT, layer_base + c * sizeof(float), stride, stride * size_t(image.width)));
+      }
+    }
     Imf::OutputFile file(path.c_str(), header);
     file.setFrameBuffer(fb);
     file.writePixels(image.height);
+  } catch (const Error&) {
+    throw;
   } catch (const std::exception& e) {
     throw Error(SourceLocation{path}, std::string("cannot write EXR: ") + e.what());
   }

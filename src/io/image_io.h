@@ -6,13 +6,22 @@
 
 namespace lanes {
 
+/// Extra channels written beside R, G, B in an EXR (render passes for denoisers): channel
+/// names are "<name>.<channel>", values interleaved per pixel like rgb.
+struct ImageLayer {
+  std::string name;                   ///< e.g. "albedo"
+  std::vector<std::string> channels;  ///< e.g. {"R", "G", "B"} or {"Z"}
+  std::vector<float> values;          ///< channels.size() floats per pixel
+};
+
 /// A float RGB image, row-major, top row first.
 struct RgbImage {
   int width = 0, height = 0;
   std::vector<float> rgb;
+  std::vector<ImageLayer> layers;  ///< EXR only; the PNG shows rgb alone
 };
 
-/// Writes R, G, B as 32-bit float channels. Throws Error on failure.
+/// Writes R, G, B (and every layer) as 32-bit float channels. Throws Error on failure.
 void WriteExr(const std::string& path, const RgbImage& image);
 /// Reads R, G, B (missing channels read as 0). Throws Error on failure.
 RgbImage ReadExr(const std::string& path);

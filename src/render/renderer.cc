@@ -15,30 +15,41 @@
 namespace lanes {
 namespace {
 
-// Camera samples per batch: big enough to amortise per-batch work, small enough for L2.
-constexpr int kBatchSamples = 4096;
+/// A tile's filtered accumulators: the image, and the AOVs when requested.
+struct TileBlocks {
+  std::unique_ptr<ImageBlock> image, albedo, normal, depth;
+};
 
-/// Renders one tile's samples in batches and splats them into its block.
-uint64_t RenderTile(const Scene& scene, int spp, uint64_t seed, int x0, int y0, int tw, int th,
-                    ImageBlock& block) {
+/// Renders one tile's samples in batches of about batch_samples and splats them into its blocks.
+uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, int x0, int y0, int tw, int th,
+                    TileBlocks& blocks) {
+  const uint64_t seed = options.seed;
   const int pixels = tw * th;
-  const int samples_per_batch = std::max(1, kBatchSamples / pixels);
+  const int batch_samples = std::max(1, options.batch_samples);
+  // Whole pixels' worth of samples per batch when the batch is bigger than the tile.
+  const int samples_per_batch = std::max(1, batch_samples / pixels);
+  const int pixels_per_batch = batch_samples < pixels ? batch_samples : pixels;
   RayBatch rays;
   std::vector<Pcg32> rngs;
   std::vector<Vec2> positions;
   std::vector<Vec3> radiance;
+  std::vector<Vec3> albedo, normal, depth;
+  HitBatch aov_hits;
   TraceScratch scratch;
   uint64_t traced = 0;
-  for (int s0 = 0; s0 < spp; s0 += samples_per_batch) {
-    const int s1 = std::min(spp, s0 + samples_per_batch);
-    const size_t n = size_t(pixels) * (s1 - s0);
-    rays.Resize(n);
-    rngs.clear();
-    positions.resize(n);
-    radiance.resize(n);
-    size_t k = 0;
-    for (int y = y0; y < y0 + th; ++y)
-      for (int x = x0; x < x0 + tw; ++x)
+  // Batches cover pixel ranges [p0, p1) × samples [s0, s1) (one of the two ranges is whole).
+  for (int p0 = 0; p0 < pixels; p0 += pixels_per_batch) {
+    const int p1 = std::min(pixels, p0 + pixels_per_batch);
+    for (int s0 = 0; s0 < spp; s0 += samples_per_batch) {
+      const int s1 = std::min(spp, s0 + samples_per_batch);
+      const size_t n = size_t(p1 - p0) * (s1 - s0);
+      rays.Resize(n);
+      rngs.clear();
+      positions.resize(n);
+      radiance.resize(n);
+      size_t k = 0;
+      for (int p = p0; p < p1; ++p) {
+        const int x = x0 + p % tw, y = y0 + p / tw;
         for (int s = s0; s < s1; ++s, ++k) {
           Pcg32 rng = SampleRng(seed, uint64_t(y) * scene.camera.width() + x, uint64_t(s));
           const float ox = rng.NextFloat(), oy = rng.NextFloat();
@@ -46,8 +57,21 @@ uint64_t RenderTile(const Scene& scene, int spp, uint64_t seed, int x0, int y0, 
           rays.Set(k, scene.camera.GenerateRay(positions[k]));
           rngs.push_back(rng);
         }
-    traced += scene.integrator->Li(scene, rays, rngs, scratch, radiance);
-    for (size_t i = 0; i < n; ++i) block.Put(positions[i], radiance[i]);
+      }
+      traced += scene.integrator->Li(scene, rays, rngs, scratch, radiance);
+      for (size_t i = 0; i < n; ++i) blocks.image->Put(positions[i], radiance[i]);
+      if (options.aovs.any()) {
+        albedo.resize(n);
+        normal.resize(n);
+        depth.resize(n);
+        ComputeAovs(scene, rays, &aov_hits, albedo, normal, depth);
+        for (size_t i = 0; i < n; ++i) {
+          if (blocks.albedo) blocks.albedo->Put(positions[i], albedo[i]);
+          if (blocks.normal) blocks.normal->Put(positions[i], normal[i]);
+          if (blocks.depth) blocks.depth->Put(positions[i], depth[i]);
+        }
+      }
+    }
   }
   return traced;
 }
@@ -64,6 +88,11 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   const int tiles_y = (result.height + kTileSize - 1) / kTileSize;
   const int tile_count = tiles_x * tiles_y;
   Film film(result.width, result.height, tile_count);
+  const AovRequest& aovs = options.aovs;
+  std::unique_ptr<Film> albedo_film, normal_film, depth_film;
+  if (aovs.albedo) albedo_film = std::make_unique<Film>(result.width, result.height, tile_count);
+  if (aovs.normal) normal_film = std::make_unique<Film>(result.width, result.height, tile_count);
+  if (aovs.depth) depth_film = std::make_unique<Film>(result.width, result.height, tile_count);
   std::atomic<uint64_t> rays{0};
   std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
@@ -72,13 +101,21 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   tbb::parallel_for(0, tile_count, [&](int t) {
     const int x0 = (t % tiles_x) * kTileSize, y0 = (t / tiles_x) * kTileSize;
     const int tw = std::min(kTileSize, result.width - x0), th = std::min(kTileSize, result.height - y0);
-    auto block = std::make_unique<ImageBlock>(x0, y0, tw, th, scene.filter);
+    TileBlocks blocks;
+    auto make_block = [&] { return std::make_unique<ImageBlock>(x0, y0, tw, th, scene.filter); };
+    blocks.image = make_block();
+    if (aovs.albedo) blocks.albedo = make_block();
+    if (aovs.normal) blocks.normal = make_block();
+    if (aovs.depth) blocks.depth = make_block();
     if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
       cancelled = true;
     } else {
-      rays += RenderTile(scene, result.spp, options.seed, x0, y0, tw, th, *block);
+      rays += RenderTile(scene, options, result.spp, x0, y0, tw, th, blocks);
     }
-    film.MergeInOrder(t, std::move(block));
+    film.MergeInOrder(t, std::move(blocks.image));
+    if (albedo_film) albedo_film->MergeInOrder(t, std::move(blocks.albedo));
+    if (normal_film) normal_film->MergeInOrder(t, std::move(blocks.normal));
+    if (depth_film) depth_film->MergeInOrder(t, std::move(blocks.depth));
     ++done;
     if (options.progress) {
       std::lock_guard<std::mutex> lock(progress_mutex);
@@ -88,6 +125,13 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
 
   result.cancelled = cancelled;
   result.rgb = film.Resolve();
+  if (albedo_film) result.albedo = albedo_film->Resolve();
+  if (normal_film) result.normal = normal_film->Resolve();
+  if (depth_film) {
+    const std::vector<float> rgb = depth_film->Resolve();
+    result.depth.resize(rgb.size() / 3);
+    for (size_t i = 0; i < result.depth.size(); ++i) result.depth[i] = rgb[3 * i];
+  }
   result.rays = rays;
   result.render_ms = timer.Milliseconds();
   return result;

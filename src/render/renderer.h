@@ -6,6 +6,8 @@
 #include <functional>
 #include <vector>
 
+#include "render/aov.h"
+
 namespace lanes {
 
 struct Scene;
@@ -17,11 +19,18 @@ struct RenderOptions {
   std::function<void(double)> progress;
   /// When set and becomes true, remaining tiles are skipped and the result is marked cancelled.
   const std::atomic<bool>* cancel = nullptr;
+  /// Extra passes to render beside the image.
+  AovRequest aovs;
+  /// Camera samples traced together (the wavefront's width). 1 makes every path a plain
+  /// single-ray loop, which the path benchmark compares against.
+  int batch_samples = 4096;
 };
 
 struct RenderResult {
   int width = 0, height = 0, spp = 0;
   std::vector<float> rgb;  ///< linear RGB, row-major, top row first
+  /// The requested AOVs, laid out like rgb (depth: 1 float per pixel); empty if not requested.
+  std::vector<float> albedo, normal, depth;
   uint64_t rays = 0;       ///< all rays traced, camera and shadow
   double render_ms = 0;
   bool cancelled = false;
