@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/bbox.h"
+#include "core/error.h"
 #include "core/transform.h"
 #include "core/vec.h"
 #include "io/image_io.h"
@@ -39,6 +40,7 @@ struct EmitterDesc {
   std::shared_ptr<const RgbImage> image;  ///< envmap
   float scale = 1.0f;     ///< envmap
   uint32_t mesh = 0;      ///< area: the mesh it belongs to (set by the scene loader)
+  SourceLocation location;  ///< the <emitter> element, for errors LightSet::Build reports
 };
 
 /// Reads an <emitter> node (any type; the loader decides where each may appear). Relative
