@@ -67,7 +67,7 @@ std::shared_ptr<const RgbImage> LoadEnvironmentImage(const SceneNode& node) {
   try {
     *image = ReadExr(path);
   } catch (const Error& e) {
-    throw Error(p.LocationOf("filename"), "envmap cannot read '" + path + "': " + e.what());
+    throw Error(p.LocationOf("filename"), std::string("envmap: ") + e.what());  // e names the file
   }
   if (image->width <= 0 || image->height <= 0 || image->rgb.size() != size_t(image->width) * image->height * 3)
     throw Error(p.LocationOf("filename"), "envmap image '" + path + "' is empty");

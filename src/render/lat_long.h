@@ -7,7 +7,6 @@
 // So the centre of the image (u = v = ½) looks along +z, u = 0 along −z, u = ¼ along +x.
 // Area element: dω = sin θ dθ dφ = 2π² sin θ du dv.
 
-#include <algorithm>
 #include <cmath>
 
 #include "core/vec.h"
@@ -23,7 +22,8 @@ inline Vec3 LatLongToDirection(Vec2 uv) {
 
 /// The lat-long coordinates in [0, 1)×[0, 1] of a unit direction (the inverse of the above).
 inline Vec2 DirectionToLatLong(Vec3 d) {
-  const float theta = std::acos(std::clamp(d.y, -1.0f, 1.0f));
+  // atan2 rather than acos(y): acos loses half its digits near the poles.
+  const float theta = std::atan2(std::sqrt(d.x * d.x + d.z * d.z), d.y);
   float phi = std::atan2(d.x, -d.z);
   if (phi < 0.0f) phi += 2.0f * kPi;
   // φ can round to exactly 2π just below zero; wrap it back into the first column.
