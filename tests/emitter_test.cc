@@ -1,4 +1,6 @@
 // LoadEmitter: each type's properties and defaults, and errors that name file:line:column.
+#include "render/emitter.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -9,7 +11,6 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "io/image_io.h"
-#include "render/emitter.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 #include "test_util.h"
@@ -108,8 +109,8 @@ TEST(LoadEmitter, EnvmapNegativePixelsBecomeZeroWithAWarning) {
   TempDir dir;
   RgbImage image{2, 1, {1, -0.5f, 2, 3, 4, -1e-3f}};
   WriteExr(dir.File("sky.exr"), image);
-  const Parsed p = Parse(R"(<emitter type="envmap"><string name="filename" value="sky.exr"/></emitter>)",
-                         dir.File("scene.xml"));
+  const Parsed p =
+      Parse(R"(<emitter type="envmap"><string name="filename" value="sky.exr"/></emitter>)", dir.File("scene.xml"));
   const int warnings = WarningCount();
   const EmitterDesc d = LoadEmitter(p.emitter());
   EXPECT_EQ(WarningCount(), warnings + 1);
@@ -160,10 +161,14 @@ TEST(LoadEmitter, EnvmapScaleAndImageErrors) {
   WriteExr(dir.File("sky.exr"), RgbImage{1, 1, {1, 1, 1}});
   testing::WriteFile(dir.File("bad.exr"), "not an exr file");
   const std::string path = dir.File("scene.xml");
-  EXPECT_NE(LoadError(R"(<emitter type="envmap"><string name="filename" value="sky.exr"/><float name="scale" value="-2"/></emitter>)", path)
-                .find("scene.xml:2:65: envmap emitter 'scale' must be finite and non-negative"),
-            std::string::npos);
-  const std::string unreadable = LoadError(R"(<emitter type="envmap"><string name="filename" value="bad.exr"/></emitter>)", path);
+  EXPECT_NE(
+      LoadError(
+          R"(<emitter type="envmap"><string name="filename" value="sky.exr"/><float name="scale" value="-2"/></emitter>)",
+          path)
+          .find("scene.xml:2:65: envmap emitter 'scale' must be finite and non-negative"),
+      std::string::npos);
+  const std::string unreadable =
+      LoadError(R"(<emitter type="envmap"><string name="filename" value="bad.exr"/></emitter>)", path);
   EXPECT_NE(unreadable.find("scene.xml:2:24: envmap: " + dir.File("bad.exr") + ": cannot read EXR"), std::string::npos)
       << unreadable;
   RgbImage inf{1, 1, {1, std::numeric_limits<float>::infinity(), 1}};
@@ -172,7 +177,8 @@ TEST(LoadEmitter, EnvmapScaleAndImageErrors) {
                 .find("has a non-finite value at pixel (0, 0)"),
             std::string::npos);
   EXPECT_NE(LoadError(R"(<emitter type="envmap"><string name="filename" value="sky.exr"/>
-<transform name="toWorld"><matrix value="1 0 0 0  0 1 0 0  0 0 1 0  0 0 0.5 1"/></transform></emitter>)", path)
+<transform name="toWorld"><matrix value="1 0 0 0  0 1 0 0  0 0 1 0  0 0 0.5 1"/></transform></emitter>)",
+                      path)
                 .find("scene.xml:3:1: envmap emitter 'toWorld' must be a rotation (it has a projective part)"),
             std::string::npos);
 }

@@ -96,8 +96,8 @@ TEST(EnvMap, PixelsLandWhereTheConventionSays) {
   EXPECT_GT(d.x, 0.9f);
   EXPECT_EQ(east.Background(d).x, 1.0f);
   // Rotating 90° about +y carries local +x to world −z.
-  const LightSet turned = LightSet::Build({EnvDesc(one_pixel(2, 1), 1.0f, RotateMatrix(90.0, Vec3(0, 1, 0)))}, {},
-                                          UnitBounds());
+  const LightSet turned =
+      LightSet::Build({EnvDesc(one_pixel(2, 1), 1.0f, RotateMatrix(90.0, Vec3(0, 1, 0)))}, {}, UnitBounds());
   EXPECT_EQ(turned.Background(Vec3(d.z, d.y, -d.x)).x, 1.0f);
   EXPECT_EQ(turned.Background(d).x, 0.0f);
 }
@@ -119,8 +119,8 @@ double IntegrateOverSphere(F f, int nz, int nphi) {
 TEST(EnvMap, PdfIntegratesToOneAndRadianceToThePixelSum) {
   const auto image = PatternImage(16, 8);
   const float scale = 0.7f;
-  const LightSet lights = LightSet::Build(
-      {EnvDesc(image, scale, RotateMatrix(40.0, Normalize(Vec3(1, 2, 3))))}, {}, UnitBounds());
+  const LightSet lights =
+      LightSet::Build({EnvDesc(image, scale, RotateMatrix(40.0, Normalize(Vec3(1, 2, 3))))}, {}, UnitBounds());
   EXPECT_TRUE(lights.HasEnvironment());
   EXPECT_NEAR(IntegrateOverSphere([&](Vec3 d) { return lights.BackgroundPdf(d); }, 1000, 1000), 1.0, 5e-3);
   // Each pixel is the patch θ ∈ [πr/h, π(r+1)/h), φ ∈ [2πc/w, 2π(c+1)/w) of solid angle

@@ -71,7 +71,8 @@ TEST(AreaLight, IrradianceMatchesLambertsPolygonFormula) {
   // stays above its horizon, so the unclipped formula holds).
   const std::vector<MeshSoA> meshes = {DownFacingSquare(-0.5f, 1.0f, -0.7f, 0.4f, 1.5f)};
   const LightSet lights = LightSet::Build({AreaDesc(Vec3(2.0f, 1.0f, 0.5f), 0)}, meshes, UnitBounds());
-  const std::vector<Vec3> polygon = {{-0.5f, -0.7f, 1.5f}, {-0.5f, 0.4f, 1.5f}, {1.0f, 0.4f, 1.5f}, {1.0f, -0.7f, 1.5f}};
+  const std::vector<Vec3> polygon = {
+      {-0.5f, -0.7f, 1.5f}, {-0.5f, 0.4f, 1.5f}, {1.0f, 0.4f, 1.5f}, {1.0f, -0.7f, 1.5f}};
   for (Vec3 n : {Vec3(0, 0, 1), Normalize(Vec3(0.3f, -0.2f, 1.0f))}) {
     const Vec3 x(0.1f, 0.2f, 0.0f);
     const RunningStats s = IrradianceEstimate(lights, x, n, 100000, 1);
@@ -308,8 +309,9 @@ TEST(DistantDisk, PhotonFluxThroughTheSceneSphere) {
 TEST(LightSet, UniformSelectionShowsInEveryDensity) {
   const std::vector<MeshSoA> meshes = {DownFacingSquare(-1, 1, -1, 1, 2.0f)};
   const LightSet one = LightSet::Build({AreaDesc(Vec3(1.0f), 0)}, meshes, UnitBounds());
-  const LightSet three = LightSet::Build(
-      {PointDesc(Vec3(0, 0, 5), Vec3(8.0f)), AreaDesc(Vec3(1.0f), 0), DiskDesc(Vec3(0.5f), 180.0f)}, meshes, UnitBounds());
+  const LightSet three =
+      LightSet::Build({PointDesc(Vec3(0, 0, 5), Vec3(8.0f)), AreaDesc(Vec3(1.0f), 0), DiskDesc(Vec3(0.5f), 180.0f)},
+                      meshes, UnitBounds());
   EXPECT_EQ(one.size(), 1u);
   EXPECT_EQ(three.size(), 3u);
   const Vec3 x(0.1f, 0.0f, 0.0f), p(0.3f, -0.4f, 2.0f), nl(0, 0, -1);
@@ -328,15 +330,17 @@ TEST(LightSet, UniformSelectionShowsInEveryDensity) {
   const Vec3 n(0, 0, 1);
   const std::vector<Vec3> square = {{-1, -1, 2}, {-1, 1, 2}, {1, 1, 2}, {1, -1, 2}};
   const Vec3 dp = Vec3(0, 0, 5) - x;
-  const double exact = 8.0 / (4.0 * M_PI) * Dot(n, Normalize(dp)) / Dot(dp, dp) +
-                       PolygonIrradiance(square, x, n, 1.0) + M_PI * 0.5;
+  const double exact =
+      8.0 / (4.0 * M_PI) * Dot(n, Normalize(dp)) / Dot(dp, dp) + PolygonIrradiance(square, x, n, 1.0) + M_PI * 0.5;
   EXPECT_TRUE(MeanMatches(IrradianceEstimate(three, x, n, 200000, 6), exact));
   // Total photon flux: Φ_point + π·L·A + πR²·L·4π.
   Pcg32 rng(10, 10);
   RunningStats power;
   for (int i = 0; i < 100000; ++i)
-    power.Add(three.SamplePhoton(rng.NextFloat(), Vec2(rng.NextFloat(), rng.NextFloat()),
-                                 Vec2(rng.NextFloat(), rng.NextFloat())).power.x);
+    power.Add(three
+                  .SamplePhoton(rng.NextFloat(), Vec2(rng.NextFloat(), rng.NextFloat()),
+                                Vec2(rng.NextFloat(), rng.NextFloat()))
+                  .power.x);
   const double r2 = 3.0;  // half the diagonal of [-1, 1]³, squared
   EXPECT_TRUE(MeanMatches(power, 8.0 + M_PI * 4.0 + M_PI * r2 * 0.5 * 4.0 * M_PI));
 }

@@ -19,15 +19,19 @@ constexpr float kMinLightCosine = 1e-7f;
 AreaLight::AreaLight(const EmitterDesc& desc, const MeshSoA& mesh) : radiance_(desc.radiance) {
   const size_t n = mesh.TriangleCount();
   const bool normals = mesh.HasNormals();
-  p0_.reserve(n), p1_.reserve(n), p2_.reserve(n);
-  if (normals) n0_.reserve(n), n1_.reserve(n), n2_.reserve(n);
   std::vector<float> areas;
   areas.reserve(n);
   for (size_t t = 0; t < n; ++t) {
-    const Vec3 a = mesh.Position(mesh.i0[t]), b = mesh.Position(mesh.i1[t]), c = mesh.Position(mesh.i2[t]);
-    p0_.push_back(a), p1_.push_back(b), p2_.push_back(c);
-    if (normals) n0_.push_back(mesh.Normal(mesh.i0[t])), n1_.push_back(mesh.Normal(mesh.i1[t])),
-        n2_.push_back(mesh.Normal(mesh.i2[t]));
+    const uint32_t i0 = mesh.i0[t], i1 = mesh.i1[t], i2 = mesh.i2[t];
+    const Vec3 a = mesh.Position(i0), b = mesh.Position(i1), c = mesh.Position(i2);
+    p0_.push_back(a);
+    p1_.push_back(b);
+    p2_.push_back(c);
+    if (normals) {
+      n0_.push_back(mesh.Normal(i0));
+      n1_.push_back(mesh.Normal(i1));
+      n2_.push_back(mesh.Normal(i2));
+    }
     const float triangle_area = 0.5f * Length(Cross(b - a, c - a));
     areas.push_back(std::isfinite(triangle_area) ? triangle_area : 0.0f);
     area_ += areas.back();

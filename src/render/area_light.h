@@ -24,9 +24,7 @@ class AreaLight {
   /// The solid-angle density Sample gives p_light (unit shading normal n_light) from ref_p.
   float Pdf(Vec3 ref_p, Vec3 p_light, Vec3 n_light) const;
   /// Radiance toward to_viewer from a point with unit shading normal n: zero from the back.
-  Vec3 Radiance(Vec3 n, Vec3 to_viewer) const {
-    return Dot(n, to_viewer) > 0.0f ? radiance_ : Vec3(0.0f);
-  }
+  Vec3 Radiance(Vec3 n, Vec3 to_viewer) const { return Dot(n, to_viewer) > 0.0f ? radiance_ : Vec3(0.0f); }
   /// A photon: a uniform point and a cosine-weighted direction about its normal, carrying
   /// L·π·A (the light's whole flux, since each photon stands for all of it).
   PhotonSample SamplePhoton(Vec2 u_position, Vec2 u_direction) const;

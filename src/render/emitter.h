@@ -4,12 +4,23 @@
 // integrators never look at a particular emitter type.
 //
 // Types (Nori's, plus envmap):
-//  - area        inside a <mesh>: `radiance`; emits from the side its shading normal faces.
-//  - point       `position`, `power` (radiant flux; intensity = power / 4π).
-//  - distantdisk `radiance`, `thetaA` (degrees), `toWorld`: radiance arriving from every
-//                direction within thetaA of the toWorld z axis (180 = constant environment).
-//  - envmap      lanes' extension: `filename` (a lat-long EXR), `scale` (1), `toWorld`;
-//                importance-sampled by luminance·sin θ.
+//  - area        inside a <mesh>: `radiance` (required); emits from the side its shading normal
+//                faces (interpolated vertex normals when the mesh has them, else
+//                cross(p1 − p0, p2 − p0)); sampled uniformly by area.
+//  - point       `position`, `power` (both required, as in Nori; power is radiant flux, so
+//                intensity = power / 4π).
+//  - distantdisk `radiance`, `thetaA` (both required; degrees in (0, 180]), `toWorld`
+//                (identity): radiance arriving from every direction within thetaA of the
+//                toWorld z axis, i.e. seen by rays travelling within thetaA of it (180 =
+//                constant environment).
+//  - envmap      lanes' extension: `filename` (a lat-long EXR, relative to the scene file;
+//                required), `scale` (1), `toWorld` (identity); the lat-long convention is
+//                Mitsuba's, see lat_long.h (+y up, image centre looks along +z). Pixels are
+//                nearest-looked-up constant patches, importance-sampled by luminance·sin θ.
+//                Negative pixels read as 0 (with a warning); non-finite ones are an error.
+// toWorld of distantdisk and envmap must be a rotation (scale, shear, mirror and projection
+// are errors); a translation is accepted and ignored, since these lights are at infinity.
+// Radiance, power and scale must be finite and >= 0.
 // Selection: one emitter is chosen uniformly (as Nori does), so every pdf includes 1/N.
 
 #include <cstdint>

@@ -25,8 +25,8 @@ std::string FormatColor(Vec3 c) {
 Vec3 NonNegativeColor(const PropertyList& props, const char* name, const std::string& type) {
   const Vec3 c = props.GetColor(name);
   if (!IsFinite(c) || c.x < 0 || c.y < 0 || c.z < 0)
-    throw Error(props.LocationOf(name), type + " emitter '" + name + "' must be finite and non-negative, got " +
-                                            FormatColor(c));
+    throw Error(props.LocationOf(name),
+                type + " emitter '" + name + "' must be finite and non-negative, got " + FormatColor(c));
   return c;
 }
 
@@ -97,7 +97,8 @@ std::shared_ptr<const RgbImage> LoadEnvironmentImage(const SceneNode& node) {
 
 EmitterDesc LoadEmitter(const SceneNode& node) {
   if (!node.children.empty())
-    throw Error(node.children.front()->location, "<" + node.children.front()->tag + "> is not allowed inside <emitter>");
+    throw Error(node.children.front()->location,
+                "<" + node.children.front()->tag + "> is not allowed inside <emitter>");
   const PropertyList& p = node.properties;
   EmitterDesc desc;
   desc.location = node.location;
@@ -108,8 +109,7 @@ EmitterDesc LoadEmitter(const SceneNode& node) {
     desc.type = EmitterType::kPoint;
     // Required, as in Nori: a light at a default origin is more likely a forgotten line.
     desc.position = p.GetPoint("position");
-    if (!IsFinite(desc.position))
-      throw Error(p.LocationOf("position"), "point emitter 'position' must be finite");
+    if (!IsFinite(desc.position)) throw Error(p.LocationOf("position"), "point emitter 'position' must be finite");
     desc.power = NonNegativeColor(p, "power", node.type);
   } else if (node.type == "distantdisk") {
     desc.type = EmitterType::kDistantDisk;
@@ -117,19 +117,20 @@ EmitterDesc LoadEmitter(const SceneNode& node) {
     // Required, as Nori's scenes always give it; 180 makes a constant environment.
     desc.theta_a = p.GetFloat("thetaA");
     if (!(desc.theta_a > 0.0f && desc.theta_a <= 180.0f))
-      throw Error(p.LocationOf("thetaA"), "distantdisk emitter 'thetaA' must be in (0, 180] degrees, got " +
-                                              std::to_string(desc.theta_a));
+      throw Error(p.LocationOf("thetaA"),
+                  "distantdisk emitter 'thetaA' must be in (0, 180] degrees, got " + std::to_string(desc.theta_a));
     desc.to_world = RotationTransform(p, "toWorld", node.type);
   } else if (node.type == "envmap") {
     desc.type = EmitterType::kEnvMap;
     desc.scale = p.GetFloat("scale", 1.0f);
     if (!(desc.scale >= 0.0f) || !std::isfinite(desc.scale))
-      throw Error(p.LocationOf("scale"), "envmap emitter 'scale' must be finite and non-negative, got " +
-                                             std::to_string(desc.scale));
+      throw Error(p.LocationOf("scale"),
+                  "envmap emitter 'scale' must be finite and non-negative, got " + std::to_string(desc.scale));
     desc.to_world = RotationTransform(p, "toWorld", node.type);
     desc.image = LoadEnvironmentImage(node);
   } else {
-    throw Error(node.location, "unknown emitter type '" + node.type + "' (expected area, point, distantdisk or envmap)");
+    throw Error(node.location,
+                "unknown emitter type '" + node.type + "' (expected area, point, distantdisk or envmap)");
   }
   return desc;
 }

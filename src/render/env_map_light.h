@@ -34,9 +34,9 @@ class EnvMapLight {
 
  private:
   struct Direction {
-    Vec3 world;      // the direction a ray looks along to see the pixel
-    Vec3 radiance;   // scale included
-    float pdf = 0;   // solid angle; 0 when unusable
+    Vec3 world;     // the direction a ray looks along to see the pixel
+    Vec3 radiance;  // scale included
+    float pdf = 0;  // solid angle; 0 when unusable
   };
   Direction SampleDirection(Vec2 u) const;
   Vec3 Pixel(uint32_t col, uint32_t row) const;

@@ -20,8 +20,8 @@ struct SceneSphere {
 
 /// A photon travelling in unit direction `direction` (toward the scene), from a uniform point
 /// of the disk perpendicular to it; power = radiance·πR² / pdf_direction (0 if the pdf is).
-inline PhotonSample EnvironmentPhoton(Vec3 direction, Vec3 radiance, float pdf_direction,
-                                      const SceneSphere& sphere, Vec2 u_disk) {
+inline PhotonSample EnvironmentPhoton(Vec3 direction, Vec3 radiance, float pdf_direction, const SceneSphere& sphere,
+                                      Vec2 u_disk) {
   const Frame frame(direction);
   const Vec2 disk = SquareToUniformDisk(u_disk);
   PhotonSample out;
@@ -29,8 +29,7 @@ inline PhotonSample EnvironmentPhoton(Vec3 direction, Vec3 radiance, float pdf_d
   // Centre of the disk one radius behind the sphere's centre: every point of it is on or
   // outside the sphere, so the photon's ray enters the scene instead of starting inside it.
   out.origin = sphere.center + (frame.s * disk.x + frame.t * disk.y - direction) * sphere.radius;
-  if (pdf_direction > 0.0f)
-    out.power = radiance * (kPi * sphere.radius * sphere.radius / pdf_direction);
+  if (pdf_direction > 0.0f) out.power = radiance * (kPi * sphere.radius * sphere.radius / pdf_direction);
   return out;
 }
 

@@ -98,10 +98,18 @@ LightSample LightSet::Sample(Vec3 ref_p, float u_select, Vec2 u) const {
   const Light& light = impl_->lights[impl_->Select(u_select)];
   LightSample s;
   switch (light.index()) {
-    case kAreaLight: s = std::get<kAreaLight>(light).Sample(ref_p, u); break;
-    case kPointLight: s = std::get<kPointLight>(light).Sample(ref_p); break;
-    case kDistantDisk: s = std::get<kDistantDisk>(light).Sample(u); break;
-    case kEnvMap: s = std::get<kEnvMap>(light).Sample(u); break;
+    case kAreaLight:
+      s = std::get<kAreaLight>(light).Sample(ref_p, u);
+      break;
+    case kPointLight:
+      s = std::get<kPointLight>(light).Sample(ref_p);
+      break;
+    case kDistantDisk:
+      s = std::get<kDistantDisk>(light).Sample(u);
+      break;
+    case kEnvMap:
+      s = std::get<kEnvMap>(light).Sample(u);
+      break;
   }
   const float n = float(impl_->lights.size());
   s.value *= n;
@@ -125,7 +133,8 @@ Vec3 LightSet::Background(Vec3 d) const {
   Vec3 sum(0.0f);
   for (uint32_t i : impl_->environment) {
     const Light& light = impl_->lights[i];
-    sum += light.index() == kDistantDisk ? std::get<kDistantDisk>(light).Radiance(d) : std::get<kEnvMap>(light).Radiance(d);
+    sum += light.index() == kDistantDisk ? std::get<kDistantDisk>(light).Radiance(d)
+                                         : std::get<kEnvMap>(light).Radiance(d);
   }
   return sum;
 }
@@ -144,10 +153,18 @@ PhotonSample LightSet::SamplePhoton(float u_select, Vec2 u_position, Vec2 u_dire
   const Light& light = impl_->lights[impl_->Select(u_select)];
   PhotonSample p;
   switch (light.index()) {
-    case kAreaLight: p = std::get<kAreaLight>(light).SamplePhoton(u_position, u_direction); break;
-    case kPointLight: p = std::get<kPointLight>(light).SamplePhoton(u_direction); break;
-    case kDistantDisk: p = std::get<kDistantDisk>(light).SamplePhoton(u_position, u_direction, impl_->sphere); break;
-    case kEnvMap: p = std::get<kEnvMap>(light).SamplePhoton(u_position, u_direction, impl_->sphere); break;
+    case kAreaLight:
+      p = std::get<kAreaLight>(light).SamplePhoton(u_position, u_direction);
+      break;
+    case kPointLight:
+      p = std::get<kPointLight>(light).SamplePhoton(u_direction);
+      break;
+    case kDistantDisk:
+      p = std::get<kDistantDisk>(light).SamplePhoton(u_position, u_direction, impl_->sphere);
+      break;
+    case kEnvMap:
+      p = std::get<kEnvMap>(light).SamplePhoton(u_position, u_direction, impl_->sphere);
+      break;
   }
   p.power *= float(impl_->lights.size());
   return p;

@@ -10,8 +10,7 @@ PiecewiseConstant2D::PiecewiseConstant2D(const std::vector<float>& values, int w
   rows_.reserve(height);
   std::vector<float> row_integrals(height);
   for (int r = 0; r < height; ++r) {
-    rows_.emplace_back(std::vector<float>(values.begin() + size_t(r) * width,
-                                          values.begin() + size_t(r + 1) * width));
+    rows_.emplace_back(std::vector<float>(values.begin() + size_t(r) * width, values.begin() + size_t(r + 1) * width));
     row_integrals[r] = float(rows_.back().integral());
   }
   marginal_ = PiecewiseConstant1D(std::move(row_integrals));
