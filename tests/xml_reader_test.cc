@@ -613,7 +613,7 @@ TEST(XmlReaderErrorTest, RootElement) {
 TEST(XmlReaderErrorTest, UnknownElements) {
   ExpectParseError("<scene>\n  <foo/>\n</scene>", "2:3",
                    "unknown element <foo> inside <scene>; expected an object (scene, mesh, bsdf, "
-                   "emitter, camera, integrator, sampler, rfilter, test, medium, phase) or a "
+                   "emitter, camera, integrator, sampler, rfilter, test, medium, phase, texture) or a "
                    "property (boolean, integer, float, string, point, vector, color, transform)");
   ExpectParseError(
       "<scene>\n  <mesh type=\"obj\">\n    <Float name=\"x\" value=\"1\"/>\n  </mesh>\n</scene>",

@@ -48,6 +48,10 @@ constexpr const char* kUsage =
     "                      [--threads N] [--min-time SECONDS] [-o FILE.hits] [--json]\n"
     "  lanes bench-simd [MESH.obj] [--threads N] [--out-dir DIR] [--width W] [--height H]\n"
     "                   [--bvh-width 2|4|8|16] [--triangles N] [--min-time SECONDS]\n"
+    "  lanes warptest WARP [--alpha A] [--kd K] [--theta DEG] [--pdf WARP] [--samples N]\n"
+    "                      [--resolution R] [--seed N] [--level L] [--json]\n"
+    "      WARP: square, tent, disk, uniform_sphere, uniform_hemisphere, cosine_hemisphere,\n"
+    "            beckmann, ggx_vndf, microfacet_brdf (exit 0 when the chi-square test passes)\n"
     "  lanes --help | --version\n";
 
 std::atomic<bool> g_interrupted{false};
@@ -248,6 +252,7 @@ int RunLanes(int argc, char** argv) {
     if (command == "rays") return RunRaysCommand(rest);
     if (command == "trace") return RunTraceCommand(rest);
     if (command == "bench-simd") return RunBenchSimdCommand(rest);
+    if (command == "warptest") return RunWarptestCommand(rest);
     // Nori-style `lanes scene.xml [--no-gui]`: any argument list naming an .xml file renders it.
     for (const std::string& a : args)
       if (a.size() > 4 && a.compare(a.size() - 4, 4, ".xml") == 0) return RunRender(args);

@@ -1,5 +1,5 @@
 #pragma once
-// The ray-set subcommands (`lanes rays`, `lanes trace`, `lanes bench-simd`) and the small
+// The ray-set subcommands (`lanes rays`, `lanes trace`, `lanes bench-simd`), `lanes warptest`, and the small
 // option helpers they share with cli.cc's `bvh`. Each Run* takes the arguments after the
 // subcommand, returns the exit status, and throws UsageError (exit 2) or Error (exit 1).
 
@@ -27,6 +27,11 @@ int RunTraceCommand(const std::vector<std::string>& args);
 /// lanes bench-simd [MESH.obj] [--threads N] [--out-dir DIR] [--width W] [--height H]
 ///                  [--bvh-width W] [--triangles N] [--min-time S]
 int RunBenchSimdCommand(const std::vector<std::string>& args);
+
+/// lanes warptest WARP [--alpha A] [--kd K] [--theta DEG] [--pdf WARP] [--samples N]
+///                [--resolution R] [--seed S] [--level L] [--json]
+/// Exit status 0 when the χ² test passes, 1 when it fails.
+int RunWarptestCommand(const std::vector<std::string>& args);
 
 /// The value after option args[i], advancing i; UsageError when there is none.
 inline std::string TakeArgValue(const std::vector<std::string>& args, size_t& i) {

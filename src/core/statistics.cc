@@ -1,5 +1,6 @@
 #include "core/statistics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -37,7 +38,57 @@ double BetaContinuedFraction(double a, double b, double x) {
   return h;
 }
 
+constexpr int kGammaMaxIterations = 100000;
+constexpr double kGammaEpsilon = 1e-15;
+
+/// P(a, x) by its power series γ(a, x) = e^−x x^a Σ x^n / (a (a+1) ... (a+n)); converges fast
+/// for x < a + 1.
+double GammaPSeries(double a, double x) {
+  double term = 1.0 / a, sum = term;
+  for (int n = 1; n < kGammaMaxIterations; ++n) {
+    term *= x / (a + n);
+    sum += term;
+    if (std::fabs(term) < std::fabs(sum) * kGammaEpsilon) break;
+  }
+  return sum * std::exp(-x + a * std::log(x) - std::lgamma(a));
+}
+
+/// Q(a, x) by Legendre's continued fraction for Γ(a, x) (modified Lentz), for x >= a + 1.
+double GammaQContinuedFraction(double a, double x) {
+  constexpr double kTiny = 1e-300;
+  double b = x + 1 - a, c = 1 / kTiny, d = 1 / b, h = d;
+  for (int i = 1; i < kGammaMaxIterations; ++i) {
+    const double an = -i * (i - a);
+    b += 2;
+    d = an * d + b;
+    if (std::fabs(d) < kTiny) d = kTiny;
+    c = b + an / c;
+    if (std::fabs(c) < kTiny) c = kTiny;
+    d = 1 / d;
+    const double del = d * c;
+    h *= del;
+    if (std::fabs(del - 1) < kGammaEpsilon) break;
+  }
+  return h * std::exp(-x + a * std::log(x) - std::lgamma(a));
+}
+
 }  // namespace
+
+double RegularizedGammaP(double a, double x) {
+  if (!(x > 0)) return 0.0;
+  if (std::isinf(x)) return 1.0;
+  return x < a + 1 ? GammaPSeries(a, x) : 1.0 - GammaQContinuedFraction(a, x);
+}
+
+double RegularizedGammaQ(double a, double x) {
+  if (!(x > 0)) return std::isnan(x) ? 0.0 : 1.0;
+  if (std::isinf(x)) return 0.0;
+  return x < a + 1 ? 1.0 - GammaPSeries(a, x) : GammaQContinuedFraction(a, x);
+}
+
+double Chi2SurvivalFunction(double x, double dof) { return RegularizedGammaQ(0.5 * dof, 0.5 * x); }
+
+double SidakLevel(double alpha, int tests) { return 1.0 - std::pow(1.0 - alpha, 1.0 / double(std::max(tests, 1))); }
 
 double RegularizedIncompleteBeta(double a, double b, double x) {
   if (!(x > 0)) return 0.0;

@@ -23,6 +23,38 @@ float LinearToSrgb(float v) {
   return 1.055f * std::pow(v, 1.0f / 2.4f) - 0.055f;
 }
 
+float SrgbToLinear(float v) {
+  if (v <= 0.04045f) return v / 12.92f;
+  return std::pow((v + 0.055f) / 1.055f, 2.4f);
+}
+
+RgbImage ReadPng(const std::string& path) {
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&png, path.c_str())) {
+    const std::string message = png.message;
+    png_image_free(&png);
+    throw Error(SourceLocation{path}, "cannot read PNG: " + message);
+  }
+  // libpng converts every colour type and depth to 8-bit sRGB RGB (compositing any alpha over
+  // black), so one decode table covers them all.
+  png.format = PNG_FORMAT_RGB;
+  std::vector<unsigned char> bytes(PNG_IMAGE_SIZE(png));
+  if (!png_image_finish_read(&png, nullptr, bytes.data(), 0, nullptr)) {
+    const std::string message = png.message;
+    png_image_free(&png);
+    throw Error(SourceLocation{path}, "cannot decode PNG: " + message);
+  }
+  float table[256];
+  for (int i = 0; i < 256; ++i) table[i] = SrgbToLinear(float(i) / 255.0f);
+  RgbImage image;
+  image.width = int(png.width);
+  image.height = int(png.height);
+  image.rgb.resize(bytes.size());
+  for (size_t i = 0; i < bytes.size(); ++i) image.rgb[i] = table[bytes[i]];
+  return image;
+}
+
 void WriteExr(const std::string& path, const RgbImage& image) {
   try {
     Imf::Header header(image.width, image.height);

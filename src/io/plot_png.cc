@@ -90,10 +90,6 @@ const Glyph& GlyphFor(char c) {
   return kFont[0];
 }
 
-float SrgbToLinear(float c) {
-  return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
-}
-
 void SetPixel(RgbImage* image, int x, int y, const float rgb[3]) {
   if (x < 0 || y < 0 || x >= image->width || y >= image->height) return;
   float* p = &image->rgb[3 * (size_t(y) * image->width + x)];

@@ -30,7 +30,8 @@ struct BsdfSample {
   Vec3 wo;                ///< local frame
   Vec3 weight{0.0f};      ///< f·|cos θo|/pdf; for a delta lobe its throughput
   float pdf = 0.0f;       ///< solid-angle density of wo (for a delta lobe: the lobe's discrete probability)
-  float eta = 1.0f;       ///< relative index of refraction crossed (1 unless the sample refracted)
+  float eta = 1.0f;       ///< relative index of refraction crossed, ηt/ηi (1 unless the sample
+                          ///< refracted), so that weight·eta² = 1 for a dielectric refraction
   bool delta = false;     ///< true if wo came from a delta lobe (no emitter-sampling MIS possible)
 };
 
@@ -53,13 +54,15 @@ struct Bsdf {
   /// Samples wo from two uniform numbers in [0,1)². Returns false (and a zero weight) when
   /// no direction can be produced (e.g. wi below the surface for a reflection-only BSDF).
   bool Sample(Vec3 wi, Vec2 u, Vec2 uv, BsdfSample* out) const;
-  /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, or 1 for specular).
+  /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, the normal-incidence
+  /// reflectance of a conductor, or 1 for mirror and dielectric).
   Vec3 Albedo(Vec2 uv) const;
 };
 
 /// Reads a <bsdf> node with Nori's defaults; a nested <texture name="albedo"> sets
 /// albedo_texture. Throws Error at the offending location for an unknown type or a bad value
-/// (negative albedo, IOR <= 0, alpha outside (0, 1]...).
+/// (negative albedo, kd above 1, IOR <= 0, alpha outside (0, 4]...); warns for an albedo
+/// above 1, which Nori renders.
 Bsdf LoadBsdf(const SceneNode& node);
 
 }  // namespace lanes

@@ -13,12 +13,15 @@
 namespace lanes {
 
 /// One object element of a scene file: <scene>, <mesh>, <bsdf>, <emitter>, <camera>,
-/// <integrator>, <sampler>, <rfilter>, <test>, <medium>, <phase>.
+/// <integrator>, <sampler>, <rfilter>, <test>, <medium>, <phase>, and lanes' <texture>.
 struct SceneNode {
   /// Element name, e.g. "mesh".
   std::string tag;
   /// The type attribute ("scene" for <scene> without one).
   std::string type;
+  /// The name attribute, which only <texture> takes (the parameter it feeds, e.g. "albedo");
+  /// empty when absent.
+  std::string name;
   /// Location of the element's start tag (its '<').
   SourceLocation location;
   /// The property elements directly inside this one.

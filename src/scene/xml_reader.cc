@@ -21,7 +21,7 @@ namespace {
 
 constexpr std::string_view kObjectTags[] = {"scene",  "mesh",       "bsdf",    "emitter",
                                             "camera", "integrator", "sampler", "rfilter",
-                                            "test",   "medium",     "phase"};
+                                            "test",   "medium",     "phase",   "texture"};
 constexpr std::string_view kPropertyTags[] = {"boolean", "integer", "float", "string",
                                               "point",   "vector",  "color", "transform"};
 constexpr std::string_view kTransformOps[] = {"translate", "scale", "rotate", "matrix", "lookat"};
@@ -229,7 +229,16 @@ class Reader {
     object->base_directory = base_directory_;
 
     bool is_scene = object->tag == "scene";
-    CheckAttributes(node, {"type"}, /*required=*/!is_scene);
+    if (object->tag == "texture") {
+      // lanes' extension: a texture says which parameter of its parent it feeds (Mitsuba's
+      // spelling, <texture type="bitmap" name="albedo">); the name is optional, the type not.
+      CheckAttributes(node, {"type", "name"}, /*required=*/false);
+      if (!node.attribute("type"))
+        Fail(At(node), "missing attribute 'type' on <texture>; expected type (and optionally name)");
+      object->name = node.attribute("name").value();
+    } else {
+      CheckAttributes(node, {"type"}, /*required=*/!is_scene);
+    }
     pugi::xml_attribute type_attr = node.attribute("type");
     object->type = is_scene && !type_attr ? "scene" : type_attr.value();
     if (is_scene && object->type != "scene")
