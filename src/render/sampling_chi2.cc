@@ -15,12 +15,13 @@ namespace {
 constexpr uint64_t kChunk = 1 << 16;  // samples per parallel task
 constexpr double kTwoPi = 6.283185307179586476925;
 
-/// Fills `table` with the samples of `sample(u, &x, &y)` (false: rejected), in parallel chunks
-/// whose tables merge in chunk order.
+/// Fills the empty `table` with the samples of `sample(u, &x, &y)` (false: rejected), in
+/// parallel chunks whose tables merge in chunk order.
 template <typename Sampler>
 void FillTable(const Sampler& sample, uint64_t count, const SamplingChi2Options& options, Chi2Table* table) {
+  for (double o : table->observed()) LANES_CHECK(o == 0);  // the chunk tables start as copies
   const uint64_t chunks = (count + kChunk - 1) / kChunk;
-  std::vector<Chi2Table> parts(chunks, Chi2Table(*table));
+  std::vector<Chi2Table> parts(chunks, *table);
   tbb::parallel_for(uint64_t(0), chunks, [&](uint64_t c) {
     Chi2Table& part = parts[c];
     const uint64_t end = std::min(count, (c + 1) * kChunk);
