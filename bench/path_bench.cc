@@ -104,7 +104,7 @@ int RunPathTableMode(const std::vector<std::string>& args) {
 
   const SimdTarget simd = ActiveSimdTarget();
   std::printf("path tracing, %d spp, %d threads, %s (%d lanes); rays = camera + bounce + shadow rays\n", spp, threads,
-              simd.name, simd.float_lanes);
+              simd.name.c_str(), simd.float_lanes);
   std::printf("%-11s %10s %-10s %-12s %10s %10s %8s\n", "scene", "triangles", "integrator", "design", "render ms",
               "Mrays/s", "speed-up");
   int status = 0;

@@ -162,14 +162,14 @@ TEST(PathIntegrators, EmitterSamplingBsdfSamplingAndMisAgree) {
   // A glossy, indirectly lit scene with no closed form: the three estimators must agree.
   TempDir dir;
   WriteFile(dir.File("ground.obj"), Square(3, 0, true));
-  WriteFile(dir.File("wall.obj"), "v -3 2 0\nv 3 2 0\nv 3 2 3\nv -3 2 3\nf 1 4 3 2\n");
-  WriteFile(dir.File("light.obj"), Square(0.4, 1.5, false));
+  WriteFile(dir.File("wall.obj"), "v -3 2 0\nv 3 2 0\nv 3 2 3\nv -3 2 3\nf 1 2 3 4\n");  // faces −y, the camera
+  WriteFile(dir.File("light.obj"), Square(0.8, 1.5, false));
   const std::string scene = R"(
       <camera type="perspective"><transform name="toWorld"><lookat origin="0,-2,1.2" target="0,0.5,0.3" up="0,0,1"/></transform>
         <float name="fov" value="60"/><integer name="width" value="16"/><integer name="height" value="16"/></camera>
       <mesh type="obj"><string name="filename" value="ground.obj"/>
-        <bsdf type="microfacet"><float name="alpha" value="0.2"/><color name="kd" value="0.3,0.3,0.3"/></bsdf></mesh>
-      <mesh type="obj"><string name="filename" value="wall.obj"/><bsdf type="diffuse"><color name="albedo" value="0.6,0.5,0.4"/></bsdf></mesh>
+        <bsdf type="microfacet"><float name="alpha" value="0.3"/><color name="kd" value="0.5,0.5,0.5"/></bsdf></mesh>
+      <mesh type="obj"><string name="filename" value="wall.obj"/><bsdf type="diffuse"><color name="albedo" value="0.85,0.8,0.75"/></bsdf></mesh>
       <mesh type="obj"><string name="filename" value="light.obj"/><emitter type="area"><color name="radiance" value="5,5,5"/></emitter></mesh>)";
   const uint64_t n = 60000;
   const TTestOutcome mis = RunScene(dir, Integrator("path_mis") + scene, 0, n);
@@ -180,7 +180,7 @@ TEST(PathIntegrators, EmitterSamplingBsdfSamplingAndMisAgree) {
   EXPECT_GT(WelchPValue(mis, mats, n), kAlpha) << mis.mean << " vs " << mats.mean;
   EXPECT_LT(mis.variance, mats.variance) << "MIS should beat BSDF sampling on a small light";
   const TTestOutcome direct = RunScene(dir, Integrator("direct_mis") + scene, 0, n);
-  EXPECT_LT(WelchPValue(mis, direct, n), kAlpha) << "the test must see that direct lighting misses the bounces";
+  EXPECT_LT(WelchPValue(mis, direct, n), kAlpha) << "the test must see that direct lighting misses the bounces: " << mis.mean << " vs " << direct.mean << " var " << mis.variance;
 }
 
 /// Renders a scene file at the given spp and thread count.
@@ -216,22 +216,45 @@ TEST(PathIntegrators, ImagesDoNotDependOnTheThreadCount) {
 }
 
 TEST(PathIntegrators, SampleCountDoesNotChangeTheExpectedImage) {
-  // Mean pixel luminance at 2 and at 16 spp (box filter: pixels independent), compared with
-  // the standard error of the per-pixel differences.
+  // Whole renders at 1, 4 and 16 spp with the box filter, so each pixel is the mean of its
+  // own samples: the residuals against each pixel's analytic value (by quadrature over the
+  // pixel) must average to zero, t-tested with their own variance.
   TempDir dir;
   const AreaLightScene s;
   s.Write(dir);
+  const int side = 32;
   std::string body = s.Body("path_mis");
   body.replace(body.find("</camera>"), 9, R"(<rfilter type="box"/></camera>)");
+  for (const char* name : {"width", "height"}) {
+    const std::string from = std::string("name=\"") + name + "\" value=\"16\"";
+    body.replace(body.find(from), from.size(), std::string("name=\"") + name + "\" value=\"" + std::to_string(side) + "\"");
+  }
   WriteFile(dir.File("scene.xml"), "<scene>" + body + "</scene>");
-  const RenderResult low = RenderFile(dir.File("scene.xml"), 2, 2);
-  const RenderResult high = RenderFile(dir.File("scene.xml"), 16, 2);
-  RunningStats diff;
-  for (size_t i = 0; i + 2 < low.rgb.size(); i += 3)
-    diff.Add(Luminance(Vec3(high.rgb[i], high.rgb[i + 1], high.rgb[i + 2])) -
-             Luminance(Vec3(low.rgb[i], low.rgb[i + 1], low.rgb[i + 2])));
-  const double t = std::fabs(diff.mean) / std::sqrt(diff.Variance() / double(diff.count));
-  EXPECT_GT(StudentTTwoSidedPValue(t, double(diff.count - 1)), kAlpha) << "mean difference " << diff.mean;
+  // The scene is symmetric under x → −x and y → −y, so the image's orientation does not matter.
+  std::vector<double> expected(side * side);
+  const int q = 6;
+  for (int j = 0; j < side; ++j)
+    for (int i = 0; i < side; ++i) {
+      double sum = 0;
+      for (int b = 0; b < q; ++b)
+        for (int a = 0; a < q; ++a) {
+          double x, y;
+          PlanePoint((i + (a + 0.5) / q) / side, (j + (b + 0.5) / q) / side, s.camera_height, s.fov, &x, &y);
+          sum += s.albedo * s.radiance * (1.0 - UnoccludedAo(x, y, s.a, s.h));
+        }
+      expected[j * side + i] = sum / (q * q);
+    }
+  const double level = SidakLevel(kAlpha, 3);
+  for (int spp : {1, 4, 16}) {
+    const RenderResult image = RenderFile(dir.File("scene.xml"), spp, 2);
+    ASSERT_EQ(image.rgb.size(), size_t(3 * side * side));
+    RunningStats residual;
+    for (int p = 0; p < side * side; ++p)
+      residual.Add(Luminance(Vec3(image.rgb[3 * p], image.rgb[3 * p + 1], image.rgb[3 * p + 2])) - expected[p]);
+    const double t = std::fabs(residual.mean) / std::sqrt(residual.Variance() / double(residual.count));
+    EXPECT_GT(StudentTTwoSidedPValue(t, double(residual.count - 1)), level)
+        << spp << " spp: mean residual " << residual.mean;
+  }
 }
 
 TEST(PathIntegrators, PhotonMapperConvergesToTheDirectLight) {

@@ -84,7 +84,6 @@ TEST(SceneLoader, StructuralErrorsNameTheLine) {
       {integrator + integrator + kCamera, "at most 1 <integrator>"},
       {integrator + R"(<camera type="orthographic"/>)", "unknown camera type 'orthographic'"},
       {R"(<integrator type="path_tracer"/>)" + std::string(kCamera), "unknown integrator type 'path_tracer'"},
-      {R"(<integrator type="path_mis"/>)" + std::string(kCamera), "not implemented in this version"},
       {integrator + kCamera + R"(<sampler type="stratified"/>)", "unknown sampler type"},
       {integrator + kCamera + R"(<bsdf type="diffuse"/>)", "<bsdf> is not allowed inside <scene>"},
       {integrator + R"(<camera type="perspective"><mesh type="obj"/></camera>)", "<mesh> is not allowed inside <camera>"},

@@ -152,11 +152,12 @@ int RunRender(const std::vector<std::string>& argv_rest) {
     return 130;
   }
 
-  RgbImage image{result.width, result.height, std::move(result.rgb), {}};
-  if (args.aovs.albedo) image.layers.push_back({"albedo", {"R", "G", "B"}, std::move(result.albedo)});
-  if (args.aovs.normal) image.layers.push_back({"normal", {"X", "Y", "Z"}, std::move(result.normal)});
-  if (args.aovs.depth) image.layers.push_back({"depth", {"Z"}, std::move(result.depth)});
-  WriteImagePair(exr_path, png_path, image);
+  RgbImage image{result.width, result.height, std::move(result.rgb)};
+  std::vector<ImageLayer> layers;
+  if (args.aovs.albedo) layers.push_back({"albedo", {"R", "G", "B"}, std::move(result.albedo)});
+  if (args.aovs.normal) layers.push_back({"normal", {"X", "Y", "Z"}, std::move(result.normal)});
+  if (args.aovs.depth) layers.push_back({"depth", {"Z"}, std::move(result.depth)});
+  WriteImagePair(exr_path, png_path, image, layers);
 
   const SimdTarget simd = ActiveSimdTarget();
   const double mrays = result.render_ms > 0 ? double(result.rays) / (result.render_ms * 1e3) : 0.0;

@@ -55,7 +55,7 @@ RgbImage ReadPng(const std::string& path) {
   return image;
 }
 
-void WriteExr(const std::string& path, const RgbImage& image) {
+void WriteExr(const std::string& path, const RgbImage& image, std::span<const ImageLayer> layers) {
   try {
     Imf::Header header(image.width, image.height);
     for (const char* c : {"R", "G", "B"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
@@ -65,7 +65,7 @@ void WriteExr(const std::string& path, const RgbImage& image) {
     fb.insert("R", Imf::Slice(Imf::FLOAT, base, xs, ys));
     fb.insert("G", Imf::Slice(Imf::FLOAT, base + sizeof(float), xs, ys));
     fb.insert("B", Imf::Slice(Imf::FLOAT, base + 2 * sizeof(float), xs, ys));
-    for (const ImageLayer& layer : image.layers) {
+    for (const ImageLayer& layer : layers) {
       const size_t stride = layer.channels.size() * sizeof(float);
       if (layer.values.size() != layer.channels.size() * size_t(image.width) * image.height)
         throw Error(SourceLocation{path}, "layer '" + layer.name + "' does not match the image size");
@@ -128,11 +128,12 @@ void WritePng(const std::string& path, const RgbImage& image) {
   }
 }
 
-void WriteImagePair(const std::string& exr_path, const std::string& png_path, const RgbImage& image) {
+void WriteImagePair(const std::string& exr_path, const std::string& png_path, const RgbImage& image,
+                    std::span<const ImageLayer> layers) {
   // The libraries write by file name, so the pair shares the temporary naming, not the writer.
   const std::string exr_tmp = TemporaryPathFor(exr_path), png_tmp = TemporaryPathFor(png_path);
   try {
-    WriteExr(exr_tmp, image);
+    WriteExr(exr_tmp, image, layers);
     WritePng(png_tmp, image);
     std::filesystem::rename(exr_tmp, exr_path);
     std::filesystem::rename(png_tmp, png_path);

@@ -1,6 +1,7 @@
 #pragma once
 // Image files: EXR (linear float RGB, through OpenEXR) and PNG (8-bit sRGB, through libpng).
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -18,11 +19,10 @@ struct ImageLayer {
 struct RgbImage {
   int width = 0, height = 0;
   std::vector<float> rgb;
-  std::vector<ImageLayer> layers;  ///< EXR only; the PNG shows rgb alone
 };
 
 /// Writes R, G, B (and every layer) as 32-bit float channels. Throws Error on failure.
-void WriteExr(const std::string& path, const RgbImage& image);
+void WriteExr(const std::string& path, const RgbImage& image, std::span<const ImageLayer> layers = {});
 /// Reads R, G, B (missing channels read as 0). Throws Error on failure.
 RgbImage ReadExr(const std::string& path);
 /// Writes an 8-bit sRGB PNG: each linear value clamped to [0, 1], encoded with the sRGB curve.
@@ -38,6 +38,8 @@ float SrgbToLinear(float v);
 /// Writes the EXR and the PNG of an image atomically as a pair: both go to temporary files in
 /// the target directory first and are renamed into place only when both are complete, so a
 /// failure leaves neither a partial file nor a stale half of the pair.
-void WriteImagePair(const std::string& exr_path, const std::string& png_path, const RgbImage& image);
+/// `layers` go into the EXR only; the PNG shows rgb alone.
+void WriteImagePair(const std::string& exr_path, const std::string& png_path, const RgbImage& image,
+                    std::span<const ImageLayer> layers = {});
 
 }  // namespace lanes

@@ -152,7 +152,7 @@ void DrawText(RgbImage* image, int x, int y, const std::string& text, const floa
 
 RgbImage RenderBarChart(const BarChart& chart, int width, int height) {
   LANES_CHECK(width >= 200 && height >= 150);
-  RgbImage image{width, height, std::vector<float>(3 * size_t(width) * height, 1.0f), {}};
+  RgbImage image{width, height, std::vector<float>(3 * size_t(width) * height, 1.0f)};
   const float black[3] = {0, 0, 0};
   const float grid[3] = {0.75f, 0.75f, 0.75f};
   const float axis_grey[3] = {0.2f, 0.2f, 0.2f};

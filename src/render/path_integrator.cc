@@ -122,9 +122,16 @@ class PathIntegrator final : public Integrator {
           if (s_.emission == EmissionWeighting::kMis && !ls.delta) c = c * PowerHeuristic(ls.pdf, bsdf.Pdf(wi, wo));
           if (!IsBlack(c) && IsFinite(c)) {
             const Vec3 shadow_origin = OffsetRayOrigin(sp, ls.wi, scene.scale());
-            float tfar = kInfinity;
-            if (std::isfinite(ls.distance)) tfar = Length(sp.p + ls.wi * ls.distance - shadow_origin) * (1.0f - 1e-4f);
-            scratch.shadow_rays.Set(shadow_count, Ray{shadow_origin, ls.wi, 0.0f, tfar});
+            Ray shadow{shadow_origin, ls.wi, 0.0f, kInfinity};
+            if (std::isfinite(ls.distance)) {
+              // Aim from the offset origin at the light point itself and stop just short of
+              // it: along wi from the moved origin the ray would meet the light early.
+              const Vec3 to_light = sp.p + ls.wi * ls.distance - shadow_origin;
+              const float length = Length(to_light);
+              shadow.direction = to_light / length;
+              shadow.tfar = length * (1.0f - 1e-4f);
+            }
+            scratch.shadow_rays.Set(shadow_count, shadow);
             scratch.shadow_owner[shadow_count] = owner;
             scratch.shadow_value[shadow_count++] = c;
           }

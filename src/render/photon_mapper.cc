@@ -42,7 +42,9 @@ std::vector<Photon> TraceChunk(const Scene& scene, uint64_t chunk) {
     const Vec2 u_direction(rng.NextFloat(), rng.NextFloat());
     const PhotonSample ps = scene.lights.SamplePhoton(u_select, u_position, u_direction);
     power[j] = ps.power;
-    rays.Set(j, Ray{ps.origin, ps.direction, 0.0f, IsBlack(ps.power) ? -1.0f : kInfinity});
+    // Photons start on the light's surface: skip its own triangle like any secondary ray.
+    const float tnear = 1e-5f * (MaxComponent(Abs(ps.origin)) + scene.scale());
+    rays.Set(j, Ray{ps.origin, ps.direction, tnear, IsBlack(ps.power) ? -1.0f : kInfinity});
     rngs.push_back(rng);
   }
   std::vector<uint32_t> slot(kPhotonsPerChunk);
