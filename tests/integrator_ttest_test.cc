@@ -79,6 +79,53 @@ TEST(IntegratorTTest, AmbientOcclusionUnderASquareMatchesLambertsFormula) {
   EXPECT_LT(RunScene(dir, body, reference + 0.01).p_value, kAlpha);
 }
 
+/// Solid angle of triangle (a, b, c) seen from the origin (Van Oosterom and Strackee 1983,
+/// "The Solid Angle of a Plane Triangle").
+double TriangleSolidAngle(const double a[3], const double b[3], const double c[3]) {
+  auto dot = [](const double* u, const double* v) { return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]; };
+  const double bc[3] = {b[1] * c[2] - b[2] * c[1], b[2] * c[0] - b[0] * c[2], b[0] * c[1] - b[1] * c[0]};
+  const double la = std::sqrt(dot(a, a)), lb = std::sqrt(dot(b, b)), lc = std::sqrt(dot(c, c));
+  const double denominator = la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+  return 2.0 * std::fabs(std::atan2(std::fabs(dot(a, bc)), denominator));
+}
+
+TEST(IntegratorTTest, AverageVisibilityUnderADisk) {
+  // A 64-sided disk of radius R at height h over the ground, av length longer than any
+  // distance to it: av = 1 − Ω/2π, Ω the solid angle of the polygon from the ground point.
+  TempDir dir;
+  const int sides = 64;
+  const double radius = 0.4, h = 0.5;
+  std::string disk = "v 0 0 0.5\n";
+  for (int i = 0; i < sides; ++i)
+    disk += "v " + std::to_string(radius * std::cos(2 * kPiD * i / sides)) + " " +
+            std::to_string(radius * std::sin(2 * kPiD * i / sides)) + " 0.5\n";
+  for (int i = 0; i < sides; ++i) disk += "f 1 " + std::to_string(2 + (i + 1) % sides) + " " + std::to_string(2 + i) + "\n";
+  WriteFile(dir.File("disk.obj"), disk);
+  WriteFile(dir.File("ground.obj"), Square(100, 0, true));
+  // The reference uses the same vertices as the file (to its printed precision).
+  std::vector<double> vx(sides), vy(sides);
+  for (int i = 0; i < sides; ++i) {
+    vx[i] = std::stod(std::to_string(radius * std::cos(2 * kPiD * i / sides)));
+    vy[i] = std::stod(std::to_string(radius * std::sin(2 * kPiD * i / sides)));
+  }
+  const double cam = 0.25, fov = 100;
+  const double reference = ImageMean(cam, fov, [&](double x, double y) {
+    double omega = 0;
+    for (int i = 0; i < sides; ++i) {
+      const int k = (i + 1) % sides;
+      const double o[3] = {-x, -y, h}, p[3] = {vx[i] - x, vy[i] - y, h}, q[3] = {vx[k] - x, vy[k] - y, h};
+      omega += TriangleSolidAngle(o, p, q);
+    }
+    return 1.0 - omega / (2 * kPiD);
+  });
+  const std::string body = R"(<integrator type="av"><float name="length" value="50"/></integrator>)" + DownCamera(cam, fov) +
+                           R"(<mesh type="obj"><string name="filename" value="ground.obj"/></mesh>
+                              <mesh type="obj"><string name="filename" value="disk.obj"/></mesh>)";
+  const TTestOutcome ok = RunScene(dir, body, reference);
+  EXPECT_GT(ok.p_value, kAlpha) << "mean " << ok.mean << " reference " << reference;
+  EXPECT_LT(RunScene(dir, body, reference + 0.01).p_value, kAlpha);
+}
+
 TEST(IntegratorTTest, TestFileRootRunsThroughTheCommandLine) {
   TempDir dir;
   WriteFile(dir.File("ground.obj"), Square(200, 0, true));

@@ -90,6 +90,33 @@ TEST(PathIntegrators, FurnaceGivesOneOverOneMinusAlbedo) {
   EXPECT_LT(off.p_value, kAlpha) << "mean " << off.mean;
 }
 
+TEST(PathIntegrators, ConvexObjectUnderAConstantSkyReflectsAlbedoTimesSky) {
+  // A convex diffuse object cannot see itself: under a distantdisk of 180° (radiance 1)
+  // every point reflects exactly albedo × 1. The camera sees nothing but the sphere.
+  TempDir dir;
+  std::string sphere = InwardSphere(1.0, 24, 48), outward;
+  for (size_t at = 0, end; at < sphere.size(); at = end + 1) {
+    end = sphere.find('\n', at);
+    std::string line = sphere.substr(at, end - at);
+    int a, b, c;
+    if (std::sscanf(line.c_str(), "f %d %d %d", &a, &b, &c) == 3) line = "f " + std::to_string(a) + " " + std::to_string(c) + " " + std::to_string(b);
+    outward += line + "\n";
+  }
+  WriteFile(dir.File("ball.obj"), outward);
+  const double albedo = 0.6;
+  for (const char* type : kPathIntegrators) {
+    char body[1024];
+    std::snprintf(body, sizeof body, R"(<integrator type="%s"/>
+        <camera type="perspective"><transform name="toWorld"><lookat origin="0.2,-3,0.1" target="0,0,0" up="0,0,1"/></transform>
+          <float name="fov" value="10"/><integer name="width" value="16"/><integer name="height" value="16"/></camera>
+        <mesh type="obj"><string name="filename" value="ball.obj"/><bsdf type="diffuse"><color name="albedo" value="%g,%g,%g"/></bsdf></mesh>
+        <emitter type="distantdisk"><color name="radiance" value="1,1,1"/><float name="thetaA" value="180"/></emitter>)",
+                  type, albedo, albedo, albedo);
+    const TTestOutcome ok = RunScene(dir, body, albedo);
+    EXPECT_GT(ok.p_value, kAlpha) << type << ": mean " << ok.mean << " reference " << albedo;
+  }
+}
+
 TEST(PathIntegrators, MaxDepthTruncatesTheFurnaceSeries) {
   // With at most d segments the furnace gives 1 + a + … + a^(d−1).
   TempDir dir;
