@@ -1,6 +1,7 @@
 #include "render/renderer.h"
 
 #include <tbb/parallel_for.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/partitioner.h>
 
 #include <algorithm>
@@ -20,15 +21,9 @@ struct TileBlocks {
   std::unique_ptr<ImageBlock> image, albedo, normal, depth;
 };
 
-/// Renders one tile's samples in batches of about batch_samples and splats them into its blocks.
-uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, int x0, int y0, int tw, int th,
-                    TileBlocks& blocks) {
-  const uint64_t seed = options.seed;
-  const int pixels = tw * th;
-  const int batch_samples = std::max(1, options.batch_samples);
-  // Whole pixels' worth of samples per batch when the batch is bigger than the tile.
-  const int samples_per_batch = std::max(1, batch_samples / pixels);
-  const int pixels_per_batch = batch_samples < pixels ? batch_samples : pixels;
+/// A worker thread's buffers, kept from tile to tile: fresh ones per tile would cost a page
+/// fault per 4 KiB touched, which on these VMs is as slow as tracing.
+struct TileWorkspace {
   RayBatch rays;
   std::vector<Pcg32> rngs;
   std::vector<Vec2> positions;
@@ -36,6 +31,24 @@ uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, i
   std::vector<Vec3> albedo, normal, depth;
   HitBatch aov_hits;
   TraceScratch scratch;
+};
+
+/// Renders one tile's samples in batches of about batch_samples and splats them into its blocks.
+uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, int x0, int y0, int tw, int th,
+                    TileBlocks& blocks, TileWorkspace& workspace) {
+  const uint64_t seed = options.seed;
+  const int pixels = tw * th;
+  const int batch_samples = std::max(1, options.batch_samples);
+  // Whole pixels' worth of samples per batch when the batch is bigger than the tile.
+  const int samples_per_batch = std::max(1, batch_samples / pixels);
+  const int pixels_per_batch = batch_samples < pixels ? batch_samples : pixels;
+  RayBatch& rays = workspace.rays;
+  std::vector<Pcg32>& rngs = workspace.rngs;
+  std::vector<Vec2>& positions = workspace.positions;
+  std::vector<Vec3>& radiance = workspace.radiance;
+  std::vector<Vec3>&albedo = workspace.albedo, &normal = workspace.normal, &depth = workspace.depth;
+  HitBatch& aov_hits = workspace.aov_hits;
+  TraceScratch& scratch = workspace.scratch;
   uint64_t traced = 0;
   // Batches cover pixel ranges [p0, p1) × samples [s0, s1) (one of the two ranges is whole).
   for (int p0 = 0; p0 < pixels; p0 += pixels_per_batch) {
@@ -97,6 +110,7 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   std::atomic<int> done{0};
   std::atomic<bool> cancelled{false};
   std::mutex progress_mutex;
+  tbb::enumerable_thread_specific<TileWorkspace> workspaces;
 
   tbb::parallel_for(0, tile_count, [&](int t) {
     const int x0 = (t % tiles_x) * kTileSize, y0 = (t / tiles_x) * kTileSize;
@@ -110,7 +124,7 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
     if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
       cancelled = true;
     } else {
-      rays += RenderTile(scene, options, result.spp, x0, y0, tw, th, blocks);
+      rays += RenderTile(scene, options, result.spp, x0, y0, tw, th, blocks, workspaces.local());
     }
     film.MergeInOrder(t, std::move(blocks.image));
     if (albedo_film) albedo_film->MergeInOrder(t, std::move(blocks.albedo));
