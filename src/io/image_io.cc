@@ -109,6 +109,29 @@ RgbImage ReadExr(const std::string& path) {
   }
 }
 
+std::vector<float> ReadExrChannel(const std::string& path, const std::string& channel, int* width, int* height) {
+  try {
+    Imf::InputFile file(path.c_str());
+    if (!file.header().channels().findChannel(channel))
+      throw Error(SourceLocation{path}, "EXR has no channel '" + channel + "'");
+    const Imath::Box2i dw = file.header().dataWindow();
+    *width = dw.max.x - dw.min.x + 1;
+    *height = dw.max.y - dw.min.y + 1;
+    std::vector<float> values(size_t(*width) * size_t(*height));
+    const size_t xs = sizeof(float), ys = xs * size_t(*width);
+    char* base = reinterpret_cast<char*>(values.data()) - dw.min.x * xs - dw.min.y * ys;
+    Imf::FrameBuffer fb;
+    fb.insert(channel, Imf::Slice(Imf::FLOAT, base, xs, ys, 1, 1, 0.0));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    return values;
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw Error(SourceLocation{path}, std::string("cannot read EXR: ") + e.what());
+  }
+}
+
 void WritePng(const std::string& path, const RgbImage& image) {
   std::vector<unsigned char> bytes(3 * size_t(image.width) * image.height);
   for (size_t i = 0; i < bytes.size(); ++i) {

@@ -25,6 +25,9 @@ struct RgbImage {
 void WriteExr(const std::string& path, const RgbImage& image, std::span<const ImageLayer> layers = {});
 /// Reads R, G, B (missing channels read as 0). Throws Error on failure.
 RgbImage ReadExr(const std::string& path);
+/// Reads one float channel by its full name (e.g. "albedo.R"), width × height values, row-major.
+/// Throws Error if the file cannot be read or has no such channel.
+std::vector<float> ReadExrChannel(const std::string& path, const std::string& channel, int* width, int* height);
 /// Writes an 8-bit sRGB PNG: each linear value clamped to [0, 1], encoded with the sRGB curve.
 void WritePng(const std::string& path, const RgbImage& image);
 /// Reads a PNG (any bit depth or colour type; alpha is dropped) and decodes its 8-bit sRGB
