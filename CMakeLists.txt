@@ -9,8 +9,30 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # No host-specific -march flag: Highway compiles every x86 target into one binary and picks at run time.
-# -Wno-restrict: GCC 12 false positives inside std::string concatenation (GCC bug 105651).
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-restrict)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # GCC 12 false positives inside std::string concatenation (GCC bug 105651).
+  add_compile_options(-Wno-restrict)
+endif()
+
+# Hostile-input builds (see fuzz/ and `make test-asan`, `make fuzz`), each in its own build
+# directory. LANES_SANITIZE: everything, tests included, with AddressSanitizer (leaks too) and
+# UndefinedBehaviorSanitizer, any report fatal. LANES_FUZZ (clang only, implies
+# LANES_SANITIZE): also the libFuzzer targets lanes_fuzz_*, with coverage instrumentation on
+# every layer but simd/ (see below).
+option(LANES_SANITIZE "Build everything with ASan + UBSan" OFF)
+option(LANES_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(LANES_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "LANES_FUZZ needs clang (libFuzzer): configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(LANES_SANITIZE ON)
+endif()
+if(LANES_SANITIZE)
+  set(lanes_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${lanes_sanitizers})
+  add_link_options(${lanes_sanitizers})
+endif()
 
 find_package(TBB REQUIRED)
 find_package(hwy REQUIRED)
@@ -42,6 +64,33 @@ lanes_layer(lanes_io src/io lanes_core OpenEXR::OpenEXR PNG::PNG)
 lanes_layer(lanes_scene src/scene lanes_core pugixml::pugixml)
 lanes_layer(lanes_render src/render lanes_scene lanes_geometry lanes_accel lanes_io TBB::tbb)
 lanes_layer(lanes_app src/app lanes_render)
+if(LANES_FUZZ)
+  # Coverage feedback for libFuzzer on the parsers and everything they feed. Not on simd/:
+  # comparison tracing in the hot kernels slows the sanitizer test suite for little gain
+  # (the kernels' inputs are checked against brute force instead).
+  foreach(layer lanes_core lanes_geometry lanes_accel lanes_io lanes_scene lanes_render lanes_app)
+    target_compile_options(${layer} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+endif()
+
+# The fuzz targets' bodies (fuzz/fuzz_targets.h): in every build, because the regression test
+# replays the checked-in corpus and crash reproducers through them.
+file(GLOB fuzz_target_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/*.cc)
+list(FILTER fuzz_target_srcs EXCLUDE REGEX "_fuzzer\\.cc$")
+add_library(lanes_fuzz_targets STATIC ${fuzz_target_srcs})
+target_link_libraries(lanes_fuzz_targets PUBLIC lanes_render)
+target_compile_definitions(lanes_fuzz_targets PRIVATE LANES_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+if(LANES_FUZZ)
+  target_compile_options(lanes_fuzz_targets PRIVATE -fsanitize=fuzzer-no-link)
+  file(GLOB fuzzer_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/*_fuzzer.cc)
+  foreach(src ${fuzzer_srcs})
+    get_filename_component(name ${src} NAME_WE)
+    string(REGEX REPLACE "_fuzzer$" "" name ${name})
+    add_executable(lanes_fuzz_${name} ${src})
+    target_link_libraries(lanes_fuzz_${name} PRIVATE lanes_fuzz_targets)
+    target_link_options(lanes_fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()
 
 add_executable(lanes src/app/main.cpp)
 target_link_libraries(lanes PRIVATE lanes_app)
@@ -53,7 +102,7 @@ target_link_libraries(lanes_make_default_scene PRIVATE lanes_core)
 enable_testing()
 file(GLOB test_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*_test.cc)
 add_executable(lanes_tests ${test_srcs})
-target_link_libraries(lanes_tests PRIVATE lanes_app GTest::gtest GTest::gtest_main OpenEXR::OpenEXR)
+target_link_libraries(lanes_tests PRIVATE lanes_app lanes_fuzz_targets GTest::gtest GTest::gtest_main OpenEXR::OpenEXR)
 target_compile_definitions(lanes_tests PRIVATE
   LANES_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   LANES_BINARY="$<TARGET_FILE:lanes>")
@@ -62,7 +111,9 @@ include(GoogleTest)
 gtest_discover_tests(lanes_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cc)
-if(bench_srcs)
+# The benchmark binary is a timing tool: a sanitizer build skips it (its checks run in the
+# test suite as BenchChecks anyway).
+if(bench_srcs AND NOT LANES_SANITIZE)
   add_executable(lanes_bench ${bench_srcs})
   target_link_libraries(lanes_bench PRIVATE lanes_render benchmark::benchmark)
   if(embree_FOUND)

@@ -20,43 +20,6 @@ namespace {
 
 using namespace wide_testing;
 
-std::string Label(const std::string& what, int width, TraceKernel kernel) {
-  return what + " width " + std::to_string(width) + " kernel " + TraceKernelName(kernel);
-}
-
-// All kernels, widths and targets on every ray set; returns the reference's tallies (of the
-// last set checked, summed over sets) so callers can insist on hits.
-Agreement ExpectAllKernelsMatch(std::span<const MeshSoA* const> meshes,
-                                const std::vector<std::vector<Ray>>& ray_sets,
-                                const std::string& what) {
-  std::vector<Reference> refs;
-  for (const auto& rays : ray_sets) refs.push_back(MakeReference(meshes, rays));
-  std::vector<Accel> accels;
-  for (int width : kWideWidths) accels.push_back(Accel::Build(meshes, AccelOptions{width}));
-  Agreement total;
-  ForEachSimdTarget([&](const std::string& target) {
-    for (size_t w = 0; w < accels.size(); ++w) {
-      ASSERT_EQ(accels[w].stats().bvh_width, kWideWidths[w]);
-      for (TraceKernel kernel : kAllKernels) {
-        for (size_t s = 0; s < refs.size(); ++s) {
-          HitBatch hits;
-          std::vector<uint8_t> occluded;
-          accels[w].Intersect(refs[s].rays, &hits, kernel);
-          accels[w].Occluded(refs[s].rays, &occluded, kernel);
-          const Agreement a =
-              ExpectSameAnswers(refs[s], hits, occluded,
-                                Label(what + " set " + std::to_string(s), kWideWidths[w], kernel));
-          if (target == "scalar" && w == 0 && kernel == TraceKernel::kSingle) {
-            total.hits += a.hits;
-            total.occluded += a.occluded;
-          }
-        }
-      }
-    }
-  });
-  return total;
-}
-
 TEST(SimdKernelsTest, RandomSoup) {
   const MeshSoA soup = RandomSoup(3000, 1);
   const MeshSoA* list[] = {&soup};

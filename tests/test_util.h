@@ -16,6 +16,7 @@ class TempDir {
   TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = std::string("lanes-") + (info ? info->test_suite_name() + std::string("-") + info->name() : "t");
+    for (char& c : name) c = c == '/' ? '_' : c;  // parameterised tests: "Suite/Test/param"
     path_ = std::filesystem::temp_directory_path() / (name + "-" + std::to_string(::getpid()));
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
@@ -40,8 +41,9 @@ struct CommandResult {
 };
 
 /// Runs the lanes binary with the given argument string (shell syntax), capturing output.
-inline CommandResult RunLanesBinary(const std::string& arguments) {
-  std::string command = std::string("'") + LANES_BINARY + "' " + arguments + " 2>&1";
+/// `prefix` goes before the binary (environment assignments, a `timeout`).
+inline CommandResult RunLanesBinary(const std::string& arguments, const std::string& prefix = "") {
+  std::string command = prefix + "'" + LANES_BINARY + "' " + arguments + " 2>&1";
   CommandResult r;
   FILE* p = ::popen(command.c_str(), "r");
   if (!p) return r;

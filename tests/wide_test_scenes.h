@@ -361,4 +361,45 @@ inline constexpr TraceKernel kAllKernels[] = {TraceKernel::kSingle,  TraceKernel
                                               TraceKernel::kPacket8, TraceKernel::kPacket16,
                                               TraceKernel::kHybrid,  TraceKernel::kAuto};
 
+// ---- Every kernel, width and target at once ---------------------------------------------------
+
+inline std::string Label(const std::string& what, int width, TraceKernel kernel) {
+  return what + " width " + std::to_string(width) + " kernel " + TraceKernelName(kernel);
+}
+
+/// All kernels, widths (4, 8, 16, or `widths`; 2 is the binary tree's scalar traversal) and
+/// SIMD targets on every ray set; returns the reference's tallies summed over the sets, so
+/// callers can insist on hits.
+inline Agreement ExpectAllKernelsMatch(std::span<const MeshSoA* const> meshes,
+                                       const std::vector<std::vector<Ray>>& ray_sets,
+                                       const std::string& what,
+                                       std::span<const int> widths = kWideWidths) {
+  std::vector<Reference> refs;
+  for (const auto& rays : ray_sets) refs.push_back(MakeReference(meshes, rays));
+  std::vector<Accel> accels;
+  for (int width : widths) accels.push_back(Accel::Build(meshes, AccelOptions{width}));
+  Agreement total;
+  ForEachSimdTarget([&](const std::string& target) {
+    for (size_t w = 0; w < accels.size(); ++w) {
+      ASSERT_EQ(accels[w].stats().bvh_width, widths[w]);
+      for (TraceKernel kernel : kAllKernels) {
+        for (size_t s = 0; s < refs.size(); ++s) {
+          HitBatch hits;
+          std::vector<uint8_t> occluded;
+          accels[w].Intersect(refs[s].rays, &hits, kernel);
+          accels[w].Occluded(refs[s].rays, &occluded, kernel);
+          const Agreement a =
+              ExpectSameAnswers(refs[s], hits, occluded,
+                                Label(what + " set " + std::to_string(s), widths[w], kernel));
+          if (target == "scalar" && w == 0 && kernel == TraceKernel::kSingle) {
+            total.hits += a.hits;
+            total.occluded += a.occluded;
+          }
+        }
+      }
+    }
+  });
+  return total;
+}
+
 }  // namespace lanes::wide_testing

@@ -12,9 +12,19 @@
 #include "accel/primitive_bounds.h"
 #include "accel/wide_bvh.h"
 #include "core/error.h"
+#include "core/memory_budget.h"
 #include "core/timer.h"
 
 namespace lanes {
+namespace {
+
+// Peak build memory per triangle, from what Build holds at once: primitive boxes and
+// centroids (36 B), the binary tree's nodes (32 B each, up to two per triangle) and index
+// (4 B), the leaf triangles (40 B), and during the collapse the wide nodes and SoA leaf blocks
+// (padded, about 56 B). The 16-million-triangle test measures the real peak under this.
+constexpr uint64_t kBuildBytesPerTriangle = 200;
+
+}  // namespace
 
 Accel Accel::Build(std::span<const MeshSoA* const> meshes) {
   return Build(meshes, AccelOptions{});
@@ -26,6 +36,8 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes, const AccelOptions& o
   Timer timer;
   auto impl = std::make_unique<AccelImpl>();
   const std::vector<uint32_t> offsets = MeshTriangleOffsets(meshes);
+  CheckFitsInMemory(SaturatingMul(offsets.back(), kBuildBytesPerTriangle),
+                    "building the BVH over " + std::to_string(offsets.back()) + " triangles");
   {
     TreeVector<BBox> boxes;
     TreeVector<Vec3> centroids;

@@ -1,10 +1,11 @@
 #include "app/cli.h"
 
+#include <signal.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#include <unistd.h>
 
 #include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -50,8 +51,36 @@ constexpr const char* kUsage =
     "                   [--bvh-width 2|4|8|16] [--triangles N] [--min-time SECONDS]\n"
     "  lanes --help | --version\n";
 
+// Ctrl-C during a render: the first asks the renderer to stop (the partial image is then
+// written under its own name), a second one quits at once. Only async-signal-safe calls
+// here: a lock-free atomic, write(2) and _exit(2).
+static_assert(std::atomic<bool>::is_always_lock_free);
 std::atomic<bool> g_interrupted{false};
-extern "C" void OnInterrupt(int) { g_interrupted.store(true); }
+extern "C" void OnInterrupt(int) {
+  if (g_interrupted.exchange(true)) ::_exit(130);
+  static const char kMessage[] =
+      "\nlanes: interrupted; stopping (the partial image will be written; Ctrl-C again quits now)\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+}
+
+/// Installs OnInterrupt for SIGINT for the lifetime of the object, then restores the default.
+class InterruptHandler {
+ public:
+  InterruptHandler() {
+    g_interrupted.store(false);
+    struct sigaction action {};
+    action.sa_handler = OnInterrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;  // file writes in progress go on rather than fail with EINTR
+    ::sigaction(SIGINT, &action, &previous_);
+  }
+  ~InterruptHandler() { ::sigaction(SIGINT, &previous_, nullptr); }
+  InterruptHandler(const InterruptHandler&) = delete;
+  InterruptHandler& operator=(const InterruptHandler&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
 
 struct RenderArgs {
   std::string scene, output, stats_json;
@@ -86,11 +115,14 @@ RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
 }
 
 /// The EXR and PNG paths: next to the scene (name.xml -> name.exr, name.png), or -o's stem.
-std::pair<std::string, std::string> OutputPaths(const RenderArgs& args) {
+/// An interrupted render's pair is name.partial.exr and name.partial.png instead, so a partial
+/// image never takes (or replaces) the final names.
+std::pair<std::string, std::string> OutputPaths(const RenderArgs& args, bool partial = false) {
   std::filesystem::path base = args.output.empty() ? std::filesystem::path(args.scene) : std::filesystem::path(args.output);
   const std::string ext = base.extension().string();
   if (args.output.empty() || ext == ".exr" || ext == ".png" || ext == ".EXR" || ext == ".PNG") base.replace_extension();
-  return {base.string() + ".exr", base.string() + ".png"};
+  const std::string stem = base.string() + (partial ? ".partial" : "");
+  return {stem + ".exr", stem + ".png"};
 }
 
 void WriteTextFile(const std::string& path, const std::string& text) {
@@ -127,7 +159,9 @@ int RunRender(const std::vector<std::string>& argv_rest) {
   scene.BuildAccel();
   const BvhStats& bvh = scene.accel->stats();
 
-  std::signal(SIGINT, OnInterrupt);
+  // Held until the image is written, so that a second Ctrl-C while the partial image is
+  // being saved still quits at once (leaving at most the writer's temporaries).
+  InterruptHandler interrupt_handler;
   ProgressBar bar("rendering", !args.quiet);
   RenderOptions options;
   options.spp = args.spp;
@@ -136,9 +170,21 @@ int RunRender(const std::vector<std::string>& argv_rest) {
   options.progress = [&bar](double f) { bar.Update(f); };
   RenderResult result = Render(scene, options);
   bar.Finish();
-  std::signal(SIGINT, SIG_DFL);
   if (result.cancelled) {
-    std::fprintf(stderr, "lanes: interrupted; no image written\n");
+    const auto [partial_exr, partial_png] = OutputPaths(args, /*partial=*/true);
+    RgbImage partial{result.width, result.height, std::move(result.rgb)};
+    try {
+      WriteImagePair(partial_exr, partial_png, partial);
+    } catch (const Error& e) {
+      // Still an interruption (130), not bad input: say why the partial image is missing.
+      std::fprintf(stderr, "lanes: interrupted; the partial image could not be written: %s\n", e.what());
+      return 130;
+    }
+    std::fprintf(stderr,
+                 "lanes: interrupted after %d of %d tiles; partial image written to %s and %s "
+                 "(unrendered tiles are black); %s was not written\n",
+                 result.complete_tiles, result.tiles, partial_exr.c_str(), partial_png.c_str(),
+                 exr_path.c_str());
     return 130;
   }
 

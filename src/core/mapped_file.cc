@@ -10,7 +10,9 @@
 namespace lanes {
 
 MappedFile::MappedFile(const std::string& path, size_t max_bytes, const char* what) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO (say filename="/dev/stdin" or a named pipe) would otherwise
+  // wait for a writer forever; fstat then refuses anything that is not a regular file.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) throw Error(SourceLocation{path}, std::string("cannot open ") + what);
   struct stat st {};
   if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {

@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/mapped_file.h"
+#include "core/memory_budget.h"
 #include "core/log.h"
 #include "geometry/obj_validation.h"
 
@@ -61,6 +62,24 @@ bool IsZeroArea(Vec3 a, Vec3 b, Vec3 c) {
   return nx == 0 && ny == 0 && nz == 0;
 }
 
+
+/// Upper bound on the bytes LoadObjText allocates for a file with these records, from
+/// the containers it fills: tinyobjloader's attributes (positions with their optional colour)
+/// and their concatenated copy, its per-corner index_t and per-face arrays, our corner map,
+/// the (position, uv, normal) vertex map when the file has normals or uvs, and the mesh.
+uint64_t ObjLoadBytes(const ObjTextSummary& s) {
+  const uint64_t triangles = s.corners > 2 * s.faces ? s.corners - 2 * s.faces : 0;
+  const bool may_remap = s.normals > 0 || s.texcoords > 0;
+  uint64_t bytes = SaturatingMul(s.positions, 36);
+  bytes = SaturatingAdd(bytes, SaturatingMul(s.normals, 24));
+  bytes = SaturatingAdd(bytes, SaturatingMul(s.texcoords, 16));
+  bytes = SaturatingAdd(bytes, SaturatingMul(s.faces, 12));
+  bytes = SaturatingAdd(bytes, SaturatingMul(s.corners, 16));
+  bytes = SaturatingAdd(bytes, SaturatingMul(triangles, 16));
+  // Remapping makes up to one vertex per corner: its source ids, hash-map node, attributes.
+  bytes = SaturatingAdd(bytes, may_remap ? SaturatingMul(s.corners, 92) : SaturatingMul(s.positions, 12));
+  return bytes;
+}
 
 /// tinyobjloader's output for a whole file, possibly parsed in pieces.
 struct ObjPiece {
@@ -131,8 +150,15 @@ ParsedObj ParseWithTinyObj(std::string_view text, const std::string& path, bool 
 
 MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
   const MappedFile file(path, kMaxObjBytes, "mesh file");
-  const std::string_view text = file.text();
+  return LoadObjText(file.text(), path, to_world);
+}
+
+MeshSoA LoadObjText(std::string_view text, const std::string& path, const Transform& to_world) {
   const ObjTextSummary summary = ValidateObjText(text, path);
+  CheckFitsInMemory(ObjLoadBytes(summary),
+                    "loading this mesh (" + std::to_string(summary.positions) + " vertices, " +
+                        std::to_string(summary.faces) + " faces)",
+                    SourceLocation{path});
   const ParsedObj parsed = ParseWithTinyObj(text, path, summary.has_relative_indices);
   const std::vector<float>& vertices = parsed.vertices;
   const std::vector<float>& normals = parsed.normals;
@@ -144,16 +170,26 @@ MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
   // Use normals/uvs only if every corner has one; a partial set cannot be interpolated.
   bool all_normals = normal_count > 0, all_uvs = uv_count > 0;
   size_t corner_count = 0;
-  for (const tinyobj::shape_t* shape : parsed.shapes)
-    for (const tinyobj::index_t& idx : shape->mesh.indices) {
-      ++corner_count;
-      all_normals &= idx.normal_index >= 0;
-      all_uvs &= idx.texcoord_index >= 0;
-      if (idx.vertex_index < 0 || size_t(idx.vertex_index) >= position_count ||
-          (idx.normal_index >= 0 && size_t(idx.normal_index) >= normal_count) ||
-          (idx.texcoord_index >= 0 && size_t(idx.texcoord_index) >= uv_count))
-        throw Error(SourceLocation{path}, "face refers to a vertex, normal or uv that does not exist");
+  uint64_t face = 0;
+  for (const tinyobj::shape_t* shape : parsed.shapes) {
+    size_t corner = 0;
+    for (const auto fv : shape->mesh.num_face_vertices) {
+      for (unsigned k = 0; k < fv; ++k) {
+        const tinyobj::index_t& idx = shape->mesh.indices[corner + k];
+        all_normals &= idx.normal_index >= 0;
+        all_uvs &= idx.texcoord_index >= 0;
+        if (idx.vertex_index < 0 || size_t(idx.vertex_index) >= position_count ||
+            (idx.normal_index >= 0 && size_t(idx.normal_index) >= normal_count) ||
+            (idx.texcoord_index >= 0 && size_t(idx.texcoord_index) >= uv_count))
+          throw Error(SourceLocation{path, LineOfFace(text, face)},
+                      "face refers to a vertex, normal or uv that does not exist");
+      }
+      corner += fv;
+      ++face;
     }
+    LANES_CHECK(corner == shape->mesh.indices.size());
+    corner_count += corner;
+  }
   if (normal_count > 0 && !all_normals)
     Warn(path + ": some faces have no normals; using geometric normals for the whole mesh");
   if (corner_count > std::numeric_limits<uint32_t>::max() / 2)
@@ -197,12 +233,13 @@ MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
   mesh.pz.resize(vertex_count);
   if (all_normals) { mesh.nx.resize(vertex_count); mesh.ny.resize(vertex_count); mesh.nz.resize(vertex_count); }
   if (all_uvs) { mesh.u.resize(vertex_count); mesh.v.resize(vertex_count); }
-  std::atomic<bool> non_finite{false}, zero_normal{false};
+  std::atomic<bool> non_finite{false}, too_far{false}, zero_normal{false};
   tbb::parallel_for(tbb::blocked_range<size_t>(0, vertex_count, 4096), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i < r.end(); ++i) {
       const float* p = &vertices[3 * size_t(source_position[i])];
       Vec3 w = to_world.ApplyPoint({p[0], p[1], p[2]});
       if (!IsFinite(w)) non_finite = true;
+      else if (std::max({std::fabs(w.x), std::fabs(w.y), std::fabs(w.z)}) > kMaxWorldCoordinate) too_far = true;
       mesh.px[i] = w.x; mesh.py[i] = w.y; mesh.pz[i] = w.z;
       if (all_normals) {
         const float* n = &normals[3 * size_t(source_normal[i])];
@@ -219,6 +256,10 @@ MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
   });
   if (non_finite)
     throw Error(SourceLocation{path}, "vertex positions are not finite after applying toWorld");
+  if (too_far)
+    throw Error(SourceLocation{path}, "vertex coordinates exceed 1e12 in magnitude after applying toWorld; "
+                                      "lanes' single-precision intersection tests lose every hit that far out "
+                                      "(scale the scene down)");
   if (zero_normal) {
     Warn(path + ": some normals have zero length; using geometric normals for the whole mesh");
     mesh.nx.clear(); mesh.ny.clear(); mesh.nz.clear();

@@ -16,13 +16,17 @@ namespace {
 
 bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-/// Checks one line; returns an empty string if fine, else what was wrong. Sets *relative
-/// if the line is a face with a negative index.
-std::string CheckLine(std::string_view line, bool* relative) {
+/// Checks one line; returns an empty string if fine, else what was wrong. Counts the line's
+/// record in *summary and sets its has_relative_indices if the line is a face with a negative
+/// index.
+std::string CheckLine(std::string_view line, ObjTextSummary* summary) {
   size_t i = 0;
   while (i < line.size() && IsSpace(line[i])) ++i;
   if (i + 1 < line.size() && line[i] == 'f' && IsSpace(line[i + 1])) {
-    if (line.find('-', i) != std::string_view::npos) *relative = true;
+    if (line.find('-', i) != std::string_view::npos) summary->has_relative_indices = true;
+    ++summary->faces;
+    for (size_t k = i + 1; k < line.size() && line[k] != '#'; ++k)
+      summary->corners += !IsSpace(line[k]) && IsSpace(line[k - 1]);
     return {};
   }
   if (i >= line.size() || line[i] != 'v') return {};
@@ -30,9 +34,9 @@ std::string CheckLine(std::string_view line, bool* relative) {
   while (keyword_end < line.size() && !IsSpace(line[keyword_end])) ++keyword_end;
   std::string_view keyword = line.substr(i, keyword_end - i);
   int min_count = 0, max_count = 0;
-  if (keyword == "v") { min_count = 3; max_count = 7; }        // x y z [w] or x y z r g b
-  else if (keyword == "vn") { min_count = 3; max_count = 3; }
-  else if (keyword == "vt") { min_count = 1; max_count = 3; }
+  if (keyword == "v") { min_count = 3; max_count = 7; ++summary->positions; }  // x y z [w] or x y z r g b
+  else if (keyword == "vn") { min_count = 3; max_count = 3; ++summary->normals; }
+  else if (keyword == "vt") { min_count = 1; max_count = 3; ++summary->texcoords; }
   else return {};  // vp and others: not used
   int count = 0;
   i = keyword_end;
@@ -64,6 +68,18 @@ std::string CheckLine(std::string_view line, bool* relative) {
 
 }  // namespace
 
+int LineOfFace(std::string_view text, uint64_t face) {
+  int line = 1;
+  for (size_t pos = 0; pos < text.size(); ++line) {
+    const size_t nl = std::min(text.find('\n', pos), text.size());
+    ObjTextSummary counts;
+    CheckLine(text.substr(pos, nl - pos), &counts);
+    if (counts.faces == 1 && face-- == 0) return line;
+    pos = nl + 1;
+  }
+  return 0;
+}
+
 std::vector<size_t> SplitAtLines(std::string_view text, size_t pieces) {
   const size_t step = std::max<size_t>(1, text.size() / std::max<size_t>(1, pieces));
   std::vector<size_t> starts{0};
@@ -86,15 +102,13 @@ ObjTextSummary ValidateObjText(std::string_view text, const std::string& path) {
   const size_t chunks = starts.size() - 1;
   std::vector<size_t> bad_offset(chunks, std::string_view::npos);
   std::vector<std::string> bad_message(chunks);
-  std::vector<char> relative(chunks, 0);
+  std::vector<ObjTextSummary> counts(chunks);
   tbb::parallel_for(size_t(0), chunks, [&](size_t c) {
     size_t pos = starts[c];
-    bool rel = false;
     while (pos < starts[c + 1]) {
       size_t nl = text.find('\n', pos);
       size_t end = std::min(nl == std::string_view::npos ? text.size() : nl, starts[c + 1]);
-      std::string message = CheckLine(text.substr(pos, end - pos), &rel);
-      relative[c] |= rel;
+      std::string message = CheckLine(text.substr(pos, end - pos), &counts[c]);
       if (!message.empty()) {
         bad_offset[c] = pos;
         bad_message[c] = std::move(message);
@@ -110,7 +124,14 @@ ObjTextSummary ValidateObjText(std::string_view text, const std::string& path) {
     throw Error(SourceLocation{path, line}, bad_message[c]);
   }
   ObjTextSummary summary;
-  for (char r : relative) summary.has_relative_indices |= r != 0;
+  for (const ObjTextSummary& c : counts) {
+    summary.has_relative_indices |= c.has_relative_indices;
+    summary.positions += c.positions;
+    summary.normals += c.normals;
+    summary.texcoords += c.texcoords;
+    summary.faces += c.faces;
+    summary.corners += c.corners;
+  }
   return summary;
 }
 

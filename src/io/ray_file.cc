@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <span>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -90,23 +91,10 @@ void WriteRecords(const std::string& path, const char magic[4], const Header& he
   });
 }
 
-/// Reads and checks the header of `path` and returns the record bytes that follow.
-std::vector<unsigned char> ReadRecords(const std::string& path, const char magic[4],
-                                       const char* what, size_t record_bytes, Header* header) {
-  std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) Fail(path, "is a directory, not a " + std::string(what));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) Fail(path, std::string("cannot open ") + what + ": " + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff end = in.tellg();
-  in.seekg(0, std::ios::beg);
-  if (end < 0) Fail(path, std::string("cannot read ") + what);
-  const uint64_t file_bytes = uint64_t(end);
-  if (file_bytes < kHeaderBytes)
-    Fail(path, "truncated " + std::string(what) + ": " + std::to_string(file_bytes) +
-                   " bytes, shorter than the 32-byte header");
-  unsigned char head[kHeaderBytes];
-  if (!in.read(reinterpret_cast<char*>(head), kHeaderBytes)) Fail(path, std::string("cannot read ") + what);
+/// Checks a file's 32-byte header against `magic` and its total size `file_bytes` (so a
+/// corrupt count is refused before the records are read or allocated).
+Header CheckHeader(const std::string& path, const char magic[4], const char* what, size_t record_bytes,
+                   const unsigned char* head, uint64_t file_bytes) {
   if (std::memcmp(head, magic, 4) != 0)
     Fail(path, std::string("not a ") + what + " (magic is not \"" + std::string(magic, 4) + "\")");
   const uint32_t version = GetU32(head + 4);
@@ -116,30 +104,97 @@ std::vector<unsigned char> ReadRecords(const std::string& path, const char magic
   const uint32_t kind = GetU32(head + 8);
   if (kind > uint32_t(RayKind::kDiffuse))
     Fail(path, "unknown ray kind " + std::to_string(kind) + " (0 primary, 1 shadow, 2 diffuse)");
-  header->kind = RayKind(kind);
-  header->count = GetU32(head + 12);
-  header->width = GetU32(head + 16);
-  header->height = GetU32(head + 20);
+  Header header;
+  header.kind = RayKind(kind);
+  header.count = GetU32(head + 12);
+  header.width = GetU32(head + 16);
+  header.height = GetU32(head + 20);
   if (GetU32(head + 24) != 0 || GetU32(head + 28) != 0) Fail(path, "reserved header fields are not zero");
-  if ((header->width != 0 || header->height != 0) &&
-      uint64_t(header->width) * header->height != header->count)
-    Fail(path, "header says " + std::to_string(header->width) + " x " + std::to_string(header->height) +
-                   " but holds " + std::to_string(header->count) + " records");
-  if (header->count > kMaxRecords)
-    Fail(path, "header claims " + std::to_string(header->count) + " records, more than the " +
+  if ((header.width != 0 || header.height != 0) &&
+      uint64_t(header.width) * header.height != header.count)
+    Fail(path, "header says " + std::to_string(header.width) + " x " + std::to_string(header.height) +
+                   " but holds " + std::to_string(header.count) + " records");
+  if (header.count > kMaxRecords)
+    Fail(path, "header claims " + std::to_string(header.count) + " records, more than the " +
                    std::to_string(kMaxRecords) + " this reader accepts");
-  const uint64_t expected = kHeaderBytes + uint64_t(header->count) * record_bytes;
+  const uint64_t expected = kHeaderBytes + uint64_t(header.count) * record_bytes;
   if (file_bytes < expected)
-    Fail(path, "truncated " + std::string(what) + ": header says " + std::to_string(header->count) +
+    Fail(path, "truncated " + std::string(what) + ": header says " + std::to_string(header.count) +
                    " records (" + std::to_string(expected) + " bytes) but the file has " +
                    std::to_string(file_bytes) + " bytes");
   if (file_bytes > expected)
     Fail(path, std::to_string(file_bytes - expected) + " bytes after the last of the " +
-                   std::to_string(header->count) + " records the header announces");
-  std::vector<unsigned char> records(expected - kHeaderBytes);
+                   std::to_string(header.count) + " records the header announces");
+  return header;
+}
+
+[[noreturn]] void FailShort(const std::string& path, const char* what, uint64_t file_bytes) {
+  Fail(path, "truncated " + std::string(what) + ": " + std::to_string(file_bytes) +
+                 " bytes, shorter than the 32-byte header");
+}
+
+/// Reads and checks the header of `path` and returns the record bytes that follow.
+std::vector<unsigned char> ReadRecords(const std::string& path, const char magic[4],
+                                       const char* what, size_t record_bytes, Header* header) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) Fail(path, "is a directory, not a " + std::string(what));
+  // A FIFO or device would block the open or never end; only regular files hold ray sets.
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    Fail(path, "is not a regular file (" + std::string(what) + ")");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) Fail(path, std::string("cannot open ") + what + ": " + std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const std::streamoff end = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (end < 0) Fail(path, std::string("cannot read ") + what);
+  const uint64_t file_bytes = uint64_t(end);
+  if (file_bytes < kHeaderBytes) FailShort(path, what, file_bytes);
+  unsigned char head[kHeaderBytes];
+  if (!in.read(reinterpret_cast<char*>(head), kHeaderBytes)) Fail(path, std::string("cannot read ") + what);
+  *header = CheckHeader(path, magic, what, record_bytes, head, file_bytes);
+  std::vector<unsigned char> records(file_bytes - kHeaderBytes);
   if (!in.read(reinterpret_cast<char*>(records.data()), std::streamsize(records.size())))
     Fail(path, std::string("cannot read ") + what);
   return records;
+}
+
+/// The in-memory form of ReadRecords: checks the header of `bytes` and returns the records.
+std::span<const unsigned char> ParseRecords(std::span<const unsigned char> bytes, const std::string& path,
+                                            const char magic[4], const char* what, size_t record_bytes,
+                                            Header* header) {
+  if (bytes.size() < kHeaderBytes) FailShort(path, what, bytes.size());
+  *header = CheckHeader(path, magic, what, record_bytes, bytes.data(), bytes.size());
+  return bytes.subspan(kHeaderBytes);
+}
+
+RayFile DecodeRayRecords(const Header& h, std::span<const unsigned char> bytes) {
+  RayFile file;
+  file.kind = h.kind;
+  file.width = h.width;
+  file.height = h.height;
+  RayBatch& r = file.rays;
+  r.Resize(h.count);
+  float* const fields[8] = {r.ox.data(), r.oy.data(), r.oz.data(), r.dx.data(),
+                            r.dy.data(), r.dz.data(), r.tnear.data(), r.tfar.data()};
+  for (size_t i = 0; i < h.count; ++i) {
+    const unsigned char* p = &bytes[i * kRayRecordBytes];
+    for (int k = 0; k < 8; ++k) fields[k][i] = GetF32(p + 4 * k);
+  }
+  return file;
+}
+
+HitFile DecodeHitRecords(const Header& h, std::span<const unsigned char> bytes) {
+  HitFile file;
+  file.kind = h.kind;
+  file.width = h.width;
+  file.height = h.height;
+  file.t.resize(h.count);
+  file.prim.resize(h.count);
+  for (size_t i = 0; i < h.count; ++i) {
+    file.t[i] = GetF32(&bytes[i * kHitRecordBytes]);
+    file.prim[i] = GetU32(&bytes[i * kHitRecordBytes + 4]);
+  }
+  return file;
 }
 
 }  // namespace
@@ -184,35 +239,25 @@ void WriteHitFile(const std::string& path, const HitFile& file) {
 RayFile ReadRayFile(const std::string& path) {
   Header h;
   const std::vector<unsigned char> bytes = ReadRecords(path, "RAYS", "ray file", kRayRecordBytes, &h);
-  RayFile file;
-  file.kind = h.kind;
-  file.width = h.width;
-  file.height = h.height;
-  RayBatch& r = file.rays;
-  r.Resize(h.count);
-  float* const fields[8] = {r.ox.data(), r.oy.data(), r.oz.data(), r.dx.data(),
-                            r.dy.data(), r.dz.data(), r.tnear.data(), r.tfar.data()};
-  for (size_t i = 0; i < h.count; ++i) {
-    const unsigned char* p = &bytes[i * kRayRecordBytes];
-    for (int k = 0; k < 8; ++k) fields[k][i] = GetF32(p + 4 * k);
-  }
-  return file;
+  return DecodeRayRecords(h, bytes);
 }
 
 HitFile ReadHitFile(const std::string& path) {
   Header h;
   const std::vector<unsigned char> bytes = ReadRecords(path, "HITS", "hit file", kHitRecordBytes, &h);
-  HitFile file;
-  file.kind = h.kind;
-  file.width = h.width;
-  file.height = h.height;
-  file.t.resize(h.count);
-  file.prim.resize(h.count);
-  for (size_t i = 0; i < h.count; ++i) {
-    file.t[i] = GetF32(&bytes[i * kHitRecordBytes]);
-    file.prim[i] = GetU32(&bytes[i * kHitRecordBytes + 4]);
-  }
-  return file;
+  return DecodeHitRecords(h, bytes);
+}
+
+RayFile ParseRayFile(std::span<const unsigned char> bytes, const std::string& path) {
+  Header h;
+  const auto records = ParseRecords(bytes, path, "RAYS", "ray file", kRayRecordBytes, &h);
+  return DecodeRayRecords(h, records);
+}
+
+HitFile ParseHitFile(std::span<const unsigned char> bytes, const std::string& path) {
+  Header h;
+  const auto records = ParseRecords(bytes, path, "HITS", "hit file", kHitRecordBytes, &h);
+  return DecodeHitRecords(h, records);
 }
 
 }  // namespace lanes

@@ -13,6 +13,7 @@
 // set with no image layout.
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -58,5 +59,10 @@ void WriteHitFile(const std::string& path, const HitFile& file);
 /// corrupt count cannot ask for gigabytes).
 RayFile ReadRayFile(const std::string& path);
 HitFile ReadHitFile(const std::string& path);
+
+/// The same checks and decoding on a whole file already in memory; `path` only names the
+/// source in messages. The fuzzer and the regression tests call these.
+RayFile ParseRayFile(std::span<const unsigned char> bytes, const std::string& path);
+HitFile ParseHitFile(std::span<const unsigned char> bytes, const std::string& path);
 
 }  // namespace lanes

@@ -1,6 +1,7 @@
 #pragma once
 // The whole image: tile blocks are merged into it in a fixed order for determinism.
 
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -8,6 +9,11 @@
 #include "render/image_block.h"
 
 namespace lanes {
+
+/// Upper bound on the bytes a render of a width x height image holds for the image itself:
+/// the film's sums, the tile blocks waiting to merge in order (at worst all of them, with the
+/// widest filter border), the resolved RGB, and the PNG encoder's 8-bit copy.
+uint64_t RenderImageBytes(int width, int height);
 
 /// Float RGB film. Blocks may finish in any order on any thread; MergeInOrder adds them in
 /// their index order, so floating-point sums (and the image) do not depend on scheduling.

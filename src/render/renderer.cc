@@ -18,9 +18,17 @@ namespace {
 // Camera samples per batch: big enough to amortise per-batch work, small enough for L2.
 constexpr int kBatchSamples = 4096;
 
-/// Renders one tile's samples in batches and splats them into its block.
-uint64_t RenderTile(const Scene& scene, int spp, uint64_t seed, int x0, int y0, int tw, int th,
-                    ImageBlock& block) {
+bool CancelRequested(const RenderOptions& options) {
+  return options.cancel && options.cancel->load(std::memory_order_relaxed);
+}
+
+/// Renders one tile's samples in batches and splats them into its block. Stops between
+/// batches once a cancel is requested (a high-spp tile can take long), setting *complete to
+/// false; the block then holds fewer samples per pixel, which the film's weight
+/// normalisation turns into a noisier but unbiased estimate.
+uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, int x0, int y0, int tw,
+                    int th, ImageBlock& block, bool* complete) {
+  const uint64_t seed = options.seed;
   const int pixels = tw * th;
   const int samples_per_batch = std::max(1, kBatchSamples / pixels);
   RayBatch rays;
@@ -29,7 +37,12 @@ uint64_t RenderTile(const Scene& scene, int spp, uint64_t seed, int x0, int y0, 
   std::vector<Vec3> radiance;
   TraceScratch scratch;
   uint64_t traced = 0;
+  *complete = true;
   for (int s0 = 0; s0 < spp; s0 += samples_per_batch) {
+    if (s0 > 0 && CancelRequested(options)) {
+      *complete = false;
+      break;
+    }
     const int s1 = std::min(spp, s0 + samples_per_batch);
     const size_t n = size_t(pixels) * (s1 - s0);
     rays.Resize(n);
@@ -65,7 +78,7 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   const int tile_count = tiles_x * tiles_y;
   Film film(result.width, result.height, tile_count);
   std::atomic<uint64_t> rays{0};
-  std::atomic<int> done{0};
+  std::atomic<int> done{0}, complete_tiles{0};
   std::atomic<bool> cancelled{false};
   std::mutex progress_mutex;
 
@@ -73,10 +86,15 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
     const int x0 = (t % tiles_x) * kTileSize, y0 = (t / tiles_x) * kTileSize;
     const int tw = std::min(kTileSize, result.width - x0), th = std::min(kTileSize, result.height - y0);
     auto block = std::make_unique<ImageBlock>(x0, y0, tw, th, scene.filter);
-    if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
+    // After a cancel, tiles not yet started are skipped (left black); tiles in flight stop
+    // at their next batch.
+    if (CancelRequested(options)) {
       cancelled = true;
     } else {
-      rays += RenderTile(scene, result.spp, options.seed, x0, y0, tw, th, *block);
+      bool complete = false;
+      rays += RenderTile(scene, options, result.spp, x0, y0, tw, th, *block, &complete);
+      if (complete) ++complete_tiles;
+      else cancelled = true;
     }
     film.MergeInOrder(t, std::move(block));
     ++done;
@@ -87,6 +105,8 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   }, tbb::simple_partitioner());
 
   result.cancelled = cancelled;
+  result.tiles = tile_count;
+  result.complete_tiles = complete_tiles;
   result.rgb = film.Resolve();
   result.rays = rays;
   result.render_ms = timer.Milliseconds();

@@ -15,7 +15,9 @@ struct RenderOptions {
   uint64_t seed = 0;    ///< mixed into every sample's generator
   /// Called now and then with the fraction of tiles done (from worker threads, serialised).
   std::function<void(double)> progress;
-  /// When set and becomes true, remaining tiles are skipped and the result is marked cancelled.
+  /// When set and becomes true, tiles not started are skipped, tiles in flight stop after
+  /// their current batch of samples, and the result is marked cancelled (its image is the
+  /// partial render: skipped pixels black, stopped tiles with fewer samples).
   const std::atomic<bool>* cancel = nullptr;
 };
 
@@ -25,6 +27,8 @@ struct RenderResult {
   uint64_t rays = 0;       ///< all rays traced, camera and shadow
   double render_ms = 0;
   bool cancelled = false;
+  int tiles = 0;           ///< tiles in the image
+  int complete_tiles = 0;  ///< tiles rendered with every sample (all of them unless cancelled)
 };
 
 inline constexpr int kTileSize = 32;

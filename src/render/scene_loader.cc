@@ -4,7 +4,9 @@
 #include <filesystem>
 
 #include "core/log.h"
+#include "core/memory_budget.h"
 #include "geometry/obj_loader.h"
+#include "render/film.h"
 #include "render/integrator.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
@@ -91,6 +93,8 @@ void LoadCamera(const SceneNode& node, Scene* scene) {
   if (uint64_t(width) * uint64_t(height) > kMaxImagePixels)
     throw Error(node.location, "image of " + std::to_string(width) + "x" + std::to_string(height) +
                                    " pixels is too large (at most " + std::to_string(kMaxImagePixels) + " pixels)");
+  CheckFitsInMemory(RenderImageBytes(width, height),
+                    "an image of " + std::to_string(width) + "x" + std::to_string(height) + " pixels", node.location);
   const float fov = p.GetFloat("fov", 30.0f);
   if (!(fov > 0 && fov < 180))
     throw Error(p.Has("fov") ? p.LocationOf("fov") : node.location, "camera 'fov' must be in (0, 180) degrees");

@@ -1,0 +1,48 @@
+// FuzzSceneXml: the scene reader and assembler, and a tiny render of what they accept.
+
+#include <tbb/task_arena.h>
+
+#include <string>
+#include <string_view>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "fuzz/fuzz_targets.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+#include "render/scene_loader.h"
+#include "scene/scene_node.h"
+#include "scene/xml_reader.h"
+
+namespace lanes::fuzz {
+namespace {
+
+// Rendering is there to reach the integrators' and camera's handling of odd parameters, not
+// to spend the run: bigger requests are only assembled.
+constexpr uint64_t kMaxRenderedSamples = 4096;
+
+}  // namespace
+
+void FuzzSceneXml(std::span<const uint8_t> data) {
+  SetWarningsEnabled(false);
+  const std::string_view text(reinterpret_cast<const char*>(data.data()), data.size());
+  // A path in fuzz/data/, so relative mesh names (quad.obj, tetra.obj) load real meshes.
+  const std::string path = std::string(LANES_SOURCE_DIR) + "/fuzz/data/fuzz.xml";
+  try {
+    const std::unique_ptr<SceneNode> root = ParseSceneText(text, path);
+    LANES_CHECK(root != nullptr);
+    if (root->tag != "scene") return;
+    Scene scene = AssembleScene(*root, path);
+    const uint64_t samples =
+        uint64_t(scene.camera.width()) * uint64_t(scene.camera.height()) * uint64_t(scene.sample_count);
+    if (samples > kMaxRenderedSamples || scene.meshes.empty()) return;
+    tbb::task_arena(1).execute([&] {
+      scene.BuildAccel();
+      const RenderResult result = Render(scene, RenderOptions{});
+      LANES_CHECK(result.rgb.size() == size_t(result.width) * size_t(result.height) * 3);
+    });
+  } catch (const Error&) {
+  }
+}
+
+}  // namespace lanes::fuzz
