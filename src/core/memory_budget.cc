@@ -61,13 +61,19 @@ uint64_t RlimitBytes(int resource) {
   return uint64_t(limit.rlim_cur);
 }
 
-}  // namespace
-
-uint64_t MemoryBudgetBytes() {
+/// What the machine and the process limits allow; they do not change while lanes runs.
+uint64_t SystemBudget() {
   uint64_t budget = UINT64_MAX;
   const long pages = ::sysconf(_SC_PHYS_PAGES), page_size = ::sysconf(_SC_PAGESIZE);
   if (pages > 0 && page_size > 0) budget = SaturatingMul(uint64_t(pages), uint64_t(page_size));
-  budget = std::min({budget, RlimitBytes(RLIMIT_AS), RlimitBytes(RLIMIT_DATA), CgroupLimit()});
+  return std::min({budget, RlimitBytes(RLIMIT_AS), RlimitBytes(RLIMIT_DATA), CgroupLimit()});
+}
+
+}  // namespace
+
+uint64_t MemoryBudgetBytes() {
+  static const uint64_t system_budget = SystemBudget();
+  uint64_t budget = system_budget;
   if (const char* env = std::getenv(kMemoryLimitVariable); env && *env) {
     uint64_t limit = 0;
     if (!ParseByteCount(env, &limit))

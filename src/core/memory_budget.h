@@ -15,7 +15,8 @@ inline constexpr const char* kMemoryLimitVariable = "LANES_MEMORY_LIMIT";
 
 /// Bytes this process can expect to use: the smallest of physical memory (sysconf), the
 /// address-space and data-segment rlimits, the cgroup v2 memory.max of this process, and
-/// LANES_MEMORY_LIMIT when set. Read anew on each call (cheap, and tests change the variable).
+/// LANES_MEMORY_LIMIT when set. The system figures are read once; the variable on each call
+/// (tests change it).
 /// Throws Error for a LANES_MEMORY_LIMIT that is not a byte count.
 uint64_t MemoryBudgetBytes();
 

@@ -98,7 +98,7 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
     }
     film.MergeInOrder(t, std::move(block));
     ++done;
-    if (options.progress) {
+    if (options.progress && !cancelled) {  // after a cancel, skipped tiles are not progress
       std::lock_guard<std::mutex> lock(progress_mutex);
       options.progress(double(done.load()) / tile_count);
     }
