@@ -13,6 +13,9 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 false positives inside std::string concatenation (GCC bug 105651).
   add_compile_options(-Wno-restrict)
+elseif(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  # simd/ pins fp-contract with a GCC pragma; clang gets -ffp-contract=off on lanes_simd instead.
+  add_compile_options(-Wno-unknown-pragmas)
 endif()
 
 # Hostile-input builds (see fuzz/ and `make test-asan`, `make fuzz`), each in its own build
@@ -29,9 +32,11 @@ if(LANES_FUZZ)
   set(LANES_SANITIZE ON)
 endif()
 if(LANES_SANITIZE)
-  set(lanes_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  add_compile_options(${lanes_sanitizers})
-  add_link_options(${lanes_sanitizers})
+  # ASan everywhere; UBSan on every target but the Highway kernels (lanes_simd, see the end of
+  # this file): with both, clang needs over 15 minutes for one kernel file on these machines.
+  add_compile_options(-fsanitize=address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  set(lanes_ubsan -fsanitize=undefined -fno-sanitize-recover=all)
 endif()
 
 find_package(TBB REQUIRED)
@@ -89,6 +94,7 @@ if(LANES_FUZZ)
     add_executable(lanes_fuzz_${name} ${src})
     target_link_libraries(lanes_fuzz_${name} PRIVATE lanes_fuzz_targets)
     target_link_options(lanes_fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    list(APPEND lanes_fuzzers lanes_fuzz_${name})
   endforeach()
 endif()
 
@@ -120,4 +126,11 @@ if(bench_srcs AND NOT LANES_SANITIZE)
     target_link_libraries(lanes_bench PRIVATE embree)
     target_compile_definitions(lanes_bench PRIVATE LANES_HAVE_EMBREE=1)
   endif()
+endif()
+
+if(LANES_SANITIZE)
+  foreach(target lanes_core lanes_geometry lanes_accel lanes_io lanes_scene lanes_render lanes_app
+                 lanes_fuzz_targets lanes lanes_make_default_scene lanes_tests ${lanes_fuzzers})
+    target_compile_options(${target} PRIVATE ${lanes_ubsan})
+  endforeach()
 endif()

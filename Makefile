@@ -14,8 +14,9 @@ DEFAULT_SCENE := scenes/default/default.xml
 ASAN_DIR ?= build-asan
 FUZZ_SECONDS ?= 60
 FUZZ_TARGETS := scene_xml obj ray_files
-# Any sanitizer report fails the run; leaks are checked (LeakSanitizer) at every exit.
-SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1 \
+# Any sanitizer report fails the run; leaks are checked (LeakSanitizer) at every exit. A
+# failed huge allocation throws std::bad_alloc as in the normal build instead of aborting.
+SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1:allocator_may_return_null=1 \
                  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
 .PHONY: all deps deps-fuzz install-packages configure build render test bench clean configure-asan build-asan test-asan fuzz

@@ -169,7 +169,7 @@ int RunRender(const std::vector<std::string>& argv_rest) {
   options.cancel = &g_interrupted;
   options.progress = [&bar](double f) { bar.Update(f); };
   RenderResult result = Render(scene, options);
-  bar.Finish();
+  if (!result.cancelled) bar.Finish();  // a cancelled bar stays where it stopped, not at 100%
   if (result.cancelled) {
     const auto [partial_exr, partial_png] = OutputPaths(args, /*partial=*/true);
     RgbImage partial{result.width, result.height, std::move(result.rgb)};
