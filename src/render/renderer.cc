@@ -21,6 +21,10 @@ struct TileBlocks {
   std::unique_ptr<ImageBlock> image, albedo, normal, depth;
 };
 
+bool CancelRequested(const RenderOptions& options) {
+  return options.cancel && options.cancel->load(std::memory_order_relaxed);
+}
+
 /// A worker thread's buffers, kept from tile to tile: fresh ones per tile would cost a page
 /// fault per 4 KiB touched, which on these VMs is as slow as tracing.
 struct TileWorkspace {
@@ -33,9 +37,12 @@ struct TileWorkspace {
   TraceScratch scratch;
 };
 
-/// Renders one tile's samples in batches of about batch_samples and splats them into its blocks.
+/// Renders one tile's samples in batches of about batch_samples and splats them into its
+/// blocks. Stops between batches once a cancel is requested (a high-spp tile can take long),
+/// setting *complete to false; the blocks then hold fewer samples per pixel, which the film's
+/// weight normalisation turns into a noisier but unbiased estimate.
 uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, int x0, int y0, int tw, int th,
-                    TileBlocks& blocks, TileWorkspace& workspace) {
+                    TileBlocks& blocks, TileWorkspace& workspace, bool* complete) {
   const uint64_t seed = options.seed;
   const int pixels = tw * th;
   const int batch_samples = std::max(1, options.batch_samples);
@@ -50,10 +57,15 @@ uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, i
   HitBatch& aov_hits = workspace.aov_hits;
   TraceScratch& scratch = workspace.scratch;
   uint64_t traced = 0;
+  *complete = true;
   // Batches cover pixel ranges [p0, p1) × samples [s0, s1) (one of the two ranges is whole).
   for (int p0 = 0; p0 < pixels; p0 += pixels_per_batch) {
     const int p1 = std::min(pixels, p0 + pixels_per_batch);
     for (int s0 = 0; s0 < spp; s0 += samples_per_batch) {
+      if ((s0 > 0 || p0 > 0) && CancelRequested(options)) {
+        *complete = false;
+        return traced;
+      }
       const int s1 = std::min(spp, s0 + samples_per_batch);
       const size_t n = size_t(p1 - p0) * (s1 - s0);
       rays.Resize(n);
@@ -107,7 +119,7 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   if (aovs.normal) normal_film = std::make_unique<Film>(result.width, result.height, tile_count);
   if (aovs.depth) depth_film = std::make_unique<Film>(result.width, result.height, tile_count);
   std::atomic<uint64_t> rays{0};
-  std::atomic<int> done{0};
+  std::atomic<int> done{0}, complete_tiles{0};
   std::atomic<bool> cancelled{false};
   std::mutex progress_mutex;
   tbb::enumerable_thread_specific<TileWorkspace> workspaces;
@@ -121,23 +133,30 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
     if (aovs.albedo) blocks.albedo = make_block();
     if (aovs.normal) blocks.normal = make_block();
     if (aovs.depth) blocks.depth = make_block();
-    if (options.cancel && options.cancel->load(std::memory_order_relaxed)) {
+    // After a cancel, tiles not yet started are skipped (left black); tiles in flight stop
+    // at their next batch.
+    if (CancelRequested(options)) {
       cancelled = true;
     } else {
-      rays += RenderTile(scene, options, result.spp, x0, y0, tw, th, blocks, workspaces.local());
+      bool complete = false;
+      rays += RenderTile(scene, options, result.spp, x0, y0, tw, th, blocks, workspaces.local(), &complete);
+      if (complete) ++complete_tiles;
+      else cancelled = true;
     }
     film.MergeInOrder(t, std::move(blocks.image));
     if (albedo_film) albedo_film->MergeInOrder(t, std::move(blocks.albedo));
     if (normal_film) normal_film->MergeInOrder(t, std::move(blocks.normal));
     if (depth_film) depth_film->MergeInOrder(t, std::move(blocks.depth));
     ++done;
-    if (options.progress) {
+    if (options.progress && !cancelled) {  // after a cancel, skipped tiles are not progress
       std::lock_guard<std::mutex> lock(progress_mutex);
       options.progress(double(done.load()) / tile_count);
     }
   }, tbb::simple_partitioner());
 
   result.cancelled = cancelled;
+  result.tiles = tile_count;
+  result.complete_tiles = complete_tiles;
   result.rgb = film.Resolve();
   if (albedo_film) result.albedo = albedo_film->Resolve();
   if (normal_film) result.normal = normal_film->Resolve();
