@@ -49,6 +49,17 @@ std::string WithMesh(const std::string& file) {
                "\"/></mesh>\n");
 }
 
+/// A scene whose one mesh (quad.obj) holds `inner` on line 7.
+std::string MeshWith(const std::string& inner) {
+  return Scene(std::string(kCamera) + "  <mesh type=\"obj\"><string name=\"filename\" value=\"quad.obj\"/>\n    " +
+               inner + "\n  </mesh>\n");
+}
+
+/// A scene whose integrator (line 2) is `integrator`, with a camera and quad.obj.
+std::string WithIntegrator(const std::string& integrator) {
+  return "<scene>\n  " + integrator + "\n" + std::string(kCamera) + kMesh + "</scene>\n";
+}
+
 std::vector<uint8_t> RayHeader(uint32_t count) {
   std::vector<uint8_t> h = {'R', 'A', 'Y', 'S', 1, 0, 0, 0, 0, 0, 0, 0};
   for (int i = 0; i < 4; ++i) h.push_back(uint8_t(count >> (8 * i)));
@@ -110,6 +121,45 @@ std::vector<BadInput> Cases() {
       {"mesh_over_memory_budget", WithMesh("big.obj"), {{"big.obj", big_obj}}, {}, {"big.obj", "memory"}, 1, "LANES_MEMORY_LIMIT=1M"},
       {"bad_memory_limit", WithMesh("quad.obj"), {{"quad.obj", testing::kQuadObj}}, {}, {"LANES_MEMORY_LIMIT", "lots"}, 1,
        "LANES_MEMORY_LIMIT=lots"},
+      // BSDFs and textures.
+      {"unknown_bsdf", MeshWith("<bsdf type=\"plastic\"/>"), {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "plastic"}},
+      {"negative_albedo", MeshWith("<bsdf type=\"diffuse\"><color name=\"albedo\" value=\"0.5,-1,0.5\"/></bsdf>"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "albedo"}},
+      {"zero_ior", MeshWith("<bsdf type=\"dielectric\"><float name=\"intIOR\" value=\"0\"/></bsdf>"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "intIOR"}},
+      {"zero_roughness", MeshWith("<bsdf type=\"microfacet\"><float name=\"alpha\" value=\"0\"/></bsdf>"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "alpha"}},
+      {"kd_above_one", MeshWith("<bsdf type=\"microfacet\"><color name=\"kd\" value=\"1.5,0,0\"/></bsdf>"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "kd"}},
+      {"missing_texture", MeshWith("<bsdf type=\"diffuse\"><texture type=\"bitmap\" name=\"albedo\"><string name=\"filename\" value=\"wood.png\"/></texture></bsdf>"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "wood.png"}},
+      {"texture_not_an_image", MeshWith("<bsdf type=\"diffuse\"><texture type=\"bitmap\" name=\"albedo\"><string name=\"filename\" value=\"wood.png\"/></texture></bsdf>"),
+       {{"quad.obj", testing::kQuadObj}, {"wood.png", "not a png"}}, {}, {"scene.xml:7:", "wood.png"}},
+      // Emitters.
+      {"negative_radiance", MeshWith("<emitter type=\"area\"><color name=\"radiance\" value=\"1,-2,1\"/></emitter>"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "radiance"}},
+      {"point_light_without_power", Scene(std::string(kCamera) + kMesh + "  <emitter type=\"point\"><point name=\"position\" value=\"0,0,1\"/></emitter>\n"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "power"}},
+      {"cone_wider_than_the_sphere", Scene(std::string(kCamera) + kMesh + "  <emitter type=\"distantdisk\"><color name=\"radiance\" value=\"1,1,1\"/><float name=\"thetaA\" value=\"200\"/></emitter>\n"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "thetaA"}},
+      {"missing_envmap", Scene(std::string(kCamera) + kMesh + "  <emitter type=\"envmap\"><string name=\"filename\" value=\"sky.exr\"/></emitter>\n"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "sky.exr"}},
+      {"scaled_envmap_frame", Scene(std::string(kCamera) + kMesh + "  <emitter type=\"envmap\"><string name=\"filename\" value=\"sky.exr\"/><transform name=\"toWorld\"><scale value=\"2,2,2\"/></transform></emitter>\n"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "toWorld"}},
+      {"area_light_outside_a_mesh", Scene(std::string(kCamera) + kMesh + "  <emitter type=\"area\"><color name=\"radiance\" value=\"1,1,1\"/></emitter>\n"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:7:", "inside the <mesh>"}},
+      // Integrators and statistical tests.
+      {"zero_max_depth", WithIntegrator("<integrator type=\"path_mis\"><integer name=\"maxDepth\" value=\"0\"/></integrator>"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:2:", "maxDepth"}},
+      {"negative_photon_count", WithIntegrator("<integrator type=\"photonmapper\"><integer name=\"photonCount\" value=\"-1\"/></integrator>"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:2:", "photonCount"}},
+      {"negative_photon_radius", WithIntegrator("<integrator type=\"photonmapper\"><float name=\"photonRadius\" value=\"-0.5\"/></integrator>"),
+       {{"quad.obj", testing::kQuadObj}}, {}, {"scene.xml:2:", "photonRadius"}},
+      {"ttest_reference_count", "<test type=\"ttest\">\n  <string name=\"references\" value=\"0.5, 0.5\"/>\n  <string name=\"angles\" value=\"30\"/>\n  <bsdf type=\"diffuse\"/>\n</test>\n",
+       {}, {}, {"scene.xml:2:", "references"}},
+      {"chi2test_unknown_child", "<test type=\"chi2test\">\n  <scene/>\n</test>\n", {}, {}, {"scene.xml:2:"}},
+      {"unknown_aov", "", {}, "render '{dir}/scene.xml' --aov albedo,motion", {"motion"}, 2},
+      {"unknown_warp", "", {}, "warptest spiral", {"spiral"}, 2},
       // Ray files (binary: no lines, the message names the file and the field).
       {"truncated_rays", "", {{"quad.obj", testing::kQuadObj}, {"t.rays", rays_truncated}},
        "trace '{dir}/quad.obj' '{dir}/t.rays' -o '{dir}/out.hits'", {"t.rays", "truncated"}},
@@ -157,6 +207,7 @@ TEST_P(BadInputTest, FailsCleanlyNamingTheLocation) {
   }
   for (const auto& e : std::filesystem::recursive_directory_iterator(dir.path())) {
     const std::string name = e.path().filename().string();
+    if (c.files.count(std::filesystem::relative(e.path(), dir.path()).string())) continue;  // an input
     for (const char* written : {".exr", ".png", ".tmp", ".hits", ".partial"})
       EXPECT_EQ(name.find(written), std::string::npos) << "left behind: " << e.path();
   }
