@@ -20,6 +20,7 @@ namespace {
 // Rendering is there to reach the integrators' and camera's handling of odd parameters, not
 // to spend the run: bigger requests are only assembled.
 constexpr uint64_t kMaxRenderedSamples = 4096;
+constexpr int kMaxPhotons = 20000;
 
 }  // namespace
 
@@ -36,6 +37,11 @@ void FuzzSceneXml(std::span<const uint8_t> data) {
     const uint64_t samples =
         uint64_t(scene.camera.width()) * uint64_t(scene.camera.height()) * uint64_t(scene.sample_count);
     if (samples > kMaxRenderedSamples || scene.meshes.empty()) return;
+    // The photon map is traced in the build; a big one is only assembled, like a big image.
+    for (const auto& child : root->children)
+      if (child->tag == "integrator" && child->type == "photonmapper" &&
+          child->properties.GetInteger("photonCount", 1000000) > kMaxPhotons)
+        return;
     tbb::task_arena(1).execute([&] {
       scene.BuildAccel();
       const RenderResult result = Render(scene, RenderOptions{});
