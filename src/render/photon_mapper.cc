@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "core/frame.h"
+#include "core/log.h"
 #include "core/rng.h"
 #include "render/integrator.h"
 #include "render/photon_map.h"
@@ -103,8 +104,14 @@ class PhotonMapper final : public Integrator {
       tbb::parallel_for(uint32_t(0), kChunksPerWave, [&](uint32_t c) { wave[c] = TraceChunk(scene, first + c); });
       for (auto& w : wave) all.insert(all.end(), w.begin(), w.end());
       emitted_ += uint64_t(kChunksPerWave) * kPhotonsPerChunk;
-      // A scene where photons never land (e.g. only lights facing away) must not loop forever.
-      if (all.empty() && emitted_ >= 64 * photon_count_) break;
+      // A scene where few or no photons land (lights facing away, a tiny object) must not
+      // loop for ever: give up after 64 photons emitted per one asked for, or a million
+      // emitted with none stored.
+      if (all.size() < photon_count_ && (emitted_ >= 64 * photon_count_ || (all.empty() && emitted_ >= (1u << 20)))) {
+        Warn("photonmapper: stored " + std::to_string(all.size()) + " of " + std::to_string(photon_count_) +
+             " photons after emitting " + std::to_string(emitted_) + "; rendering with those");
+        break;
+      }
     }
     map_ = std::make_unique<PhotonMap>(std::move(all), radius);
   }
