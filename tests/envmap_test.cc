@@ -18,6 +18,7 @@ namespace lanes {
 namespace {
 
 using testing::MeanMatches;
+using testing::UnitBounds;
 
 /// A small map with a strong, uneven pattern (a bright spot, a black column, coloured pixels).
 std::shared_ptr<RgbImage> PatternImage(int w, int h) {
@@ -44,13 +45,6 @@ EmitterDesc EnvDesc(std::shared_ptr<const RgbImage> image, float scale, const Ma
   d.scale = scale;
   EXPECT_TRUE(Transform::FromMatrix(to_world, &d.to_world));
   return d;
-}
-
-BBox UnitBounds() {
-  BBox b;
-  b.Extend(Vec3(-1.0f));
-  b.Extend(Vec3(1.0f));
-  return b;
 }
 
 Vec2 Uniform2(Pcg32& rng) { return Vec2(rng.NextFloat(), rng.NextFloat()); }

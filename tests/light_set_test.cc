@@ -19,6 +19,7 @@ namespace {
 using testing::DownFacingSquare;
 using testing::MakeMesh;
 using testing::MeanMatches;
+using testing::UnitBounds;
 using testing::PolygonIrradiance;
 
 EmitterDesc AreaDesc(Vec3 radiance, uint32_t mesh) {
@@ -44,13 +45,6 @@ EmitterDesc DiskDesc(Vec3 radiance, float theta_a, const Matrix4& to_world = Mat
   d.theta_a = theta_a;
   EXPECT_TRUE(Transform::FromMatrix(to_world, &d.to_world));
   return d;
-}
-
-BBox UnitBounds() {
-  BBox b;
-  b.Extend(Vec3(-1.0f));
-  b.Extend(Vec3(1.0f));
-  return b;
 }
 
 /// Σ value·max(0, n·wi) / n over light samples: the estimator of irradiance (red channel).

@@ -10,6 +10,7 @@
 #include <initializer_list>
 #include <vector>
 
+#include "core/bbox.h"
 #include "core/statistics.h"
 #include "core/vec.h"
 #include "geometry/mesh_soa.h"
@@ -17,6 +18,14 @@
 namespace lanes::testing {
 
 /// A mesh from corner positions and triangles (and optional per-vertex normals).
+/// The box [−1, 1]³, for lights that need scene bounds.
+inline BBox UnitBounds() {
+  BBox b;
+  b.Extend(Vec3(-1.0f));
+  b.Extend(Vec3(1.0f));
+  return b;
+}
+
 inline MeshSoA MakeMesh(std::initializer_list<Vec3> vertices, std::initializer_list<std::array<uint32_t, 3>> triangles,
                         std::vector<Vec3> normals = {}) {
   MeshSoA m;

@@ -203,4 +203,15 @@ Vec3 Bsdf::Albedo(Vec2 uv) const {
   return Vec3(1.0f);
 }
 
+const char* BsdfTypeName(BsdfType type) {
+  switch (type) {
+    case BsdfType::kDiffuse: return "diffuse";
+    case BsdfType::kMirror: return "mirror";
+    case BsdfType::kDielectric: return "dielectric";
+    case BsdfType::kMicrofacet: return "microfacet";
+    case BsdfType::kRoughConductor: return "roughconductor";
+  }
+  return "?";
+}
+
 }  // namespace lanes

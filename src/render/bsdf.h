@@ -59,6 +59,9 @@ struct Bsdf {
   Vec3 Albedo(Vec2 uv) const;
 };
 
+/// The scene-file name of a BSDF type ("diffuse", "roughconductor", ...), for messages.
+const char* BsdfTypeName(BsdfType type);
+
 /// Reads a <bsdf> node with Nori's defaults; a nested <texture name="albedo"> sets
 /// albedo_texture. Throws Error at the offending location for an unknown type or a bad value
 /// (negative albedo, kd above 1, IOR <= 0, alpha outside (0, 4]...); warns for an albedo

@@ -34,16 +34,6 @@ int IntegerInRange(const PropertyList& p, const char* name, int def, int lo, int
   return v;
 }
 
-const char* TypeLabel(const Bsdf& b) {
-  switch (b.type) {
-    case BsdfType::kDiffuse: return "diffuse";
-    case BsdfType::kMirror: return "mirror";
-    case BsdfType::kDielectric: return "dielectric";
-    case BsdfType::kMicrofacet: return "microfacet";
-    case BsdfType::kRoughConductor: return "roughconductor";
-  }
-  return "?";
-}
 
 }  // namespace
 
@@ -91,7 +81,7 @@ int RunChi2Test(const SceneNode& root, const std::string& path, uint64_t seed, b
       const Chi2Result r = Chi2TestBsdf(bsdf, wi, options);
       passed += r.passed;
       if (!quiet)
-        std::printf("Test %d/%d (%s at %s, wi = %.4f %.4f %.4f%s): %s\n", index + 1, total, TypeLabel(bsdf),
+        std::printf("Test %d/%d (%s at %s, wi = %.4f %.4f %.4f%s): %s\n", index + 1, total, BsdfTypeName(bsdf.type),
                     node->location.ToString().c_str(), wi.x, wi.y, wi.z,
                     bsdf.IsDelta() ? ", discrete reflect/refract test" : "", r.Summary().c_str());
     }

@@ -69,16 +69,6 @@ double TTestPValue(double mean, double variance, double reference, uint64_t n) {
   return StudentTTwoSidedPValue(t, double(n - 1));
 }
 
-const char* BsdfTypeName(const Bsdf& b) {
-  switch (b.type) {
-    case BsdfType::kDiffuse: return "diffuse";
-    case BsdfType::kMirror: return "mirror";
-    case BsdfType::kDielectric: return "dielectric";
-    case BsdfType::kMicrofacet: return "microfacet";
-    case BsdfType::kRoughConductor: return "roughconductor";
-  }
-  return "?";
-}
 
 void WarnUnreadProperties(const SceneNode& node) {
   for (const std::string& name : node.properties.UnreadNames())
@@ -197,7 +187,7 @@ int RunStatisticalTest(const SceneNode& root, const std::string& path, uint64_t 
       const Bsdf& bsdf = bsdfs[i / angles_per_bsdf];
       o = RunBsdfTTest(bsdf, cases[i].angle, uint64_t(sample_count), refs[i], seed, uint64_t(i));
       char buf[64];
-      std::snprintf(buf, sizeof buf, ", %s, angle %g", BsdfTypeName(bsdf), cases[i].angle);
+      std::snprintf(buf, sizeof buf, ", %s, angle %g", BsdfTypeName(bsdf.type), cases[i].angle);
       what += buf;
     }
     const bool ok = o.p_value > level;
