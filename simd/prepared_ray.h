@@ -4,6 +4,7 @@
 // definition, so all of them see bit-identical numbers. Plain C++.
 
 #include <cmath>
+#include <limits>
 #include <utility>
 
 namespace lanes {
@@ -21,8 +22,16 @@ struct PreparedRay {
 };
 
 /// Fills `out`. Returns false for rays that must miss everything: tfar < tnear or either NaN,
-/// a non-finite origin or direction component, or a zero direction.
-inline bool PrepareRay(const float o[3], const float d[3], float tnear, float tfar, PreparedRay* out) {
+/// a non-finite origin or direction component, or a zero direction (after denormal
+/// components are flushed to zero).
+inline bool PrepareRay(const float o[3], const float d_in[3], float tnear, float tfar, PreparedRay* out) {
+  // Denormal direction components count as zero (sign kept). Their reciprocals overflow to
+  // infinity, which the slab test reads as "parallel to the slab" while the shear still saw a
+  // slope: a ray starting just outside a box could then miss the box of a triangle the
+  // triangle test hits (found by the ray-file fuzzer). Every kernel flushes the same way.
+  float d[3];
+  for (int a = 0; a < 3; ++a)
+    d[a] = std::fabs(d_in[a]) < std::numeric_limits<float>::min() ? std::copysign(0.0f, d_in[a]) : d_in[a];
   if (!(tfar >= tnear)) return false;
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(o[a]) || !std::isfinite(d[a])) return false;

@@ -452,8 +452,11 @@ HWY_INLINE void LoadPacket(const RaySpans& rays, size_t begin, Packet<K>* p) {
   for (size_t c = 0; c < size_t(K); c += lanes) {
     const V ox = hn::LoadU(d, src[0] + c), oy = hn::LoadU(d, src[1] + c),
             oz = hn::LoadU(d, src[2] + c);
-    const V dx = hn::LoadU(d, src[3] + c), dy = hn::LoadU(d, src[4] + c),
-            dz = hn::LoadU(d, src[5] + c);
+    // Denormal direction components flushed to zero, sign kept, as the scalar PrepareRay does.
+    const V min_normal = hn::Set(d, std::numeric_limits<float>::min());
+    const auto flush = [&](V v) { return hn::IfThenElse(hn::Lt(hn::Abs(v), min_normal), hn::CopySign(zero, v), v); };
+    const V dx = flush(hn::LoadU(d, src[3] + c)), dy = flush(hn::LoadU(d, src[4] + c)),
+            dz = flush(hn::LoadU(d, src[5] + c));
     const V tnear = hn::LoadU(d, src[6] + c), tfar = hn::LoadU(d, src[7] + c);
     const V ax = hn::Abs(dx), ay = hn::Abs(dy), az = hn::Abs(dz);
     auto valid = hn::Ge(tfar, tnear);

@@ -87,7 +87,10 @@ inline constexpr uint32_t LeafLanes(uint32_t ref) {
 inline constexpr uint32_t LeafBlocks(uint32_t ref) { return LeafLanes(ref) / kTriBlockSize; }
 /// Row `row` (0..9) of leaf `ref`: 3 * corner + axis for coordinates, 9 for primitive ids.
 inline const float* LeafRow(const TriBlock* blocks, uint32_t ref, int row) {
-  return blocks[LeafFirstBlock(ref)].data + size_t(row) * LeafLanes(ref);
+  // A row of a multi-block leaf runs on into the next blocks: index from the start of the
+  // leaf's storage, not past the end of one block's array (which UBSan rightly flags).
+  const float* leaf = reinterpret_cast<const float*>(blocks + LeafFirstBlock(ref));
+  return leaf + size_t(row) * LeafLanes(ref);
 }
 /// The row of primitive ids (uint32 bits; read them with memcpy).
 inline constexpr int kPrimRow = 9;

@@ -77,7 +77,10 @@ TEST(Film, ConstantRadianceResolvesToItselfForEveryFilter) {
 
 TEST(Film, BoxFilterSampleLandsInItsPixelOnly) {
   Film film(4, 4, 1);
-  auto block = std::make_unique<ImageBlock>(0, 0, 4, 4, ReconstructionFilter::Box());
+  // The block keeps a pointer to its filter, so the filter must outlive it (a temporary here
+  // was a stack-use-after-scope that ASan caught).
+  const ReconstructionFilter box = ReconstructionFilter::Box();
+  auto block = std::make_unique<ImageBlock>(0, 0, 4, 4, box);
   block->Put(Vec2(2.3f, 1.7f), Vec3(1, 1, 1));
   film.MergeInOrder(0, std::move(block));
   std::vector<float> rgb = film.Resolve();

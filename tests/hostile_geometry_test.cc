@@ -262,6 +262,27 @@ TEST(HostileGeometryTest, RaysWithZeroNaNAndInfComponents) {
   EXPECT_GT(got.hits, 20u);
 }
 
+TEST(HostileGeometryTest, DenormalDirectionComponents) {
+  // A grid centred on the origin, and rays straight down onto its lattice lines and vertices
+  // with a denormal sideways component, starting a denormal distance off the line: 1 / d
+  // overflows there, and the fuzzer found the box test and the triangle test disagreeing (a
+  // miss where brute force hit). Every such ray must hit.
+  MeshSoA grid = FlatGrid(4);
+  for (float& x : grid.px) x -= 2.0f;
+  for (float& y : grid.py) y -= 2.0f;
+  const MeshSoA* list[] = {&grid};
+  std::vector<Ray> rays;
+  for (float off : {-1e-43f, 0.0f, 1e-43f, -1e-39f, 1e-39f})
+    for (float slope : {2.4e-41f, -2.4e-41f, 1e-45f, 3e-39f, -1e-38f})
+      for (float at : {-1.0f, 0.0f, 0.5f}) {
+        rays.push_back({{at + off, off, 1.0f}, {slope, 0.0f, -1.0f}});
+        rays.push_back({{off, at + off, 1.0f}, {0.0f, slope, -1.0f}, 0.5f, 1e30f});
+        rays.push_back({{at + off, at + off, 1.0f}, {slope, slope, -1.0f}});
+      }
+  const Agreement got = ExpectAllKernelsMatch(list, {rays}, "denormal directions", kEveryWidth);
+  EXPECT_EQ(got.hits, rays.size());
+}
+
 TEST(HostileGeometryTest, AdversarialInputReachesTheDepthBound) {
   // Square triangles 8x smaller at each step, over the whole float range (2^124 down to
   // denormals): with 64 bins the SAH can only ever peel off the largest one, so without the

@@ -212,9 +212,11 @@ TEST(RayCommands, TraceJsonReport) {
   EXPECT_EQ(JsonValue(json, "records"), "384");
   EXPECT_EQ(JsonValue(json, "kind"), "diffuse");
   EXPECT_EQ(JsonValue(json, "kernel"), "packet8");
-  EXPECT_EQ(JsonValue(json, "lanes"), "1");
+  // Highway's portable baseline is SCALAR (1 lane) under GCC and EMU128 (4 emulated lanes)
+  // under clang, which the sanitizer build uses.
   const std::string simd = JsonValue(json, "simd");
   EXPECT_TRUE(simd == "EMU128" || simd == "SCALAR") << simd;
+  EXPECT_EQ(JsonValue(json, "lanes"), simd == "EMU128" ? "4" : "1");
   const std::string bvh_width = JsonValue(json, "bvh_width");
   EXPECT_TRUE(bvh_width == "4" || bvh_width == "2") << bvh_width;  // 2 until wide trees land
   EXPECT_EQ(JsonValue(json, "threads"), "1");
