@@ -42,9 +42,20 @@ inline uint64_t MixBits(uint64_t v) {
   return v ^ (v >> 31);
 }
 
+/// The part of SampleRng's seeding that depends only on the pixel, for loops over a
+/// pixel's samples.
+inline uint64_t PixelRngState(uint64_t seed, uint64_t pixel_index) {
+  return MixBits(seed ^ MixBits(pixel_index));
+}
+
+/// SampleRng(seed, pixel_index, sample_index) given pixel_state = PixelRngState(seed, pixel_index).
+inline Pcg32 SampleRngForPixel(uint64_t pixel_state, uint64_t pixel_index, uint64_t sample_index) {
+  return Pcg32(pixel_state, MixBits(sample_index) ^ pixel_index);
+}
+
 /// The generator for one sample of one pixel under a user seed.
 inline Pcg32 SampleRng(uint64_t seed, uint64_t pixel_index, uint64_t sample_index) {
-  return Pcg32(MixBits(seed ^ MixBits(pixel_index)), MixBits(sample_index) ^ pixel_index);
+  return SampleRngForPixel(PixelRngState(seed, pixel_index), pixel_index, sample_index);
 }
 
 }  // namespace lanes

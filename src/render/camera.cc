@@ -23,6 +23,25 @@ PerspectiveCamera::PerspectiveCamera(int width, int height, float fov_degrees, f
       worst = std::max(worst, std::fabs(d - (a == b ? 1.0 : 0.0)));
     }
   rigid_ = worst < 1e-6;
+  batch_.width = float(width_);
+  batch_.height = float(height_);
+  batch_.inv_cot = inv_cot_;
+  batch_.aspect = aspect_;
+  for (int i = 0; i < 9; ++i) batch_.linear[i] = linear_[i];
+  batch_.origin[0] = origin_.x;
+  batch_.origin[1] = origin_.y;
+  batch_.origin[2] = origin_.z;
+  batch_.near_clip = near_clip_;
+  batch_.far_clip = far_clip_;
+  batch_.rigid = rigid_;
+}
+
+void PerspectiveCamera::GenerateRays(std::span<const Vec2> s, RayBatch* rays, size_t offset) const {
+  RayBatch& r = *rays;
+  GeneratePinholeRays(batch_, s,
+                      {r.ox.data() + offset, r.oy.data() + offset, r.oz.data() + offset, r.dx.data() + offset,
+                       r.dy.data() + offset, r.dz.data() + offset, r.tnear.data() + offset,
+                       r.tfar.data() + offset});
 }
 
 Ray PerspectiveCamera::GenerateRay(Vec2 s) const {

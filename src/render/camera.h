@@ -1,9 +1,12 @@
 #pragma once
 // Nori's perspective camera.
 
+#include <span>
+
 #include "accel/ray_batch.h"
 #include "core/transform.h"
 #include "core/vec.h"
+#include "simd/camera_rays.h"
 
 namespace lanes {
 
@@ -29,6 +32,9 @@ class PerspectiveCamera {
   /// The ray through pixel-space position (sx, sy) in [0, W] x [0, H]; its direction is
   /// normalised and [tnear, tfar] = [nearClip, farClip] / dz (dz: camera-space z of the unit direction).
   Ray GenerateRay(Vec2 pixel_sample) const;
+  /// GenerateRay(pixel_samples[i]) into rays element offset + i, for every i, bit-identical
+  /// but vectorised over the samples. rays must hold offset + pixel_samples.size() rays.
+  void GenerateRays(std::span<const Vec2> pixel_samples, RayBatch* rays, size_t offset = 0) const;
 
  private:
   int width_ = 1280, height_ = 720;
@@ -38,6 +44,7 @@ class PerspectiveCamera {
   Vec3 origin_;
   float linear_[9];  // to_world's 3x3 part in float: GenerateRay runs once per sample
   bool rigid_ = false;  // linear_ is a rotation, so it keeps unit vectors unit
+  PinholeCamera batch_;  // the same, for GenerateRays' kernel
 };
 
 }  // namespace lanes

@@ -32,6 +32,9 @@ class ReconstructionFilter {
   }
 
   static constexpr int kTableSize = 1024;
+  /// EvalTabulated's table and index scale, for vectorised lookups (simd/splat.h).
+  const float* table() const { return table_.data(); }
+  float table_scale() const { return table_scale_; }
 
  private:
   ReconstructionFilter(Kind kind, float radius, float p0, float p1);

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include "simd/splat.h"
 
 namespace lanes {
 namespace {
@@ -21,8 +24,12 @@ inline int CeilToInt(float x) {
 
 ImageBlock::ImageBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter)
     : x0_(x0), y0_(y0), width_(width), height_(height),
-      border_(int(std::ceil(filter.radius() - 0.5f))), filter_(&filter) {
-  data_.assign(4 * size_t(stored_width()) * stored_height(), 0.0f);
+      border_(int(std::ceil(filter.radius() - 0.5f))), pitch_((stored_width() + 3) / 4 * 4),
+      filter_(&filter) {
+  constexpr size_t kAlignBytes = 64;
+  storage_.assign(4 * size_t(pitch_) * stored_height() + kAlignBytes / sizeof(float), 0.0f);
+  const size_t misalignment = reinterpret_cast<uintptr_t>(storage_.data()) % kAlignBytes;
+  data_ = storage_.data() + (kAlignBytes - misalignment) % kAlignBytes / sizeof(float);
 }
 
 void ImageBlock::Put(Vec2 pos, Vec3 radiance) {
@@ -38,7 +45,7 @@ void ImageBlock::Put(Vec2 pos, Vec3 radiance) {
   for (int i = 0; i < nx; ++i) wx[i] = filter_->EvalTabulated(float(xmin + i) - px);
   for (int y = ymin; y <= ymax; ++y) {
     const float wy = filter_->EvalTabulated(float(y) - py);
-    float* row = &data_[4 * (size_t(y) * stored_width() + xmin)];
+    float* row = &data_[4 * (size_t(y) * pitch_ + xmin)];
     for (int i = 0; i < nx; ++i) {
       const float w = wx[i] * wy;
       row[4 * i + 0] += w * radiance.x;
@@ -47,6 +54,21 @@ void ImageBlock::Put(Vec2 pos, Vec3 radiance) {
       row[4 * i + 3] += w;
     }
   }
+}
+
+void ImageBlock::PutBatch(std::span<const Vec2> positions, std::span<const Vec3> radiance) {
+  SplatTarget target;
+  target.data = data_;
+  target.width = stored_width();
+  target.height = stored_height();
+  target.pitch = pitch_;
+  target.origin_x = float(x0());
+  target.origin_y = float(y0());
+  target.radius = filter_->radius();
+  target.table = filter_->table();
+  target.table_size = ReconstructionFilter::kTableSize;
+  target.table_scale = filter_->table_scale();
+  SplatSamples(target, positions, radiance);
 }
 
 }  // namespace lanes

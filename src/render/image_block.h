@@ -1,6 +1,7 @@
 #pragma once
 // Filtered sample accumulation for one tile, with a border for the filter's footprint.
 
+#include <span>
 #include <vector>
 
 #include "core/vec.h"
@@ -14,22 +15,33 @@ class ImageBlock {
  public:
   /// (x0, y0) is the tile's first pixel in the image, (width, height) its size.
   ImageBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter);
+  // data_ points into storage_: a copy would point into the original's.
+  ImageBlock(const ImageBlock&) = delete;
+  ImageBlock& operator=(const ImageBlock&) = delete;
 
   /// Splats radiance L of a sample at image position `pos` (pixel (i, j) covers [i, i+1]):
   /// every pixel whose centre is within the filter radius gets weight w(dx)·w(dy).
+  /// The scalar reference for PutBatch.
   void Put(Vec2 pos, Vec3 radiance);
+  /// Put(positions[i], radiance[i]) for every i in order, with bit-identical sums, but with
+  /// each footprint row as whole SIMD vectors (one dispatch per call: pass whole batches).
+  void PutBatch(std::span<const Vec2> positions, std::span<const Vec3> radiance);
 
   int x0() const { return x0_ - border_; }  ///< image x of the first stored column
   int y0() const { return y0_ - border_; }
   int stored_width() const { return width_ + 2 * border_; }
   int stored_height() const { return height_ + 2 * border_; }
   /// (r, g, b, weight) sums of stored pixel (x, y), stored coordinates.
-  const float* Pixel(int x, int y) const { return &data_[4 * (size_t(y) * stored_width() + x)]; }
+  const float* Pixel(int x, int y) const { return &data_[4 * (size_t(y) * pitch_ + x)]; }
 
  private:
   int x0_, y0_, width_, height_, border_;
+  // Stored rows are padded to a multiple of 4 pixels and start 64-byte aligned, so the
+  // splatting kernel works in aligned vectors of up to 16 floats that never leave a row.
+  int pitch_;
   const ReconstructionFilter* filter_;
-  std::vector<float> data_;
+  std::vector<float> storage_;
+  float* data_;
 };
 
 }  // namespace lanes

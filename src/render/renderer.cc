@@ -69,32 +69,34 @@ uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, i
       const int s1 = std::min(spp, s0 + samples_per_batch);
       const size_t n = size_t(p1 - p0) * (s1 - s0);
       rays.Resize(n);
-      rngs.clear();
+      // Pcg32 has no default state to resize with cheaply; the loop below overwrites all.
+      if (rngs.size() < n) rngs.resize(n, Pcg32(0, 0));
       positions.resize(n);
       radiance.resize(n);
       size_t k = 0;
       for (int p = p0; p < p1; ++p) {
         const int x = x0 + p % tw, y = y0 + p / tw;
+        const uint64_t pixel = uint64_t(y) * scene.camera.width() + x;
+        const uint64_t pixel_state = PixelRngState(seed, pixel);
         for (int s = s0; s < s1; ++s, ++k) {
-          Pcg32 rng = SampleRng(seed, uint64_t(y) * scene.camera.width() + x, uint64_t(s));
+          Pcg32& rng = rngs[k];
+          rng = SampleRngForPixel(pixel_state, pixel, uint64_t(s));
           const float ox = rng.NextFloat(), oy = rng.NextFloat();
           positions[k] = Vec2(float(x) + ox, float(y) + oy);
-          rays.Set(k, scene.camera.GenerateRay(positions[k]));
-          rngs.push_back(rng);
         }
       }
-      traced += scene.integrator->Li(scene, rays, rngs, scratch, radiance);
-      for (size_t i = 0; i < n; ++i) blocks.image->Put(positions[i], radiance[i]);
+      scene.camera.GenerateRays(positions, &rays);
+      const std::span<Pcg32> batch_rngs(rngs.data(), n);
+      traced += scene.integrator->Li(scene, rays, batch_rngs, scratch, radiance);
+      blocks.image->PutBatch(positions, radiance);
       if (options.aovs.any()) {
         albedo.resize(n);
         normal.resize(n);
         depth.resize(n);
         ComputeAovs(scene, rays, &aov_hits, albedo, normal, depth);
-        for (size_t i = 0; i < n; ++i) {
-          if (blocks.albedo) blocks.albedo->Put(positions[i], albedo[i]);
-          if (blocks.normal) blocks.normal->Put(positions[i], normal[i]);
-          if (blocks.depth) blocks.depth->Put(positions[i], depth[i]);
-        }
+        if (blocks.albedo) blocks.albedo->PutBatch(positions, albedo);
+        if (blocks.normal) blocks.normal->PutBatch(positions, normal);
+        if (blocks.depth) blocks.depth->PutBatch(positions, depth);
       }
     }
   }

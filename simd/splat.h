@@ -1,0 +1,38 @@
+#pragma once
+// Filter splatting of a batch of film samples into one tile's accumulation buffer, vectorised
+// over each footprint row's pixels and channels. Plain C++: Highway types stay inside simd/.
+
+#include <cstddef>
+#include <span>
+
+#include "core/vec.h"
+
+namespace lanes {
+
+/// Where SplatSamples accumulates, and the tabulated 1D filter weight it uses. The buffer
+/// holds (r, g, b, weight) sums per stored pixel, rows `pitch` pixels apart.
+struct SplatTarget {
+  /// 64-byte aligned; pitch is a multiple of 4 pixels, so every row starts 64-byte aligned
+  /// and whole aligned vectors never leave their row.
+  float* data = nullptr;
+  int width = 0, height = 0, pitch = 0;  ///< stored pixels; pitch >= width
+  /// Image position of stored pixel (0, 0)'s lower corner: a sample at image position p
+  /// lands at stored coordinates p − 0.5 − origin, where stored pixel centre i sits at i.
+  float origin_x = 0, origin_y = 0;
+  float radius = 0;
+  /// The weight at offset x is table[int(|x|·table_scale)], or 0 from table_size on
+  /// (ReconstructionFilter::EvalTabulated).
+  const float* table = nullptr;
+  int table_size = 0;
+  float table_scale = 0;
+};
+
+/// Adds w(dx)·w(dy)·(r, g, b, 1) of every sample, in order, to each stored pixel whose centre
+/// is within the radius, with exactly the arithmetic of a scalar splat (weight wx·wy, then
+/// weight·channel; no fused multiply-adds), so the sums are bit-identical to a one-sample-at-
+/// a-time loop in the same order. Footprints wider than 16 pixels are cut to their first 16
+/// columns, as ImageBlock::Put does. One dynamic dispatch per call.
+void SplatSamples(const SplatTarget& target, std::span<const Vec2> positions,
+                  std::span<const Vec3> radiance);
+
+}  // namespace lanes
