@@ -18,77 +18,146 @@ namespace lanes {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// floor/ceil the way ImageBlock::Put computes them, so footprints agree to the pixel.
-HWY_INLINE int FloorToInt(float x) {
+HWY_INLINE int FloorToIntScalar(float x) {
   const int i = int(x);
   return float(i) > x ? i - 1 : i;
 }
-HWY_INLINE int CeilToInt(float x) {
-  const int i = int(x);
-  return float(i) < x ? i + 1 : i;
+
+// The most columns and rows a footprint covers (splat.h).
+constexpr int kMaxSpan = 16;
+
+// Footprint bounds the way ImageBlock::Put computes them: integer truncation corrected by one
+// where it went the wrong way, so footprints agree to the pixel. Exact for |x| < 2^30.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> CeilToInt(D d, V x) {
+  const hn::RebindToSigned<D> di;
+  const auto i = hn::ConvertTo(di, x);
+  return hn::Sub(i, hn::VecFromMask(di, hn::RebindMask(di, hn::Lt(hn::ConvertTo(d, i), x))));
+}
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> FloorToInt(D d, V x) {
+  const hn::RebindToSigned<D> di;
+  const auto i = hn::ConvertTo(di, x);
+  return hn::Add(i, hn::VecFromMask(di, hn::RebindMask(di, hn::Gt(hn::ConvertTo(d, i), x))));
 }
 
-HWY_INLINE float TabulatedWeight(const SplatTarget& t, float x) {
-  const float ax = x < 0 ? -x : x;
-  const int i = int(ax * t.table_scale);
-  return i < t.table_size ? t.table[i] : 0.0f;
+// ReconstructionFilter::EvalTabulated of every lane of offset.
+template <class D, class V = hn::Vec<D>>
+HWY_INLINE V TabulatedWeight(D d, const SplatTarget& t, V offset) {
+  const hn::RebindToSigned<D> di;
+  const auto cell = hn::ConvertTo(di, hn::Mul(hn::Abs(offset), hn::Set(d, t.table_scale)));
+  const auto weight = hn::GatherIndex(d, t.table, hn::Min(cell, hn::Set(di, t.table_size - 1)));
+  return hn::IfThenElseZero(hn::RebindMask(d, hn::Lt(cell, hn::Set(di, t.table_size))), weight);
 }
 
+// Two passes over each group of Lanes(d) samples. The first, with the samples in the lanes,
+// finds their footprints and 1D weights and transposes them to records of 4 weights per
+// sample (the table lookups are gathers of distinct cells: no lane recomputes another's).
+// The second splats sample after sample, each footprint row as whole vectors of (r, g, b, w)
+// pixels from its first pixel on, the weights already in memory: reading a vector just
+// stored a float at a time would wait for those stores to retire.
+//
+// Vectors start at the footprint's first pixel, not at an aligned one: on AVX-512 a radius-2
+// row is then one vector instead of two. The next sample's footprint often overlaps a row
+// just stored without coinciding with it, which costs a store-forwarding stall, but on the
+// dragon's batches (Zen 4) that was the cheaper of the two: 13 against 22 ns a sample.
 void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radiance, size_t count) {
+  static_assert(sizeof(Vec2) == 2 * sizeof(float) && sizeof(Vec3) == 3 * sizeof(float),
+                "samples are read as interleaved floats");
   const hn::ScalableTag<float> d;
   const hn::RebindToSigned<decltype(d)> di;
   constexpr int kLanes = int(hn::MaxLanes(d));
-  // A row's footprint is at most 16 pixels = 64 floats; aligning its start down to a whole
-  // vector adds at most one vector more.
-  constexpr int kMaxFloats = 64 + kLanes;
-  HWY_ALIGN float wx[kMaxFloats];
-  HWY_ALIGN int32_t inside[kMaxFloats];
-  HWY_ALIGN float channels[4];
-  const auto scale = hn::Set(d, t.table_scale);
-  const auto last_entry = hn::Set(di, t.table_size - 1);
-  const auto table_size = hn::Set(di, t.table_size);
+  // An interval of length 2r holds at most floor(2r) + 1 pixel centres. Rounding in px ± r
+  // can let one more in when 2r is a hair below an integer; its weight then comes from the
+  // table's last cell, and the footprint is cut there (ImageBlock::Put would keep it).
+  const int span = std::min(kMaxSpan, FloorToIntScalar(2.0f * t.radius) + 1);
+  // Weight slots per sample from its first pixel, in records of 4.
+  const int records = (span + 3) / 4;
+  HWY_ALIGN float rgb1[4 * kLanes];
+  HWY_ALIGN float wx[kMaxSpan * kLanes];  // [record][sample][4]
+  HWY_ALIGN float wy[kMaxSpan * kLanes];  // [row][sample]
+  HWY_ALIGN int32_t xmin[kLanes], xmax[kLanes], ymin[kLanes], ymax[kLanes];
+  HWY_ALIGN float pad_positions[2 * kLanes];
+  HWY_ALIGN float pad_radiance[3 * kLanes];
+  // spread[o]: lane i takes slot o + i / 4 of a record (vectors of 4 lanes or more).
+  HWY_ALIGN int32_t spread_lanes[4][kLanes];
+  for (int o = 0; o < 4; ++o)
+    for (int i = 0; i < kLanes; ++i) spread_lanes[o][i] = std::min(kLanes - 1, o + i / 4);
   const auto lane = hn::Iota(di, 0);
-  for (size_t s = 0; s < count; ++s) {
-    const float px = positions[s].x - 0.5f - t.origin_x, py = positions[s].y - 0.5f - t.origin_y;
-    const int xmin = std::max(0, CeilToInt(px - t.radius));
-    const int xmax = std::min({t.width - 1, FloorToInt(px + t.radius), xmin + 15});
-    const int ymin = std::max(0, CeilToInt(py - t.radius));
-    const int ymax = std::min(t.height - 1, FloorToInt(py + t.radius));
-    if (xmin > xmax || ymin > ymax) continue;
-    // The footprint's floats [begin, end) within a row, covered by whole aligned vectors
-    // from first on: aligned so that a splat's stores and the next splat's loads of the same
-    // pixels coincide exactly (a partly overlapping load cannot take a pending store's data
-    // and waits for it to retire).
-    const int begin = 4 * xmin, end = 4 * (xmax + 1);
-    const int first = begin / kLanes * kLanes;
-    const int floats = end - first;
-    // Per-lane x weights and footprint membership, the same for every row.
-    for (int f = 0; f < floats; f += kLanes) {
-      const auto index = hn::Add(lane, hn::Set(di, first + f));
-      const auto pixel = hn::ShiftRight<2>(index);
-      const auto offset = hn::Sub(hn::ConvertTo(d, pixel), hn::Set(d, px));
-      const auto cell = hn::ConvertTo(di, hn::Mul(hn::Abs(offset), scale));
-      const auto weight = hn::GatherIndex(d, t.table, hn::Min(cell, last_entry));
-      hn::Store(hn::IfThenElseZero(hn::RebindMask(d, hn::Lt(cell, table_size)), weight), d, wx + f);
-      const auto in = hn::And(hn::Gt(index, hn::Set(di, begin - 1)), hn::Lt(index, hn::Set(di, end)));
-      hn::Store(hn::VecFromMask(di, in), di, inside + f);
+  const auto half = hn::Set(d, 0.5f), radius = hn::Set(d, t.radius);
+  const auto limit = hn::Set(d, 0x1p30f);
+  const auto zero = hn::Zero(di);
+  for (size_t s0 = 0; s0 < count; s0 += kLanes) {
+    const size_t n = std::min(size_t(kLanes), count - s0);
+    const float* xy = &positions[s0].x;
+    const float* rgb = &radiance[s0].x;
+    if (n < size_t(kLanes)) {  // the tail, padded with samples that land nowhere
+      std::fill(pad_positions, pad_positions + 2 * kLanes, -0x1p31f);
+      std::fill(pad_radiance, pad_radiance + 3 * kLanes, 0.0f);
+      std::copy(xy, xy + 2 * n, pad_positions);
+      std::copy(rgb, rgb + 3 * n, pad_radiance);
+      xy = pad_positions;
+      rgb = pad_radiance;
     }
-    channels[0] = radiance[s].x;
-    channels[1] = radiance[s].y;
-    channels[2] = radiance[s].z;
-    channels[3] = 1.0f;
-    // Vectors of 4 or more lanes start on a pixel, so each 128-bit block is one pixel's
-    // (r, g, b, w); a 1-lane vector picks its channel per chunk below.
-    const auto rgb1 = hn::LoadDup128(d, channels);
-    for (int y = ymin; y <= ymax; ++y) {
-      const auto wy = hn::Set(d, TabulatedWeight(t, float(y) - py));
-      float* row = t.data + 4 * size_t(y) * size_t(t.pitch) + first;
-      for (int f = 0; f < floats; f += kLanes) {
-        const auto old = hn::Load(d, row + f);
-        const auto c = kLanes >= 4 ? rgb1 : hn::Set(d, channels[(first + f) & 3]);
-        const auto sum = hn::Add(old, hn::Mul(hn::Mul(hn::Load(d, wx + f), wy), c));
-        const auto in = hn::MaskFromVec(hn::BitCast(d, hn::Load(di, inside + f)));
-        hn::Store(hn::IfThenElse(in, sum, old), d, row + f);
+    // Pass 1, samples in the lanes.
+    hn::Vec<decltype(d)> x, y, r, g, b;
+    hn::LoadInterleaved2(d, xy, x, y);
+    hn::LoadInterleaved3(d, rgb, r, g, b);
+    hn::StoreInterleaved4(r, g, b, hn::Set(d, 1.0f), d, rgb1);
+    const auto px = hn::Sub(hn::Sub(x, half), hn::Set(d, t.origin_x));
+    const auto py = hn::Sub(hn::Sub(y, half), hn::Set(d, t.origin_y));
+    // Beyond 2^30 (or NaN) a sample lands nowhere in a block, and the integer conversions
+    // below would no longer be exact.
+    const auto finite = hn::RebindMask(di, hn::And(hn::Lt(hn::Abs(px), limit), hn::Lt(hn::Abs(py), limit)));
+    const auto x0 = hn::Max(zero, CeilToInt(d, hn::Sub(px, radius)));
+    const auto x1 = hn::Min(hn::Min(hn::Set(di, t.width - 1), FloorToInt(d, hn::Add(px, radius))),
+                            hn::Add(x0, hn::Set(di, span - 1)));
+    const auto y0 = hn::Max(zero, CeilToInt(d, hn::Sub(py, radius)));
+    const auto y1 = hn::Min(hn::Min(hn::Set(di, t.height - 1), FloorToInt(d, hn::Add(py, radius))),
+                            hn::Add(y0, hn::Set(di, span - 1)));
+    hn::Store(x0, di, xmin);
+    hn::Store(hn::IfThenElse(finite, x1, hn::Set(di, -1)), di, xmax);  // -1: no footprint
+    hn::Store(y0, di, ymin);
+    hn::Store(y1, di, ymax);
+    const auto x0f = hn::ConvertTo(d, x0);
+    for (int rec = 0; rec < records; ++rec) {
+      hn::Vec<decltype(d)> w[4];
+      for (int j = 0; j < 4; ++j)
+        w[j] = 4 * rec + j >= span ? hn::Zero(d) : TabulatedWeight(d, t, hn::Sub(hn::Add(x0f, hn::Set(d, float(4 * rec + j))), px));
+      hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, wx + 4 * kLanes * rec);
+    }
+    const auto y0f = hn::ConvertTo(d, y0);
+    for (int k = 0; k < span; ++k)
+      hn::Store(TabulatedWeight(d, t, hn::Sub(hn::Add(y0f, hn::Set(d, float(k))), py)), d, wy + kLanes * k);
+    // Pass 2, sample by sample.
+    for (size_t s = 0; s < n; ++s) {
+      if (xmax[s] < xmin[s] || ymax[s] < ymin[s]) continue;
+      const int begin = 4 * xmin[s], end = 4 * (xmax[s] + 1);
+      const auto rgbw = hn::LoadDup128(d, rgb1 + 4 * s);
+      float* const rows = t.data + 4 * size_t(ymin[s]) * size_t(t.pitch);
+      const int rows_count = ymax[s] - ymin[s] + 1;
+      // Vector by vector, then row by row: each pixel still gets one add per sample, in order.
+      for (int f = begin; f < end; f += kLanes) {
+        const int slot = (f - begin) / 4;
+        const float* record = wx + 4 * kLanes * (slot / 4) + 4 * s;
+        hn::Vec<decltype(d)> wxv, c;
+        if constexpr (kLanes >= 4) {
+          wxv = hn::TableLookupLanes(hn::LoadDup128(d, record),
+                                     hn::SetTableIndices(d, spread_lanes[slot % 4]));
+          c = rgbw;
+        } else {
+          wxv = hn::Set(d, record[slot % 4]);
+          c = hn::Set(d, rgb1[4 * s + (f & 3)]);
+        }
+        const auto index = hn::Add(lane, hn::Set(di, f));
+        const auto in = hn::RebindMask(
+            d, hn::And(hn::Gt(index, hn::Set(di, begin - 1)), hn::Lt(index, hn::Set(di, end))));
+        float* row = rows + f;
+        for (int k = 0; k < rows_count; ++k, row += 4 * size_t(t.pitch)) {
+          const auto old = hn::LoadU(d, row);  // may reach past the row: see splat.h
+          const auto sum = hn::Add(old, hn::Mul(hn::Mul(wxv, hn::Set(d, wy[kLanes * k + s])), c));
+          hn::StoreU(hn::IfThenElse(in, sum, old), d, row);
+        }
       }
     }
   }

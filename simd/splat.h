@@ -9,11 +9,15 @@
 
 namespace lanes {
 
+/// Floats SplatSamples may touch past the last pixel of its buffer (one widest vector).
+inline constexpr int kSplatPadFloats = 16;
+
 /// Where SplatSamples accumulates, and the tabulated 1D filter weight it uses. The buffer
 /// holds (r, g, b, weight) sums per stored pixel, rows `pitch` pixels apart.
 struct SplatTarget {
-  /// 64-byte aligned; pitch is a multiple of 4 pixels, so every row starts 64-byte aligned
-  /// and whole aligned vectors never leave their row.
+  /// Rows `pitch` floats·4 apart. Whole vectors of up to 16 floats are read and written back
+  /// from a footprint row's first pixel on, unchanged past its end: the buffer must hold
+  /// kSplatPadFloats more floats after its last pixel.
   float* data = nullptr;
   int width = 0, height = 0, pitch = 0;  ///< stored pixels; pitch >= width
   /// Image position of stored pixel (0, 0)'s lower corner: a sample at image position p
@@ -30,8 +34,10 @@ struct SplatTarget {
 /// Adds w(dx)·w(dy)·(r, g, b, 1) of every sample, in order, to each stored pixel whose centre
 /// is within the radius, with exactly the arithmetic of a scalar splat (weight wx·wy, then
 /// weight·channel; no fused multiply-adds), so the sums are bit-identical to a one-sample-at-
-/// a-time loop in the same order. Footprints wider than 16 pixels are cut to their first 16
-/// columns, as ImageBlock::Put does. One dynamic dispatch per call.
+/// a-time loop in the same order. Footprints are cut to min(16, floor(2·radius) + 1) columns
+/// and rows: ImageBlock::Put cuts columns at 16 too, and more rows or columns can only come
+/// from rounding in position ± radius, at offsets of about the radius. A radius below 8
+/// never needs more than 16. Samples beyond ±2^30 land nowhere. One dynamic dispatch per call.
 void SplatSamples(const SplatTarget& target, std::span<const Vec2> positions,
                   std::span<const Vec3> radiance);
 

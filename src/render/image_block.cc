@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 
 #include "simd/splat.h"
 
@@ -24,17 +23,15 @@ inline int CeilToInt(float x) {
 
 ImageBlock::ImageBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter)
     : x0_(x0), y0_(y0), width_(width), height_(height),
-      border_(int(std::ceil(filter.radius() - 0.5f))), pitch_((stored_width() + 3) / 4 * 4),
-      filter_(&filter) {
-  constexpr size_t kAlignBytes = 64;
-  storage_.assign(4 * size_t(pitch_) * stored_height() + kAlignBytes / sizeof(float), 0.0f);
-  const size_t misalignment = reinterpret_cast<uintptr_t>(storage_.data()) % kAlignBytes;
-  data_ = storage_.data() + (kAlignBytes - misalignment) % kAlignBytes / sizeof(float);
+      border_(int(std::ceil(filter.radius() - 0.5f))), filter_(&filter) {
+  data_.assign(4 * size_t(stored_width()) * stored_height() + kSplatPadFloats, 0.0f);
 }
 
 void ImageBlock::Put(Vec2 pos, Vec3 radiance) {
   // Pixel centres are at i + 0.5; move to stored coordinates where centre i sits at i.
   const float px = pos.x - 0.5f - float(x0()), py = pos.y - 0.5f - float(y0());
+  // Far off (or NaN), a sample lands nowhere; the integer conversions below need |x| < 2^31.
+  if (!(std::fabs(px) < 0x1p30f && std::fabs(py) < 0x1p30f)) return;
   const float r = filter_->radius();
   const int xmin = std::max(0, CeilToInt(px - r));
   const int xmax = std::min(stored_width() - 1, FloorToInt(px + r));
@@ -45,7 +42,7 @@ void ImageBlock::Put(Vec2 pos, Vec3 radiance) {
   for (int i = 0; i < nx; ++i) wx[i] = filter_->EvalTabulated(float(xmin + i) - px);
   for (int y = ymin; y <= ymax; ++y) {
     const float wy = filter_->EvalTabulated(float(y) - py);
-    float* row = &data_[4 * (size_t(y) * pitch_ + xmin)];
+    float* row = &data_[4 * (size_t(y) * stored_width() + xmin)];
     for (int i = 0; i < nx; ++i) {
       const float w = wx[i] * wy;
       row[4 * i + 0] += w * radiance.x;
@@ -57,11 +54,17 @@ void ImageBlock::Put(Vec2 pos, Vec3 radiance) {
 }
 
 void ImageBlock::PutBatch(std::span<const Vec2> positions, std::span<const Vec3> radiance) {
+  // The kernel cuts footprints at 16 rows, which Put does not; the scene loader allows radii
+  // up to 7, which never need more.
+  if (filter_->radius() >= 8.0f) {
+    for (size_t i = 0; i < std::min(positions.size(), radiance.size()); ++i) Put(positions[i], radiance[i]);
+    return;
+  }
   SplatTarget target;
-  target.data = data_;
+  target.data = data_.data();
   target.width = stored_width();
   target.height = stored_height();
-  target.pitch = pitch_;
+  target.pitch = stored_width();
   target.origin_x = float(x0());
   target.origin_y = float(y0());
   target.radius = filter_->radius();

@@ -15,9 +15,6 @@ class ImageBlock {
  public:
   /// (x0, y0) is the tile's first pixel in the image, (width, height) its size.
   ImageBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter);
-  // data_ points into storage_: a copy would point into the original's.
-  ImageBlock(const ImageBlock&) = delete;
-  ImageBlock& operator=(const ImageBlock&) = delete;
 
   /// Splats radiance L of a sample at image position `pos` (pixel (i, j) covers [i, i+1]):
   /// every pixel whose centre is within the filter radius gets weight w(dx)·w(dy).
@@ -32,16 +29,13 @@ class ImageBlock {
   int stored_width() const { return width_ + 2 * border_; }
   int stored_height() const { return height_ + 2 * border_; }
   /// (r, g, b, weight) sums of stored pixel (x, y), stored coordinates.
-  const float* Pixel(int x, int y) const { return &data_[4 * (size_t(y) * pitch_ + x)]; }
+  const float* Pixel(int x, int y) const { return &data_[4 * (size_t(y) * stored_width() + x)]; }
 
  private:
   int x0_, y0_, width_, height_, border_;
-  // Stored rows are padded to a multiple of 4 pixels and start 64-byte aligned, so the
-  // splatting kernel works in aligned vectors of up to 16 floats that never leave a row.
-  int pitch_;
   const ReconstructionFilter* filter_;
-  std::vector<float> storage_;
-  float* data_;
+  // The pixels, then kSplatPadFloats that PutBatch's vectors may reach.
+  std::vector<float> data_;
 };
 
 }  // namespace lanes
