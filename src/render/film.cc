@@ -7,9 +7,8 @@ namespace lanes {
 uint64_t RenderImageBytes(int width, int height) {
   const uint64_t pixels = uint64_t(std::max(width, 0)) * uint64_t(std::max(height, 0));
   // Blocks store 4 floats per pixel over the tile plus a border of up to 7 pixels (the
-  // loader's largest filter radius, 7), rows padded to a multiple of 4 pixels:
-  // 48 x (32 + 14) / 32^2 of the tile's own pixels.
-  constexpr uint64_t kBlockBytesPer1024Pixels = 16 * 48 * 46;
+  // loader's largest filter radius, 7): (32 + 14)^2 / 32^2 of the tile's own pixels.
+  constexpr uint64_t kBlockBytesPer1024Pixels = 16 * 46 * 46;
   const uint64_t film = 16 * pixels, blocks = pixels * kBlockBytesPer1024Pixels / 1024;
   const uint64_t resolved = 12 * pixels, png = 3 * pixels;
   return film + blocks + resolved + png;
