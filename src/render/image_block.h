@@ -1,6 +1,7 @@
 #pragma once
 // Filtered sample accumulation for one tile, with a border for the filter's footprint.
 
+#include <span>
 #include <vector>
 
 #include "core/vec.h"
@@ -17,7 +18,11 @@ class ImageBlock {
 
   /// Splats radiance L of a sample at image position `pos` (pixel (i, j) covers [i, i+1]):
   /// every pixel whose centre is within the filter radius gets weight w(dx)·w(dy).
+  /// The scalar reference for PutBatch.
   void Put(Vec2 pos, Vec3 radiance);
+  /// Put(positions[i], radiance[i]) for every i in order, with bit-identical sums, but with
+  /// each footprint row as whole SIMD vectors (one dispatch per call: pass whole batches).
+  void PutBatch(std::span<const Vec2> positions, std::span<const Vec3> radiance);
 
   int x0() const { return x0_ - border_; }  ///< image x of the first stored column
   int y0() const { return y0_ - border_; }
@@ -29,6 +34,7 @@ class ImageBlock {
  private:
   int x0_, y0_, width_, height_, border_;
   const ReconstructionFilter* filter_;
+  // The pixels, then kSplatPadFloats that PutBatch's vectors may reach.
   std::vector<float> data_;
 };
 
