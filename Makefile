@@ -13,6 +13,8 @@ FUZZ_PACKAGES := clang libclang-rt-14-dev
 DEFAULT_SCENE := scenes/default/default.xml
 ASAN_DIR ?= build-asan
 FUZZ_SECONDS ?= 60
+# libFuzzer seed: 0 picks a fresh one each run (exploration); CI fixes one so a run is repeatable.
+FUZZ_SEED ?= 0
 FUZZ_TARGETS := scene_xml obj ray_files
 # Any sanitizer report fails the run; leaks are checked (LeakSanitizer) at every exit. A
 # failed huge allocation throws std::bad_alloc as in the normal build instead of aborting.
@@ -75,7 +77,7 @@ fuzz: build-asan
 	  dict=; if [ -f fuzz/$$t.dict ]; then dict=-dict=fuzz/$$t.dict; fi; \
 	  echo "fuzz: $$t for $(FUZZ_SECONDS) s"; \
 	  $(SANITIZER_ENV) ./$(ASAN_DIR)/lanes_fuzz_$$t $$work fuzz/corpus/$$t fuzz/regressions/$$t $$dict \
-	    -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
+	    -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
 	    -artifact_prefix=$$art -print_final_stats=1 2> $(ASAN_DIR)/fuzz-$$t.log \
 	    || { tail -n 60 $(ASAN_DIR)/fuzz-$$t.log; echo "fuzz: $$t failed; reproducer in $$art"; exit 1; }; \
 	  grep -E 'stat::number_of_executed_units|Done' $(ASAN_DIR)/fuzz-$$t.log | tr '\n' ' '; echo; \
