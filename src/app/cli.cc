@@ -180,11 +180,16 @@ int RunRender(const std::vector<std::string>& argv_rest) {
   options.progress = [&bar](double f) { bar.Update(f); };
   RenderResult result = Render(scene, options);
   if (!result.cancelled) bar.Finish();  // a cancelled bar stays where it stopped, not at 100%
+  // The requested AOVs go into the EXR, the partial one included.
+  std::vector<ImageLayer> layers;
+  if (args.aovs.albedo) layers.push_back({"albedo", {"R", "G", "B"}, std::move(result.albedo)});
+  if (args.aovs.normal) layers.push_back({"normal", {"X", "Y", "Z"}, std::move(result.normal)});
+  if (args.aovs.depth) layers.push_back({"depth", {"Z"}, std::move(result.depth)});
   if (result.cancelled) {
     const auto [partial_exr, partial_png] = OutputPaths(args, /*partial=*/true);
     RgbImage partial{result.width, result.height, std::move(result.rgb)};
     try {
-      WriteImagePair(partial_exr, partial_png, partial);
+      WriteImagePair(partial_exr, partial_png, partial, layers);
     } catch (const Error& e) {
       // Still an interruption (130), not bad input: say why the partial image is missing.
       std::fprintf(stderr, "lanes: interrupted; the partial image could not be written: %s\n", e.what());
@@ -199,10 +204,6 @@ int RunRender(const std::vector<std::string>& argv_rest) {
   }
 
   RgbImage image{result.width, result.height, std::move(result.rgb)};
-  std::vector<ImageLayer> layers;
-  if (args.aovs.albedo) layers.push_back({"albedo", {"R", "G", "B"}, std::move(result.albedo)});
-  if (args.aovs.normal) layers.push_back({"normal", {"X", "Y", "Z"}, std::move(result.normal)});
-  if (args.aovs.depth) layers.push_back({"depth", {"Z"}, std::move(result.depth)});
   WriteImagePair(exr_path, png_path, image, layers);
 
   const SimdTarget simd = ActiveSimdTarget();
