@@ -20,6 +20,12 @@ inline float FresnelDielectric(float cos_theta_i, float ext_ior, float int_ior, 
     std::swap(eta_i, eta_t);
     cos_theta_i = -cos_theta_i;
   }
+  if (eta_i == eta_t) {
+    // An index-matched interface reflects nothing; the general formula would leave rounding
+    // residue (cos θt recomputed through sin²θ differs from cos θi in the last bits).
+    if (cos_theta_t) *cos_theta_t = cos_theta_i;
+    return 0.0f;
+  }
   const float eta = eta_i / eta_t;
   const float sin2_t = eta * eta * std::max(0.0f, 1.0f - cos_theta_i * cos_theta_i);
   if (sin2_t >= 1.0f) {

@@ -44,7 +44,7 @@ std::vector<Photon> TraceChunk(const Scene& scene, uint64_t chunk) {
     const PhotonSample ps = scene.lights.SamplePhoton(u_select, u_position, u_direction);
     power[j] = ps.power;
     // Photons start on the light's surface: skip its own triangle like any secondary ray.
-    const float tnear = 1e-5f * (MaxComponent(Abs(ps.origin)) + scene.scale());
+    const float tnear = 1e-5f * MaxComponent(Abs(ps.origin)) + 1e-6f * scene.scale();
     rays.Set(j, Ray{ps.origin, ps.direction, tnear, IsBlack(ps.power) ? -1.0f : kInfinity});
     rngs.push_back(rng);
   }
