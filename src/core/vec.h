@@ -43,6 +43,8 @@ inline Vec3 Abs(Vec3 v) { return {std::fabs(v.x), std::fabs(v.y), std::fabs(v.z)
 inline Vec3 Min(Vec3 a, Vec3 b) { return {std::min(a.x, b.x), std::min(a.y, b.y), std::min(a.z, b.z)}; }
 inline Vec3 Max(Vec3 a, Vec3 b) { return {std::max(a.x, b.x), std::max(a.y, b.y), std::max(a.z, b.z)}; }
 inline float MaxComponent(Vec3 v) { return std::max(v.x, std::max(v.y, v.z)); }
+/// True unless some component is positive (NaN counts as black): a contribution worth nothing.
+inline bool IsBlack(Vec3 c) { return !(c.x > 0 || c.y > 0 || c.z > 0); }
 inline bool IsFinite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 
 /// Rec. 709 luminance of a linear RGB colour (Nori's Color3f::getLuminance).

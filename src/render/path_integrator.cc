@@ -18,8 +18,6 @@ namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 
-bool IsBlack(Vec3 c) { return !(c.x > 0 || c.y > 0 || c.z > 0); }
-
 /// The power heuristic with β = 2 (Veach 1997, eq. 9.13) for a sample of density a
 /// competing with a strategy of density b.
 float PowerHeuristic(float a, float b) {

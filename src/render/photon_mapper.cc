@@ -26,8 +26,6 @@ constexpr uint32_t kPhotonsPerChunk = 1024;  // photons emitted by one task, tra
 constexpr uint32_t kChunksPerWave = 64;      // tasks between checks of the stored count
 constexpr int kMaxPhotonBounces = 64;
 
-bool IsBlack(Vec3 c) { return !(c.x > 0 || c.y > 0 || c.z > 0); }
-
 /// The photons one chunk of emitted photons leaves behind; depends only on the chunk index.
 std::vector<Photon> TraceChunk(const Scene& scene, uint64_t chunk) {
   std::vector<Photon> stored;
@@ -44,7 +42,7 @@ std::vector<Photon> TraceChunk(const Scene& scene, uint64_t chunk) {
     const PhotonSample ps = scene.lights.SamplePhoton(u_select, u_position, u_direction);
     power[j] = ps.power;
     // Photons start on the light's surface: skip its own triangle like any secondary ray.
-    const float tnear = 1e-5f * MaxComponent(Abs(ps.origin)) + 1e-6f * scene.scale();
+    const float tnear = SecondaryRayEpsilon(ps.origin, scene.scale());
     rays.Set(j, Ray{ps.origin, ps.direction, tnear, IsBlack(ps.power) ? -1.0f : kInfinity});
     rngs.push_back(rng);
   }

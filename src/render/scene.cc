@@ -50,13 +50,16 @@ SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
   return s;
 }
 
-Vec3 OffsetRayOrigin(const SurfacePoint& s, Vec3 direction, float scene_scale) {
-  const float magnitude = MaxComponent(Abs(s.p));
+float SecondaryRayEpsilon(Vec3 p, float scene_scale) {
   // The |p| term covers the rounding of p itself; the small scene-size term covers large
   // triangles near the origin (p rounds like their vertices, not like p). A bigger scene term
   // biased direct light measurably in scenes with a huge ground plane: the offset origin sees
   // a light above it from closer than the shading point does.
-  const float offset = 1e-5f * magnitude + 1e-6f * scene_scale;
+  return 1e-5f * MaxComponent(Abs(p)) + 1e-6f * scene_scale;
+}
+
+Vec3 OffsetRayOrigin(const SurfacePoint& s, Vec3 direction, float scene_scale) {
+  const float offset = SecondaryRayEpsilon(s.p, scene_scale);
   return s.p + s.ng * (Dot(direction, s.ng) >= 0 ? offset : -offset);
 }
 

@@ -57,6 +57,10 @@ struct Scene {
   float scale_ = 1.0f;
 };
 
+/// How far a secondary ray must start from a surface point p (in a scene of the given size) so
+/// that float error in p cannot put it back behind the surface.
+float SecondaryRayEpsilon(Vec3 p, float scene_scale);
+
 /// A ray origin moved off the surface along ng, to the side `direction` leaves on, far enough
 /// that float error in p cannot put it back behind the surface (relative to |p| and scene scale).
 Vec3 OffsetRayOrigin(const SurfacePoint& s, Vec3 direction, float scene_scale);
