@@ -9,6 +9,9 @@
 
 namespace lanes {
 
+/// Direction components smaller than this fraction of the largest count as zero (2^-60).
+inline constexpr float kNegligibleSlope = 0x1.0p-60f;
+
 /// One ray, ready for the box and triangle tests.
 struct PreparedRay {
   float org[3];
@@ -22,8 +25,8 @@ struct PreparedRay {
 };
 
 /// Fills `out`. Returns false for rays that must miss everything: tfar < tnear or either NaN,
-/// a non-finite origin or direction component, or a zero direction (after denormal
-/// components are flushed to zero).
+/// a non-finite origin or direction component, or a zero direction (after denormal and
+/// negligible components are flushed to zero).
 inline bool PrepareRay(const float o[3], const float d_in[3], float tnear, float tfar, PreparedRay* out) {
   // Denormal direction components count as zero (sign kept). Their reciprocals overflow to
   // infinity, which the slab test reads as "parallel to the slab" while the shear still saw a
@@ -32,6 +35,13 @@ inline bool PrepareRay(const float o[3], const float d_in[3], float tnear, float
   float d[3];
   for (int a = 0; a < 3; ++a)
     d[a] = std::fabs(d_in[a]) < std::numeric_limits<float>::min() ? std::copysign(0.0f, d_in[a]) : d_in[a];
+  // So do components below kNegligibleSlope of the largest: the shear's products s * z then
+  // underflow to 0 while the slab test still resolves the ray's sub-denormal offset in t,
+  // and the two tests disagree on a ray touching an edge (found by the ray-file fuzzer).
+  // Bending a ray by under 1e-18 radians is far below float resolution.
+  const float largest = std::fmax(std::fabs(d[0]), std::fmax(std::fabs(d[1]), std::fabs(d[2])));
+  for (int a = 0; a < 3; ++a)
+    if (std::fabs(d[a]) < largest * kNegligibleSlope) d[a] = std::copysign(0.0f, d[a]);
   if (!(tfar >= tnear)) return false;
   for (int a = 0; a < 3; ++a)
     if (!std::isfinite(o[a]) || !std::isfinite(d[a])) return false;

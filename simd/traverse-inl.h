@@ -455,8 +455,15 @@ HWY_INLINE void LoadPacket(const RaySpans& rays, size_t begin, Packet<K>* p) {
     // Denormal direction components flushed to zero, sign kept, as the scalar PrepareRay does.
     const V min_normal = hn::Set(d, std::numeric_limits<float>::min());
     const auto flush = [&](V v) { return hn::IfThenElse(hn::Lt(hn::Abs(v), min_normal), hn::CopySign(zero, v), v); };
-    const V dx = flush(hn::LoadU(d, src[3] + c)), dy = flush(hn::LoadU(d, src[4] + c)),
-            dz = flush(hn::LoadU(d, src[5] + c));
+    const V dx0 = flush(hn::LoadU(d, src[3] + c)), dy0 = flush(hn::LoadU(d, src[4] + c)),
+            dz0 = flush(hn::LoadU(d, src[5] + c));
+    // And components negligible against the largest, as the scalar PrepareRay does.
+    const V negligible = hn::Mul(hn::Max(hn::Abs(dx0), hn::Max(hn::Abs(dy0), hn::Abs(dz0))),
+                                 hn::Set(d, kNegligibleSlope));
+    const auto flush_negligible = [&](V v) {
+      return hn::IfThenElse(hn::Lt(hn::Abs(v), negligible), hn::CopySign(zero, v), v);
+    };
+    const V dx = flush_negligible(dx0), dy = flush_negligible(dy0), dz = flush_negligible(dz0);
     const V tnear = hn::LoadU(d, src[6] + c), tfar = hn::LoadU(d, src[7] + c);
     const V ax = hn::Abs(dx), ay = hn::Abs(dy), az = hn::Abs(dz);
     auto valid = hn::Ge(tfar, tnear);
