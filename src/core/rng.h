@@ -48,9 +48,13 @@ inline uint64_t PixelRngState(uint64_t seed, uint64_t pixel_index) {
   return MixBits(seed ^ MixBits(pixel_index));
 }
 
+/// The part of SampleRng's seeding that depends only on the sample index, for loops over
+/// many pixels' samples.
+inline uint64_t SampleStreamMix(uint64_t sample_index) { return MixBits(sample_index); }
+
 /// SampleRng(seed, pixel_index, sample_index) given pixel_state = PixelRngState(seed, pixel_index).
 inline Pcg32 SampleRngForPixel(uint64_t pixel_state, uint64_t pixel_index, uint64_t sample_index) {
-  return Pcg32(pixel_state, MixBits(sample_index) ^ pixel_index);
+  return Pcg32(pixel_state, SampleStreamMix(sample_index) ^ pixel_index);
 }
 
 /// The generator for one sample of one pixel under a user seed.

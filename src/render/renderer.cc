@@ -33,40 +33,49 @@ struct TileWorkspace {
   std::vector<Vec2> positions;
   std::vector<Vec3> radiance;
   std::vector<Vec3> albedo, normal, depth;
+  std::vector<uint64_t> sample_mix;  ///< SampleStreamMix of the pass's sample indices
   HitBatch aov_hits;
   TraceScratch scratch;
 };
 
+/// A pass gives every pixel of a tile up to this many more samples.
+constexpr int kSamplesPerPass = 32;
+
 /// Renders one tile's samples in batches of about batch_samples and splats them into its
-/// blocks. Stops between batches once a cancel is requested (a high-spp tile can take long),
-/// setting *complete to false; the blocks then hold fewer samples per pixel, which the film's
-/// weight normalisation turns into a noisier but unbiased estimate.
+/// blocks. Pass by pass, each pass giving every pixel up to kSamplesPerPass more samples; in
+/// a batch each pixel's samples are consecutive, so the splat sums them before touching the
+/// tile and a packet's camera rays come from one pixel. After the first pass a cancel stops
+/// it between batches (a high-spp tile can take long), setting *complete to false; the
+/// blocks then hold fewer samples for some pixels, which the film's weight normalisation
+/// turns into a noisier but unbiased estimate, and no pixel is left without samples.
 uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, int x0, int y0, int tw, int th,
                     TileBlocks& blocks, TileWorkspace& workspace, bool* complete) {
   const uint64_t seed = options.seed;
   const int pixels = tw * th;
   const int batch_samples = std::max(1, options.batch_samples);
-  // Whole pixels' worth of samples per batch when the batch is bigger than the tile.
-  const int samples_per_batch = std::max(1, batch_samples / pixels);
-  const int pixels_per_batch = batch_samples < pixels ? batch_samples : pixels;
+  const int samples_per_pass = std::min({spp, kSamplesPerPass, batch_samples});
+  const int pixels_per_batch = std::max(1, batch_samples / std::max(1, samples_per_pass));
   RayBatch& rays = workspace.rays;
   std::vector<Pcg32>& rngs = workspace.rngs;
   std::vector<Vec2>& positions = workspace.positions;
   std::vector<Vec3>& radiance = workspace.radiance;
   std::vector<Vec3>&albedo = workspace.albedo, &normal = workspace.normal, &depth = workspace.depth;
+  std::vector<uint64_t>& sample_mix = workspace.sample_mix;
   HitBatch& aov_hits = workspace.aov_hits;
   TraceScratch& scratch = workspace.scratch;
   uint64_t traced = 0;
   *complete = true;
-  // Batches cover pixel ranges [p0, p1) × samples [s0, s1) (one of the two ranges is whole).
-  for (int p0 = 0; p0 < pixels; p0 += pixels_per_batch) {
-    const int p1 = std::min(pixels, p0 + pixels_per_batch);
-    for (int s0 = 0; s0 < spp; s0 += samples_per_batch) {
-      if ((s0 > 0 || p0 > 0) && CancelRequested(options)) {
+  // Passes cover samples [s0, s1) of every pixel, batches pixel ranges [p0, p1) of a pass.
+  for (int s0 = 0; s0 < spp; s0 += samples_per_pass) {
+    const int s1 = std::min(spp, s0 + samples_per_pass);
+    sample_mix.resize(size_t(s1 - s0));
+    for (int s = s0; s < s1; ++s) sample_mix[s - s0] = SampleStreamMix(uint64_t(s));
+    for (int p0 = 0; p0 < pixels; p0 += pixels_per_batch) {
+      if (s0 > 0 && CancelRequested(options)) {
         *complete = false;
         return traced;
       }
-      const int s1 = std::min(spp, s0 + samples_per_batch);
+      const int p1 = std::min(pixels, p0 + pixels_per_batch);
       const size_t n = size_t(p1 - p0) * (s1 - s0);
       rays.Resize(n);
       // Pcg32 has no default state to resize with cheaply; the loop below overwrites all.
@@ -80,7 +89,7 @@ uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, i
         const uint64_t pixel_state = PixelRngState(seed, pixel);
         for (int s = s0; s < s1; ++s, ++k) {
           Pcg32& rng = rngs[k];
-          rng = SampleRngForPixel(pixel_state, pixel, uint64_t(s));
+          rng = Pcg32(pixel_state, sample_mix[s - s0] ^ pixel);  // = SampleRngForPixel
           const float ox = rng.NextFloat(), oy = rng.NextFloat();
           positions[k] = Vec2(float(x) + ox, float(y) + oy);
         }
