@@ -13,7 +13,7 @@ class NormalsIntegrator final : public Integrator {
     scene.accel->Intersect(rays, &scratch.hits);
     const HitBatch& h = scratch.hits;
     for (size_t i = 0; i < rays.size(); ++i)
-      radiance[i] = h.prim[i] == kInvalidPrim ? Vec3(0.0f) : Abs(scene.Surface(h.prim[i], h.u[i], h.v[i]).ns);
+      radiance[i] = h.prim[i] == kInvalidPrim ? Vec3(0.0f) : Abs(scene.ShadingNormal(h.prim[i], h.u[i], h.v[i]));
     return rays.size();
   }
 };

@@ -25,29 +25,60 @@ void Scene::BuildAccel() {
   if (integrator) integrator->Preprocess(*this);
 }
 
+namespace {
+
+/// The mesh whose triangle range contains global prim, and prim's index within it.
+struct MeshTriangle {
+  uint32_t mesh, triangle;
+};
+MeshTriangle FindTriangle(const std::vector<uint32_t>& triangle_offsets, uint32_t prim) {
+  // One mesh is the common case and needs no search.
+  const uint32_t mesh =
+      triangle_offsets.size() <= 2
+          ? 0
+          : uint32_t(std::upper_bound(triangle_offsets.begin(), triangle_offsets.end(), prim) -
+                     triangle_offsets.begin()) - 1;
+  return {mesh, prim - triangle_offsets[mesh]};
+}
+
+Vec3 GeometricNormal(Vec3 p0, Vec3 p1, Vec3 p2) { return Normalize(Cross(p1 - p0, p2 - p0)); }
+
+/// The interpolated vertex normal, or ng (computed only then) where there is none.
+template <typename GeometricNormalFn>
+Vec3 InterpolatedNormal(const MeshSoA& m, uint32_t a, uint32_t b, uint32_t c, float u, float v,
+                        GeometricNormalFn&& ng) {
+  if (!m.HasNormals()) return ng();
+  const float w = 1.0f - u - v;
+  const Vec3 n = m.Normal(a) * w + m.Normal(b) * u + m.Normal(c) * v;
+  const float len = Length(n);
+  return len > 0 ? n / len : ng();
+}
+
+}  // namespace
+
 SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
-  // The mesh whose triangle range contains prim.
-  const uint32_t mesh_index =
-      uint32_t(std::upper_bound(triangle_offsets.begin(), triangle_offsets.end(), prim) -
-               triangle_offsets.begin()) - 1;
-  const MeshSoA& m = meshes[mesh_index];
-  const uint32_t t = prim - triangle_offsets[mesh_index];
+  const MeshTriangle found = FindTriangle(triangle_offsets, prim);
+  const MeshSoA& m = meshes[found.mesh];
+  const uint32_t t = found.triangle;
   const uint32_t a = m.i0[t], b = m.i1[t], c = m.i2[t];
   const float w = 1.0f - u - v;
   const Vec3 p0 = m.Position(a), p1 = m.Position(b), p2 = m.Position(c);
   SurfacePoint s;
-  s.mesh = mesh_index;
+  s.mesh = found.mesh;
   s.p = p0 * w + p1 * u + p2 * v;
-  s.ng = Normalize(Cross(p1 - p0, p2 - p0));
-  if (m.HasNormals()) {
-    Vec3 n = m.Normal(a) * w + m.Normal(b) * u + m.Normal(c) * v;
-    float len = Length(n);
-    s.ns = len > 0 ? n / len : s.ng;
-  } else {
-    s.ns = s.ng;
-  }
+  s.ng = GeometricNormal(p0, p1, p2);
+  s.ns = InterpolatedNormal(m, a, b, c, u, v, [&s] { return s.ng; });
   if (m.HasUvs()) s.uv = Vec2(m.u[a] * w + m.u[b] * u + m.u[c] * v, m.v[a] * w + m.v[b] * u + m.v[c] * v);
   return s;
+}
+
+Vec3 Scene::ShadingNormal(uint32_t prim, float u, float v) const {
+  const MeshTriangle found = FindTriangle(triangle_offsets, prim);
+  const MeshSoA& m = meshes[found.mesh];
+  const uint32_t t = found.triangle;
+  const uint32_t a = m.i0[t], b = m.i1[t], c = m.i2[t];
+  return InterpolatedNormal(m, a, b, c, u, v,
+                            [&] { return GeometricNormal(m.Position(a), m.Position(b), m.Position(c)); });
 }
 
 float SecondaryRayEpsilon(Vec3 p, float scene_scale) {

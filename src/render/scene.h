@@ -50,6 +50,9 @@ struct Scene {
   void BuildAccel();
   /// The surface at barycentrics (u, v) of global triangle prim.
   SurfacePoint Surface(uint32_t prim, float u, float v) const;
+  /// Surface(prim, u, v).ns alone, bit for bit, without the rest (the normals integrator's
+  /// whole need).
+  Vec3 ShadingNormal(uint32_t prim, float u, float v) const;
   /// A length scale for offsetting secondary rays: the scene's bounding-box diagonal.
   float scale() const { return scale_; }
 
