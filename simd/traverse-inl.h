@@ -574,21 +574,24 @@ HWY_INLINE void LoadPacket(const RaySpans& rays, size_t begin, Packet<K>* p) {
   p->frustum_tfar = tfar_hi;
 }
 
-/// The packet against each triangle of a leaf in turn, the rays in the lanes: once per shear
+/// The packet against each triangle of a leaf named in `triangles` (bit k: triangle k) in
+/// turn, the rays in the lanes: once per shear
 /// class its rays use (one, for coherent rays), each triangle's corners broadcast in that
 /// class's axis order. `dist` holds each ray's entry distance into the leaf (NaN: it did
 /// not enter); chunks of lanes that no ray needs are skipped.
 template <int K, bool kAny>
-HWY_INLINE void PacketLeaf(const TriBlock* blocks, uint32_t ref, const float* dist, Packet<K>* p) {
+HWY_INLINE void PacketLeaf(const TriBlock* blocks, uint32_t ref, uint32_t triangles, const float* dist,
+                           Packet<K>* p) {
   const hn::CappedTag<float, K> d;
   const hn::RebindToUnsigned<decltype(d)> du;
   const hn::RebindToSigned<decltype(d)> di;
   using V = hn::Vec<decltype(d)>;
   const size_t lanes = hn::Lanes(d);
   const bool one_class = (p->classes & (p->classes - 1)) == 0;
-  const uint32_t count = LeafTriangleCount(ref), width = LeafLanes(ref);
+  const uint32_t width = LeafLanes(ref);
   const float* rows = LeafRow(blocks, ref, 0);
-  for (uint32_t k = 0; k < count; ++k) {
+  for (; triangles != 0; triangles &= triangles - 1) {
+    const uint32_t k = uint32_t(__builtin_ctz(triangles));
     const uint32_t prim = LeafPrim(blocks, ref, k);
     for (uint32_t classes = p->classes; classes != 0; classes &= classes - 1) {
       const int cls = __builtin_ctz(classes);
@@ -687,6 +690,57 @@ HWY_INLINE uint32_t FrustumChildren(const WideNode<N>& node, int near_x, int nea
   return bits;
 }
 
+/// Bits of the triangles of leaf `ref` whose bounding boxes the packet's frustum may enter,
+/// kCap lanes at a time: FrustumChildren's interval test on each triangle's box, so a
+/// coherent packet (a pixel's camera rays) runs the per-ray test on the one or two
+/// triangles it can hit instead of the whole leaf. As conservative as the node test: a box
+/// holds its triangle, and the node boxes above hold the box.
+template <int kCap, int K>
+HWY_INLINE uint32_t FrustumTrianglesLanes(const TriBlock* blocks, uint32_t ref, uint32_t octant,
+                                          const Packet<K>& p) {
+  const hn::CappedTag<float, kCap> d;
+  using V = hn::Vec<decltype(d)>;
+  const uint32_t count = LeafTriangleCount(ref), width = LeafLanes(ref);
+  const float* rows = LeafRow(blocks, ref, 0);
+  const V tnear = hn::Set(d, p.frustum_tnear), tfar = hn::Set(d, p.frustum_tfar);
+  const V widen = hn::Set(d, 2.0f * kWidenRelative);
+  uint32_t bits = 0;
+  for (uint32_t j = 0; j < count; j += uint32_t(hn::Lanes(d))) {
+    V t0 = tnear, t1 = tfar;
+    for (int a = 0; a < 3; ++a) {
+      // A 12-lane row read 16 wide runs into the next row; those lanes are masked below.
+      const V c0 = hn::LoadU(d, rows + size_t(a) * width + j);
+      const V c1 = hn::LoadU(d, rows + size_t(3 + a) * width + j);
+      const V c2 = hn::LoadU(d, rows + size_t(6 + a) * width + j);
+      const V lo = hn::Min(c0, hn::Min(c1, c2)), hi = hn::Max(c0, hn::Max(c1, c2));
+      const bool negative = (octant >> a) & 1;
+      const V n = hn::Sub(negative ? hi : lo, hn::Set(d, p.entry_org[a]));
+      const V f = hn::Sub(negative ? lo : hi, hn::Set(d, p.exit_org[a]));
+      const V ia = hn::Set(d, p.inv_lo[a]), ib = hn::Set(d, p.inv_hi[a]);
+      t0 = hn::Max(hn::Min(hn::Mul(n, ia), hn::Mul(n, ib)), t0);
+      t1 = hn::Min(hn::Max(hn::Mul(f, ia), hn::Mul(f, ib)), t1);
+    }
+    auto enter = hn::Le(t0, hn::MulAdd(hn::Abs(t1), widen, t1));
+    if (width - j < hn::Lanes(d)) enter = hn::And(enter, hn::FirstN(d, width - j));
+    bits |= MaskBits(d, enter) << j;
+  }
+  // Padding lanes have NaN corners: their boxes fail the test, but mask them anyway.
+  return bits & (count >= 32 ? ~0u : (1u << count) - 1);
+}
+
+template <int K>
+HWY_INLINE uint32_t FrustumTriangles(const TriBlock* blocks, uint32_t ref, uint32_t octant,
+                                     const Packet<K>& p) {
+  switch (LeafLanes(ref)) {
+    case 4:
+      return FrustumTrianglesLanes<4>(blocks, ref, octant, p);
+    case 8:
+      return FrustumTrianglesLanes<8>(blocks, ref, octant, p);
+    default:
+      return FrustumTrianglesLanes<16>(blocks, ref, octant, p);
+  }
+}
+
 /// The leaf for each of the `active` rays alone, its triangles in the lanes (SingleLeaf):
 /// for leaves that few of the packet's rays reach.
 template <int K, bool kAny>
@@ -778,14 +832,21 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
 
     if (IsLeafRef(ref)) {
       const uint32_t count = LeafTriangleCount(ref);
+      uint32_t triangles = count >= 32 ? ~0u : (1u << count) - 1;
+      if constexpr (kOneOctant) {
+        if (p->frustum) {
+          triangles = FrustumTriangles(blocks, ref, octant, *p);
+          if (triangles == 0) continue;
+        }
+      }
       // Vector tests either way: per ray, one per vector of the leaf's rows; per triangle,
       // one per vector of the packet's lanes.
       if (uint32_t(__builtin_popcount(active_bits)) * SingleLeafSteps(ref) <
-          count * uint32_t(size_t(K) / lanes)) {
+          uint32_t(__builtin_popcount(triangles)) * uint32_t(size_t(K) / lanes)) {
         // Few rays left: one vector test per ray and block beats one per triangle.
         SparseLeaf<K, kAny>(blocks, ref, active_bits, p);
       } else {
-        PacketLeaf<K, kAny>(blocks, ref, dist, p);
+        PacketLeaf<K, kAny>(blocks, ref, triangles, dist, p);
       }
       if constexpr (kAny) {
         if (p->occluded == p->valid) return;
