@@ -1,5 +1,6 @@
-// The vectorised film splat (ImageBlock::PutBatch) and camera rays (GenerateRays) against their
-// scalar references (Put, GenerateRay), bit for bit, on every SIMD target this machine runs.
+// The vectorised film splat (ImageBlock::PutBatch), camera rays (GenerateRays) and camera
+// samples (GenerateCameraSamples) against their scalar references (Put, GenerateRay, the
+// SampleRng loop), bit for bit, on every SIMD target this machine runs.
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,7 @@
 
 #include "render/camera.h"
 #include "render/image_block.h"
+#include "simd/camera_samples.h"
 #include "simd/simd_targets.h"
 
 namespace lanes {
@@ -100,6 +102,46 @@ TEST_P(BatchPerTarget, PutBatchMatchesPutForEveryFilter) {
                                         << ": " << a << " vs " << b;
           }
       EXPECT_GT(touched, 0) << f.name();
+    }
+  }
+}
+
+TEST_P(BatchPerTarget, CameraSamplesMatchTheScalarLoop) {
+  for (uint64_t seed : {uint64_t(0), uint64_t(12345), ~uint64_t(0)}) {
+    for (size_t count : {size_t(1), size_t(3), size_t(8), size_t(9), size_t(32), size_t(33)}) {
+      const uint64_t first_sample = count == 33 ? 1000 : 0;
+      std::vector<uint64_t> mix, state, index;
+      std::vector<float> xs, ys;
+      for (size_t s = 0; s < count; ++s) mix.push_back(SampleStreamMix(first_sample + s));
+      // Pixels at the image's corners and far into a huge image.
+      for (uint64_t pixel : {uint64_t(0), uint64_t(767), uint64_t(589823), (uint64_t(1) << 40) + 7}) {
+        state.push_back(PixelRngState(seed, pixel));
+        index.push_back(pixel);
+        xs.push_back(float(pixel % 768));
+        ys.push_back(float(pixel / 768 % 4096));
+      }
+      CameraSampleRequest q;
+      q.pixel_state = state.data();
+      q.pixel_index = index.data();
+      q.x = xs.data();
+      q.y = ys.data();
+      q.pixels = state.size();
+      q.sample_mix = mix.data();
+      q.count = count;
+      std::vector<Vec2> positions(q.pixels * count, Vec2(-1.0f, -1.0f));
+      std::vector<Pcg32> rngs(q.pixels * count, Pcg32(0, 0));
+      GenerateCameraSamples(q, positions.data(), rngs.data());
+      for (size_t p = 0; p < q.pixels; ++p) {
+        for (size_t s = 0; s < count; ++s) {
+          Pcg32 want = SampleRng(seed, index[p], first_sample + s);
+          const float ox = want.NextFloat(), oy = want.NextFloat();
+          const Vec2 got = positions[p * count + s];
+          ASSERT_EQ(Bits(got.x), Bits(xs[p] + ox)) << "pixel " << index[p] << " sample " << s;
+          ASSERT_EQ(Bits(got.y), Bits(ys[p] + oy)) << "pixel " << index[p] << " sample " << s;
+          Pcg32 rng = rngs[p * count + s];
+          for (int k = 0; k < 4; ++k) ASSERT_EQ(rng.NextU32(), want.NextU32()) << "sample " << s << " draw " << k;
+        }
+      }
     }
   }
 }

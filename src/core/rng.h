@@ -10,6 +10,8 @@ namespace lanes {
 /// an independent sequence, which is what makes images independent of the thread count.
 class Pcg32 {
  public:
+  static constexpr uint64_t kMultiplier = 6364136223846793005ULL;
+
   Pcg32(uint64_t init_state, uint64_t stream) {
     inc_ = (stream << 1u) | 1u;
     state_ = 0;
@@ -20,7 +22,7 @@ class Pcg32 {
 
   uint32_t NextU32() {
     uint64_t old = state_;
-    state_ = old * 6364136223846793005ULL + inc_;
+    state_ = old * kMultiplier + inc_;
     uint32_t xorshifted = uint32_t(((old >> 18u) ^ old) >> 27u);
     uint32_t rot = uint32_t(old >> 59u);
     return (xorshifted >> rot) | (xorshifted << ((~rot + 1u) & 31));
@@ -30,6 +32,7 @@ class Pcg32 {
   float NextFloat() { return float(NextU32() >> 8) * 0x1.0p-24f; }
 
  private:
+  // Exactly these two words, in this order: simd/camera_samples.cc writes generators whole.
   uint64_t state_;
   uint64_t inc_;
 };

@@ -12,6 +12,7 @@
 #include "render/film.h"
 #include "render/integrator.h"
 #include "render/scene.h"
+#include "simd/camera_samples.h"
 
 namespace lanes {
 namespace {
@@ -34,6 +35,8 @@ struct TileWorkspace {
   std::vector<Vec3> radiance;
   std::vector<Vec3> albedo, normal, depth;
   std::vector<uint64_t> sample_mix;  ///< SampleStreamMix of the pass's sample indices
+  std::vector<uint64_t> pixel_state, pixel_index;  ///< per pixel of a batch
+  std::vector<float> pixel_x, pixel_y;
   HitBatch aov_hits;
   TraceScratch scratch;
 };
@@ -82,18 +85,29 @@ uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, i
       if (rngs.size() < n) rngs.resize(n, Pcg32(0, 0));
       positions.resize(n);
       radiance.resize(n);
-      size_t k = 0;
+      CameraSampleRequest request;
+      workspace.pixel_state.resize(size_t(p1 - p0));
+      workspace.pixel_index.resize(size_t(p1 - p0));
+      workspace.pixel_x.resize(size_t(p1 - p0));
+      workspace.pixel_y.resize(size_t(p1 - p0));
       for (int p = p0; p < p1; ++p) {
         const int x = x0 + p % tw, y = y0 + p / tw;
         const uint64_t pixel = uint64_t(y) * scene.camera.width() + x;
-        const uint64_t pixel_state = PixelRngState(seed, pixel);
-        for (int s = s0; s < s1; ++s, ++k) {
-          Pcg32& rng = rngs[k];
-          rng = Pcg32(pixel_state, sample_mix[s - s0] ^ pixel);  // = SampleRngForPixel
-          const float ox = rng.NextFloat(), oy = rng.NextFloat();
-          positions[k] = Vec2(float(x) + ox, float(y) + oy);
-        }
+        workspace.pixel_state[p - p0] = PixelRngState(seed, pixel);
+        workspace.pixel_index[p - p0] = pixel;
+        workspace.pixel_x[p - p0] = float(x);
+        workspace.pixel_y[p - p0] = float(y);
       }
+      request.pixel_state = workspace.pixel_state.data();
+      request.pixel_index = workspace.pixel_index.data();
+      request.x = workspace.pixel_x.data();
+      request.y = workspace.pixel_y.data();
+      request.pixels = size_t(p1 - p0);
+      request.sample_mix = sample_mix.data();
+      request.count = size_t(s1 - s0);
+      // Sample s of a pixel: SampleRngForPixel's generator, its first two floats the offset
+      // within the pixel.
+      GenerateCameraSamples(request, positions.data(), rngs.data());
       scene.camera.GenerateRays(positions, &rays);
       const std::span<Pcg32> batch_rngs(rngs.data(), n);
       traced += scene.integrator->Li(scene, rays, batch_rngs, scratch, radiance);
