@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "core/huge_pages.h"
+
 namespace lanes {
 
 uint64_t RenderImageBytes(int width, int height) {
@@ -15,8 +17,11 @@ uint64_t RenderImageBytes(int width, int height) {
 }
 
 Film::Film(int width, int height, int block_count)
-    : width_(width), height_(height), sums_(4 * size_t(width) * height, 0.0f),
-      pending_(block_count) {}
+    : width_(width), height_(height), pending_(block_count) {
+  const size_t floats = 4 * size_t(width) * height;
+  ReserveHugePages(sums_, floats);
+  sums_.assign(floats, 0.0f);
+}
 
 void Film::MergeInOrder(int index, std::unique_ptr<ImageBlock> block) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -43,7 +48,9 @@ void Film::Accumulate(const ImageBlock& block) {
 }
 
 std::vector<float> Film::Resolve() const {
-  std::vector<float> rgb(3 * size_t(width_) * height_, 0.0f);
+  std::vector<float> rgb;
+  ReserveHugePages(rgb, 3 * size_t(width_) * height_);
+  rgb.assign(3 * size_t(width_) * height_, 0.0f);
   for (size_t i = 0; i < size_t(width_) * height_; ++i) {
     const float w = sums_[4 * i + 3];
     if (w != 0)
