@@ -1,3 +1,7 @@
 #include "app/cli.h"
+#include "app/malloc_huge_pages.h"
 
-int main(int argc, char** argv) { return lanes::RunLanes(argc, argv); }
+int main(int argc, char** argv) {
+  lanes::ReexecWithHugePageMalloc(argv);
+  return lanes::RunLanes(argc, argv);
+}
