@@ -1,5 +1,5 @@
 #include "app/cli.h"
-#include "app/malloc_huge_pages.h"
+#include "core/malloc_huge_pages.h"
 
 int main(int argc, char** argv) {
   lanes::ReexecWithHugePageMalloc(argv);

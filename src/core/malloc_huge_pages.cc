@@ -1,4 +1,4 @@
-#include "app/malloc_huge_pages.h"
+#include "core/malloc_huge_pages.h"
 
 #include <unistd.h>
 
