@@ -146,6 +146,56 @@ TEST(WideBvhTest, CollapseKeepsEveryTriangleOnceInsideItsBoxes) {
   CheckCollapse<16>(sphere, CollapseOptions{16});
 }
 
+// A binary tree whose subtrees of up to merge_leaf_triangles were never built collapses to
+// the same wide nodes as the full tree: only the order of triangles inside a leaf may differ.
+TEST(WideBvhTest, LeafThresholdGivesTheSameWideTree) {
+  const MeshSoA soup = RandomSoup(20000, 36);
+  const MeshSoA* list[] = {&soup};
+  const BinaryScene full = BuildBinary(list);
+  BinnedSahConfig config;
+  config.leaf_threshold = kMaxLeafTriangles;
+  const BinaryScene cut = BuildBinary(list, config);
+  EXPECT_LT(cut.bvh.nodes.size(), full.bvh.nodes.size() / 4);
+  for (int width : kWideWidths) {
+    const WideBvh a = CollapseBvh(full.bvh, full.tris, CollapseOptions{width});
+    const WideBvh b = CollapseBvh(cut.bvh, cut.tris, CollapseOptions{width});
+    ASSERT_EQ(a.node_storage.size(), b.node_storage.size()) << width;
+    EXPECT_EQ(std::memcmp(a.node_storage.data(), b.node_storage.data(),
+                          a.node_storage.size() * sizeof(NodeLine)),
+              0)
+        << width;
+    EXPECT_EQ(a.root, b.root);
+    EXPECT_EQ(a.sah_cost, b.sah_cost);
+    EXPECT_EQ(a.max_depth, b.max_depth);
+    ASSERT_EQ(a.blocks.size(), b.blocks.size());
+    // Same triangles in every leaf, leaves met in the same order. A node is read through
+    // the layout's byte offsets (child refs after the 6 N bounds, then the count), which
+    // holds for every width.
+    const auto leaf_sets = [&](const WideBvh& w) {
+      std::vector<std::vector<uint32_t>> sets;
+      const auto visit = [&](auto&& self, uint32_t ref) -> void {
+        if (IsLeafRef(ref)) {
+          std::vector<uint32_t> ids(LeafTriangleCount(ref));
+          for (uint32_t k = 0; k < ids.size(); ++k) {
+            std::memcpy(&ids[k], LeafRow(w.blocks.data(), ref, kPrimRow) + k, sizeof(uint32_t));
+          }
+          std::sort(ids.begin(), ids.end());
+          sets.push_back(ids);
+          return;
+        }
+        const unsigned char* node = w.node_storage.data()->bytes + size_t(ref) * w.NodeBytes();
+        uint32_t child[16], count;
+        std::memcpy(child, node + 24 * w.width, 4 * w.width);
+        std::memcpy(&count, node + 28 * w.width, 4);
+        for (uint32_t k = 0; k < count; ++k) self(self, child[k]);
+      };
+      if (w.root != kEmptyChild) visit(visit, w.root);
+      return sets;
+    };
+    EXPECT_EQ(leaf_sets(a), leaf_sets(b)) << width;
+  }
+}
+
 TEST(WideBvhTest, NodesFillUpWithChildren) {
   const MeshSoA soup = RandomSoup(20000, 32);
   const MeshSoA* list[] = {&soup};

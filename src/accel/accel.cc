@@ -38,11 +38,16 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes, const AccelOptions& o
   const std::vector<uint32_t> offsets = MeshTriangleOffsets(meshes);
   CheckFitsInMemory(SaturatingMul(offsets.back(), kBuildBytesPerTriangle),
                     "building the BVH over " + std::to_string(offsets.back()) + " triangles");
+  CollapseOptions collapse;
+  collapse.width = width;
   {
     TreeVector<BBox> boxes;
     TreeVector<Vec3> centroids;
     ComputePrimitiveBounds(meshes, offsets, &boxes, &centroids);
-    impl->bvh = BuildBinnedSah(boxes, centroids);
+    BinnedSahConfig config;
+    // The collapse merges every subtree this small into one leaf, so building it is wasted.
+    if (width > 2) config.leaf_threshold = collapse.merge_leaf_triangles;
+    impl->bvh = BuildBinnedSah(boxes, centroids, config);
   }
   impl->tris = PackLeafTriangles(meshes, offsets, impl->bvh.prim_indices);
   impl->bvh.prim_indices = {};
@@ -52,8 +57,6 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes, const AccelOptions& o
     FillBvh2Stats(impl->bvh, &stats);
     stats.bvh_bytes += impl->tris.Bytes();
   } else {
-    CollapseOptions collapse;
-    collapse.width = width;
     impl->wide = CollapseBvh(impl->bvh, impl->tris, collapse);
     impl->bvh = {};
     impl->tris = {};

@@ -212,7 +212,9 @@ class Builder {
     node.SetBounds(bounds.box.ToBBox());
     // The depth bound is what keeps traversal stacks from overflowing, so it wins over the
     // leaf size (which only gives way for more than max_leaf_size * 2^max_depth primitives).
-    if (n == 1 || depth >= config_.max_depth) return MakeLeaf(node, begin, n, depth);
+    if (n == 1 || n <= config_.leaf_threshold || depth >= config_.max_depth) {
+      return MakeLeaf(node, begin, n, depth);
+    }
 
     // Keep enough levels in reserve for halving splits to reach max_leaf_size before
     // max_depth: SAH splits can peel off one primitive at a time (e.g. exponentially spaced

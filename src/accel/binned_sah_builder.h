@@ -20,6 +20,10 @@ struct BinnedSahConfig {
   /// Leaves hold at most this many primitives (a split is forced above it), unless more than
   /// max_leaf_size * 2^max_depth primitives make that impossible.
   uint32_t max_leaf_size = 8;
+  /// Nodes of at most this many primitives become leaves without binning (0: off). A
+  /// consumer that merges every subtree this small into one leaf anyway (the wide collapse)
+  /// then gets the same tree without paying for the levels it would flatten again.
+  uint32_t leaf_threshold = 0;
   /// SAH cost of one traversal step and of one primitive test.
   double traversal_cost = 1.0;
   double intersection_cost = 1.0;
