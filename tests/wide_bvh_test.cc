@@ -146,6 +146,32 @@ TEST(WideBvhTest, CollapseKeepsEveryTriangleOnceInsideItsBoxes) {
   CheckCollapse<16>(sphere, CollapseOptions{16});
 }
 
+// Reading triangles from the meshes gives the same nodes and blocks as packing them first.
+TEST(WideBvhTest, CollapseFromMeshesMatchesCollapseFromPackedTriangles) {
+  const MeshSoA soup = RandomSoup(4000, 35);
+  const MeshSoA empty;
+  const MeshSoA sphere = ClosedSphere(20, 40);
+  const MeshSoA* list[] = {&soup, &empty, &sphere};
+  const std::vector<uint32_t> offsets = MeshTriangleOffsets(list);
+  const BinaryScene binary = BuildBinary(list);
+  for (int width : kWideWidths) {
+    const WideBvh packed = CollapseBvh(binary.bvh, binary.tris, CollapseOptions{width});
+    const WideBvh direct = CollapseBvh(binary.bvh, list, offsets, CollapseOptions{width});
+    ASSERT_EQ(packed.node_storage.size(), direct.node_storage.size()) << width;
+    ASSERT_EQ(packed.blocks.size(), direct.blocks.size()) << width;
+    EXPECT_EQ(std::memcmp(packed.node_storage.data(), direct.node_storage.data(),
+                          packed.node_storage.size() * sizeof(NodeLine)),
+              0)
+        << width;
+    EXPECT_EQ(std::memcmp(packed.blocks.data(), direct.blocks.data(),
+                          packed.blocks.size() * sizeof(TriBlock)),
+              0)
+        << width;
+    EXPECT_EQ(packed.root, direct.root);
+    EXPECT_EQ(packed.sah_cost, direct.sah_cost);
+  }
+}
+
 // A binary tree whose subtrees of up to merge_leaf_triangles were never built collapses to
 // the same wide nodes as the full tree: only the order of triangles inside a leaf may differ.
 TEST(WideBvhTest, LeafThresholdGivesTheSameWideTree) {

@@ -20,8 +20,9 @@ namespace {
 
 // Peak build memory per triangle, from what Build holds at once: primitive boxes and
 // centroids (36 B), the binary tree's nodes (32 B each, up to two per triangle) and index
-// (4 B), the leaf triangles (40 B), and during the collapse the wide nodes and SoA leaf blocks
-// (padded, about 56 B). The 16-million-triangle test measures the real peak under this.
+// (4 B), the leaf triangles (40 B; binary trees only), and during the collapse the wide nodes
+// and SoA leaf blocks (padded, about 56 B). The 16-million-triangle test measures the real
+// peak under this.
 constexpr uint64_t kBuildBytesPerTriangle = 200;
 
 }  // namespace
@@ -49,17 +50,17 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes, const AccelOptions& o
     if (width > 2) config.leaf_threshold = collapse.merge_leaf_triangles;
     impl->bvh = BuildBinnedSah(boxes, centroids, config);
   }
-  impl->tris = PackLeafTriangles(meshes, offsets, impl->bvh.prim_indices);
-  impl->bvh.prim_indices = {};
-
   BvhStats& stats = impl->stats;
   if (width == 2) {
+    impl->tris = PackLeafTriangles(meshes, offsets, impl->bvh.prim_indices);
+    impl->bvh.prim_indices = {};
     FillBvh2Stats(impl->bvh, &stats);
     stats.bvh_bytes += impl->tris.Bytes();
   } else {
-    impl->wide = CollapseBvh(impl->bvh, impl->tris, collapse);
+    // The leaf blocks are filled from the meshes directly: a leaf-ordered copy in between
+    // would be written and read once, for nothing.
+    impl->wide = CollapseBvh(impl->bvh, meshes, offsets, collapse);
     impl->bvh = {};
-    impl->tris = {};
     FillWideBvhStats(impl->wide, &stats);
   }
   stats.triangles = offsets.back();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,10 +42,61 @@ void FillNeverHit(TriBlock* first, uint32_t blocks) {
   }
 }
 
-template <int N>
+// Where the collapse reads triangle j of the leaf order: its nine corner coordinates (v0,
+// v1, v2, each x y z) and its global id. Either a LeafTriangles copy...
+class PackedCorners {
+ public:
+  explicit PackedCorners(const LeafTriangles& tris) : tris_(tris) {}
+  size_t size() const { return tris_.size(); }
+  void Get(uint32_t j, float corner[9], uint32_t* prim) const {
+    const float c[9] = {tris_.v0x[j], tris_.v0y[j], tris_.v0z[j], tris_.v1x[j], tris_.v1y[j],
+                        tris_.v1z[j], tris_.v2x[j], tris_.v2y[j], tris_.v2z[j]};
+    std::memcpy(corner, c, sizeof(c));
+    *prim = tris_.prim[j];
+  }
+
+ private:
+  const LeafTriangles& tris_;
+};
+
+// ...or the meshes themselves through the tree's primitive order, which saves writing and
+// reading back a leaf-ordered copy of every triangle.
+class MeshCorners {
+ public:
+  MeshCorners(std::span<const MeshSoA* const> meshes, std::span<const uint32_t> offsets,
+              std::span<const uint32_t> order)
+      : meshes_(meshes), offsets_(offsets), order_(order) {}
+  size_t size() const { return order_.size(); }
+  void Get(uint32_t j, float corner[9], uint32_t* prim) const {
+    const uint32_t global = order_[j];
+    // The mesh whose range holds `global`: the last offset <= global (upper_bound skips
+    // the empty meshes that share an offset with the next one).
+    const size_t k =
+        meshes_.size() == 1
+            ? 0
+            : size_t(std::upper_bound(offsets_.begin(), offsets_.end(), global) -
+                     offsets_.begin()) - 1;
+    const MeshSoA& mesh = *meshes_[k];
+    const uint32_t local = global - offsets_[k];
+    const uint32_t v[3] = {mesh.i0[local], mesh.i1[local], mesh.i2[local]};
+    for (int c = 0; c < 3; ++c) {
+      corner[3 * c + 0] = mesh.px[v[c]];
+      corner[3 * c + 1] = mesh.py[v[c]];
+      corner[3 * c + 2] = mesh.pz[v[c]];
+    }
+    *prim = global;
+  }
+
+ private:
+  std::span<const MeshSoA* const> meshes_;
+  std::span<const uint32_t> offsets_;
+  std::span<const uint32_t> order_;
+};
+
+template <int N, typename Corners>
 class Collapser {
  public:
-  Collapser(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options)
+  Collapser(const Bvh2& bvh, const Corners& tris, const CollapseOptions& options)
       : bvh_(bvh), tris_(tris), merge_(options.merge_leaf_triangles) {}
 
   void Run(WideBvh* out) {
@@ -216,9 +268,9 @@ class Collapser {
       const uint32_t n = std::min(part, first + count - begin);
       float plo[3] = {kInf, kInf, kInf}, phi[3] = {-kInf, -kInf, -kInf};
       for (uint32_t t = begin; t < begin + n; ++t) {
-        const float p[3][3] = {{tris_.v0x[t], tris_.v0y[t], tris_.v0z[t]},
-                               {tris_.v1x[t], tris_.v1y[t], tris_.v1z[t]},
-                               {tris_.v2x[t], tris_.v2y[t], tris_.v2z[t]}};
+        float p[3][3];
+        uint32_t prim;
+        tris_.Get(t, &p[0][0], &prim);
         bool finite = true;
         for (const auto& c : p)
           for (float x : c) finite = finite && std::isfinite(x);
@@ -254,12 +306,11 @@ class Collapser {
                           float* rows = (*blocks)[leaf.block].data;
                           for (uint32_t j = 0; j < leaf.count; ++j) {
                             const uint32_t t = leaf.first + j;
-                            const float corner[9] = {tris_.v0x[t], tris_.v0y[t], tris_.v0z[t],
-                                                     tris_.v1x[t], tris_.v1y[t], tris_.v1z[t],
-                                                     tris_.v2x[t], tris_.v2y[t], tris_.v2z[t]};
+                            float corner[9];
+                            uint32_t prim;
+                            tris_.Get(t, corner, &prim);
                             for (int r = 0; r < 9; ++r) rows[r * width + j] = corner[r];
-                            std::memcpy(rows + kPrimRow * width + j, &tris_.prim[t],
-                                        sizeof(uint32_t));
+                            std::memcpy(rows + kPrimRow * width + j, &prim, sizeof(prim));
                           }
                         }
                       });
@@ -270,7 +321,7 @@ class Collapser {
   };
 
   const Bvh2& bvh_;
-  const LeafTriangles& tris_;
+  const Corners& tris_;
   const uint32_t merge_;
   std::vector<uint32_t> first_, count_;
   std::vector<uint8_t> contiguous_;
@@ -283,26 +334,38 @@ class Collapser {
   double cost_ = 0, root_area_ = 0;
 };
 
-}  // namespace
-
-WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options) {
+template <typename Corners>
+WideBvh Collapse(const Bvh2& bvh, const Corners& tris, const CollapseOptions& options) {
   LANES_CHECK(options.merge_leaf_triangles >= 1 &&
               options.merge_leaf_triangles <= kMaxLeafTriangles);
   WideBvh out;
   switch (options.width) {
     case 4:
-      Collapser<4>(bvh, tris, options).Run(&out);
+      Collapser<4, Corners>(bvh, tris, options).Run(&out);
       break;
     case 8:
-      Collapser<8>(bvh, tris, options).Run(&out);
+      Collapser<8, Corners>(bvh, tris, options).Run(&out);
       break;
     case 16:
-      Collapser<16>(bvh, tris, options).Run(&out);
+      Collapser<16, Corners>(bvh, tris, options).Run(&out);
       break;
     default:
       LANES_CHECK(false && "wide BVH width must be 4, 8 or 16");
   }
   return out;
+}
+
+}  // namespace
+
+WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options) {
+  return Collapse(bvh, PackedCorners(tris), options);
+}
+
+WideBvh CollapseBvh(const Bvh2& bvh, std::span<const MeshSoA* const> meshes,
+                    std::span<const uint32_t> offsets, const CollapseOptions& options) {
+  LANES_CHECK(offsets.size() == meshes.size() + 1);
+  LANES_CHECK(bvh.prim_indices.size() == offsets.back());
+  return Collapse(bvh, MeshCorners(meshes, offsets, bvh.prim_indices), options);
 }
 
 void FillWideBvhStats(const WideBvh& wide, BvhStats* stats) {

@@ -4,10 +4,12 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 
 #include "accel/accel.h"
 #include "accel/bvh2.h"
 #include "accel/leaf_triangles.h"
+#include "geometry/mesh_soa.h"
 #include "simd/wide_bvh_layout.h"
 
 namespace lanes {
@@ -64,6 +66,12 @@ struct WideBvh {
 /// kTriBlockSize triangles padded with never-hit triangles. Throws Error if the tree is
 /// deeper than the kernels' stacks allow or has more blocks than a leaf reference can name.
 WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options);
+
+/// The same collapse reading the triangles straight from `meshes` (`offsets` from
+/// MeshTriangleOffsets) in the order bvh.prim_indices lists them, so no LeafTriangles copy is
+/// made; the result is identical to packing them first.
+WideBvh CollapseBvh(const Bvh2& bvh, std::span<const MeshSoA* const> meshes,
+                    std::span<const uint32_t> offsets, const CollapseOptions& options);
 
 /// Fills the node counts, leaf fill, node size, bytes (nodes and blocks), SAH cost, depth and
 /// width of `stats` from `wide`; leaves triangles and build_ms alone.
