@@ -25,6 +25,10 @@ constexpr uint32_t kParallelGrain = 16 * 1024;
 // How far ahead the loops that reach boxes and centroids through the index array prefetch
 // them: enough primitives to cover a cache miss.
 constexpr uint32_t kPrefetchAhead = 16;
+// Independent bin arrays the binning loop spreads primitives over, and the node size from
+// which that pays for clearing and merging the extra arrays.
+constexpr int kBinCopies = 4;
+constexpr uint32_t kBinCopiesFrom = 128;
 // Subtrees with more nodes than this are compacted as parallel tasks.
 constexpr uint32_t kCompactTaskNodes = 8 * 1024;
 // While building, an interior node's count holds this flag plus its left subtree's node count
@@ -286,18 +290,41 @@ class Builder {
     return true;
   }
 
+  // Adds primitive prims_[i] to its bin, prefetching the one kPrefetchAhead behind it.
+  template <int kAxis>
+  void BinOne(uint32_t i, uint32_t end, const BinMapping& mapping, Bin* bins) const {
+    if (i + kPrefetchAhead < end) {
+      const uint32_t q = prims_[i + kPrefetchAhead];
+      __builtin_prefetch(&boxes_[q]);
+      __builtin_prefetch(&centroids_[q]);
+    }
+    const uint32_t p = prims_[i];
+    const F4 c = LoadVec3(centroids_[p]);
+    bins[mapping(c[kAxis])].Add(boxes_[p], c);
+  }
+
+  // Neighbouring primitives mostly fall into the same bin (meshes come in scan order and
+  // partitioning keeps it), and each update of a bin waits for the previous one's store. Over
+  // kBinCopies bin arrays, primitive by primitive in turn, those chains run side by side; the
+  // copies are merged after (exactly: min, max and counts do not depend on order).
   template <int kAxis>
   void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
-    for (uint32_t i = begin; i < end; ++i) {
-      if (i + kPrefetchAhead < end) {
-        const uint32_t q = prims_[i + kPrefetchAhead];
-        __builtin_prefetch(&boxes_[q]);
-        __builtin_prefetch(&centroids_[q]);
-      }
-      const uint32_t p = prims_[i];
-      const F4 c = LoadVec3(centroids_[p]);
-      bins[mapping(c[kAxis])].Add(boxes_[p], c);
+    if (end - begin < kBinCopiesFrom) {
+      for (uint32_t i = begin; i < end; ++i) BinOne<kAxis>(i, end, mapping, bins);
+      return;
     }
+    const int bin_count = mapping.last + 1;
+    Bin extra[kBinCopies - 1][BinnedSahConfig::kMaxBins];
+    for (auto& copy : extra)
+      for (int b = 0; b < bin_count; ++b) copy[b].Clear();
+    uint32_t i = begin;
+    for (; i + kBinCopies <= end; i += kBinCopies) {
+      BinOne<kAxis>(i, end, mapping, bins);
+      for (int k = 1; k < kBinCopies; ++k) BinOne<kAxis>(i + k, end, mapping, extra[k - 1]);
+    }
+    for (; i < end; ++i) BinOne<kAxis>(i, end, mapping, bins);
+    for (const auto& copy : extra)
+      for (int b = 0; b < bin_count; ++b) bins[b].Merge(copy[b]);
   }
   void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
     WithAxis(mapping.axis, [&](auto axis) { BinRange<axis()>(begin, end, mapping, bins); });
