@@ -101,6 +101,12 @@ class Collapser {
 
   void Run(WideBvh* out) {
     if (!bvh_.nodes.empty()) {
+      // A wide node takes at least one binary interior node and a wide leaf at least one
+      // binary leaf (bar the rare oversized leaves SplitLeaf cuts up), so neither array
+      // reallocates: growing by doubling copied them and faulted in fresh pages each time.
+      // Only the part that is written becomes resident.
+      nodes_.reserve(bvh_.nodes.size() / 2 + 1);
+      leaves_.reserve(bvh_.nodes.size() / 2 + 1);
       ComputeSubtrees();
       root_area_ = HalfArea(bvh_.nodes[0]);
       if (LeafLike(0)) {
@@ -162,26 +168,31 @@ class Collapser {
   void FillNode(uint32_t b, uint32_t index, int depth) {
     cost_ += HalfArea(bvh_.nodes[b]);  // traversal cost 1 per wide node
     uint32_t children[N];
+    // Each child's area, or -1 for one that cannot be opened: computed once per child,
+    // not once per child and round (a 16-wide node has up to 14 rounds).
+    double area[N];
     int n = 0;
-    children[n++] = b + 1;
-    children[n++] = bvh_.nodes[b].offset;
+    const auto add = [&](int k, uint32_t c) {
+      children[k] = c;
+      area[k] = LeafLike(c) ? -1.0 : HalfArea(bvh_.nodes[c]);
+    };
+    add(n++, b + 1);
+    add(n++, bvh_.nodes[b].offset);
     // Open the largest child until the node is full (the larger a box, the likelier a ray
     // enters it, and so the more a visit saved by pulling its children up is worth).
     while (n < N) {
       int best = -1;
       double best_area = -1.0;
       for (int k = 0; k < n; ++k) {
-        if (LeafLike(children[k])) continue;
-        const double area = HalfArea(bvh_.nodes[children[k]]);
-        if (area > best_area) {
-          best_area = area;
+        if (area[k] > best_area) {
+          best_area = area[k];
           best = k;
         }
       }
       if (best < 0) break;
       const uint32_t opened = children[best];
-      children[best] = opened + 1;
-      children[n++] = bvh_.nodes[opened].offset;
+      add(best, opened + 1);
+      add(n++, bvh_.nodes[opened].offset);
     }
 
     WideNode<N> node;
@@ -326,7 +337,7 @@ class Collapser {
   std::vector<uint32_t> first_, count_;
   std::vector<uint8_t> contiguous_;
   TreeVector<WideNode<N>> nodes_;
-  std::vector<PendingLeaf> leaves_;
+  TreeVector<PendingLeaf> leaves_;
   uint32_t block_count_ = 1;  // unit 0: the never-hit block
   uint32_t root_ = kEmptyChild;
   uint64_t leaf_count_ = 0, leaf_triangles_ = 0;
