@@ -54,6 +54,9 @@ class PackedCorners {
     std::memcpy(corner, c, sizeof(c));
     *prim = tris_.prim[j];
   }
+  // Already sequential in leaf order: nothing to fetch ahead.
+  void PrefetchIndices(uint32_t) const {}
+  void PrefetchCorners(uint32_t) const {}
 
  private:
   const LeafTriangles& tris_;
@@ -69,13 +72,7 @@ class MeshCorners {
   size_t size() const { return order_.size(); }
   void Get(uint32_t j, float corner[9], uint32_t* prim) const {
     const uint32_t global = order_[j];
-    // The mesh whose range holds `global`: the last offset <= global (upper_bound skips
-    // the empty meshes that share an offset with the next one).
-    const size_t k =
-        meshes_.size() == 1
-            ? 0
-            : size_t(std::upper_bound(offsets_.begin(), offsets_.end(), global) -
-                     offsets_.begin()) - 1;
+    const size_t k = MeshOf(global);
     const MeshSoA& mesh = *meshes_[k];
     const uint32_t local = global - offsets_[k];
     const uint32_t v[3] = {mesh.i0[local], mesh.i1[local], mesh.i2[local]};
@@ -86,8 +83,38 @@ class MeshCorners {
     }
     *prim = global;
   }
+  // Fetching ahead for Get(j): first the corner indices, later (once those have arrived)
+  // the corners themselves.
+  void PrefetchIndices(uint32_t j) const {
+    const uint32_t global = order_[j];
+    const size_t k = MeshOf(global);
+    const uint32_t local = global - offsets_[k];
+    const MeshSoA& mesh = *meshes_[k];
+    __builtin_prefetch(&mesh.i0[local]);
+    __builtin_prefetch(&mesh.i1[local]);
+    __builtin_prefetch(&mesh.i2[local]);
+  }
+  void PrefetchCorners(uint32_t j) const {
+    const uint32_t global = order_[j];
+    const size_t k = MeshOf(global);
+    const uint32_t local = global - offsets_[k];
+    const MeshSoA& mesh = *meshes_[k];
+    for (const uint32_t v : {mesh.i0[local], mesh.i1[local], mesh.i2[local]}) {
+      __builtin_prefetch(&mesh.px[v]);
+      __builtin_prefetch(&mesh.py[v]);
+      __builtin_prefetch(&mesh.pz[v]);
+    }
+  }
 
  private:
+  // The mesh whose range holds `global`: the last offset <= global (upper_bound skips the
+  // empty meshes that share an offset with the next one).
+  size_t MeshOf(uint32_t global) const {
+    if (meshes_.size() == 1) return 0;
+    return size_t(std::upper_bound(offsets_.begin(), offsets_.end(), global) - offsets_.begin()) -
+           1;
+  }
+
   std::span<const MeshSoA* const> meshes_;
   std::span<const uint32_t> offsets_;
   std::span<const uint32_t> order_;
@@ -310,6 +337,19 @@ class Collapser {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves_.size(), 1024),
                       [&](const tbb::blocked_range<size_t>& range) {
                         for (size_t i = range.begin(); i < range.end(); ++i) {
+                          // Two leaves ahead the triangles' corner indices are fetched, one
+                          // leaf ahead their vertices: a leaf's gathers otherwise wait on
+                          // one cache miss after another.
+                          if (i + 2 < range.end()) {
+                            const PendingLeaf& next = leaves_[i + 2];
+                            for (uint32_t j = 0; j < next.count; ++j)
+                              tris_.PrefetchIndices(next.first + j);
+                          }
+                          if (i + 1 < range.end()) {
+                            const PendingLeaf& next = leaves_[i + 1];
+                            for (uint32_t j = 0; j < next.count; ++j)
+                              tris_.PrefetchCorners(next.first + j);
+                          }
                           const PendingLeaf& leaf = leaves_[i];
                           const uint32_t units = (leaf.count + kTriBlockSize - 1) / kTriBlockSize;
                           const uint32_t width = units * kTriBlockSize;
