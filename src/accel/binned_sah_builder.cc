@@ -31,8 +31,10 @@ constexpr int kBinCopies = 4;
 constexpr uint32_t kBinCopiesFrom = 128;
 // Subtrees with more nodes than this are compacted as parallel tasks.
 constexpr uint32_t kCompactTaskNodes = 8 * 1024;
-// While building, an interior node's count holds this flag plus its left subtree's node count
-// (which Compact() needs); leaves hold their primitive count, at most max_leaf_size.
+// While building, an interior node above the task threshold has this flag plus its left
+// subtree's node count in its count (which Compact() needs). Interior nodes below it are
+// already in their final form (count 0, offset the right child's slot), leaves hold their
+// primitive count.
 constexpr uint32_t kInteriorFlag = 0x80000000u;
 
 // Levels a subtree of n primitives needs at least before leaves fit max_leaf: the depth
@@ -210,6 +212,9 @@ class Builder {
   // [begin, mid) gets [slot + 1, slot + 2 (mid - begin)) and the right child the rest. For
   // the root (slot 0) that is the [2 b, 2 e - 1) ownership rule. Siblings never share a slot
   // and no atomic node counter is needed, which makes the tree thread-count independent.
+  // Where the children are built one after the other (no tasks), the right one starts right
+  // after the left one's nodes instead: such a subtree is dense and depth-first in its slots
+  // already, and Compact() moves it as one block.
   SubtreeInfo Build(uint32_t slot, uint32_t begin, uint32_t end, const Bounds2& bounds, int depth) {
     const uint32_t n = end - begin;
     Bvh2Node& node = pool_[slot];
@@ -255,19 +260,22 @@ class Builder {
       mid = MedianSplit(begin, end, bounds.centroid, &left, &right);
     }
 
-    const uint32_t right_slot = slot + 2 * (mid - begin);
     SubtreeInfo l, r;
     if (n > config_.task_threshold) {
+      const uint32_t right_slot = slot + 2 * (mid - begin);
       tbb::task_group group;
       group.run([&] { l = Build(slot + 1, begin, mid, left, depth + 1); });
       r = Build(right_slot, mid, end, right, depth + 1);
       group.wait();
+      node.offset = right_slot;  // until Compact() renumbers it
+      node.count = kInteriorFlag | l.nodes;
     } else {
       l = Build(slot + 1, begin, mid, left, depth + 1);
+      const uint32_t right_slot = slot + 1 + l.nodes;
       r = Build(right_slot, mid, end, right, depth + 1);
+      node.offset = right_slot;  // Compact() shifts it with its block
+      node.count = 0;
     }
-    node.offset = right_slot;  // until Compact() renumbers it
-    node.count = kInteriorFlag | l.nodes;
     return {1 + l.nodes + r.nodes, std::max(l.depth, r.depth)};
   }
 
@@ -450,7 +458,17 @@ void Compact(const Bvh2Node* pool, Bvh2Node* dense, uint32_t slot, uint32_t dst,
   while (true) {
     Bvh2Node node = pool[slot];
     if (!(node.count & kInteriorFlag)) {
-      dense[dst] = node;
+      if (node.count > 0) {  // a leaf
+        dense[dst] = node;
+        return;
+      }
+      // A subtree built without tasks: already dense, only its offsets move.
+      const uint32_t shift = dst - slot;  // modulo 2^32, like the sums it is added to
+      for (uint32_t k = 0; k < subtree_nodes; ++k) {
+        Bvh2Node d = pool[slot + k];
+        if (d.count == 0) d.offset += shift;
+        dense[dst + k] = d;
+      }
       return;
     }
     const uint32_t left_nodes = node.count & ~kInteriorFlag;
