@@ -68,6 +68,7 @@ typedef double D2 __attribute__((vector_size(16)));
 inline F4 Min4(F4 a, F4 b) { return a < b ? a : b; }
 inline F4 Max4(F4 a, F4 b) { return a > b ? a : b; }
 
+static_assert(BinnedSahConfig::kMaxBins <= 256, "bins are noted in a byte");
 static_assert(sizeof(BBox) == 24 && offsetof(BBox, max) == 12, "BBox must be 6 packed floats");
 static_assert(sizeof(Vec3) == 12, "Vec3 must be 3 packed floats");
 
@@ -204,8 +205,13 @@ struct Bounds2 {
 class Builder {
  public:
   Builder(std::span<const BBox> boxes, std::span<const Vec3> centroids,
-          const BinnedSahConfig& config, uint32_t* prims, Bvh2Node* pool)
-      : boxes_(boxes), centroids_(centroids), config_(config), prims_(prims), pool_(pool) {}
+          const BinnedSahConfig& config, uint32_t* prims, uint8_t* bin_of, Bvh2Node* pool)
+      : boxes_(boxes),
+        centroids_(centroids),
+        config_(config),
+        prims_(prims),
+        bin_of_(bin_of),
+        pool_(pool) {}
 
   // Builds the subtree over prims_[begin, end) into node slots [slot, slot + 2 n - 1): a
   // binary tree over n primitives has at most 2 n - 1 nodes, so the left child over
@@ -247,7 +253,7 @@ class Builder {
         if (n <= config_.max_leaf_size && !(split_cost < leaf_cost)) {
           return MakeLeaf(node, begin, n, depth);
         }
-        mid = Partition(begin, end, mapping, sah.bin);
+        mid = Partition(begin, end, sah.bin);
         LANES_CHECK(mid - begin == sah.left.count);
         left = {sah.left.box, sah.left.centroid};
         right = {sah.right.box, sah.right.centroid};
@@ -298,7 +304,8 @@ class Builder {
     return true;
   }
 
-  // Adds primitive prims_[i] to its bin, prefetching the one kPrefetchAhead behind it.
+  // Adds primitive prims_[i] to its bin and notes the bin for Partition(), prefetching the
+  // one kPrefetchAhead behind it.
   template <int kAxis>
   void BinOne(uint32_t i, uint32_t end, const BinMapping& mapping, Bin* bins) const {
     if (i + kPrefetchAhead < end) {
@@ -308,7 +315,9 @@ class Builder {
     }
     const uint32_t p = prims_[i];
     const F4 c = LoadVec3(centroids_[p]);
-    bins[mapping(c[kAxis])].Add(boxes_[p], c);
+    const int bin = mapping(c[kAxis]);
+    bin_of_[i] = uint8_t(bin);
+    bins[bin].Add(boxes_[p], c);
   }
 
   // Neighbouring primitives mostly fall into the same bin (meshes come in scan order and
@@ -400,22 +409,19 @@ class Builder {
   // Lomuto: every index is swapped with the first right-side one and the boundary moves by
   // the comparison's result. Below the top levels the side an index goes to is close to
   // random, and a mispredicted branch per index (Hoare's scans) cost a third of the build.
-  template <int kAxis>
-  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping, int split_bin) const {
+  // The side comes from the bin the binning noted per position (Lomuto reads each position
+  // before it writes it), not from the centroid again: a byte read in order instead of a
+  // gather and the mapping's arithmetic.
+  uint32_t Partition(uint32_t begin, uint32_t end, int split_bin) const {
     uint32_t* store = prims_ + begin;
     for (uint32_t i = begin; i < end; ++i) {
-      if (i + kPrefetchAhead < end) __builtin_prefetch(&centroids_[prims_[i + kPrefetchAhead]]);
       const uint32_t p = prims_[i];
-      const bool left = mapping(centroids_[p][kAxis]) <= split_bin;
+      const bool left = bin_of_[i] <= split_bin;
       prims_[i] = *store;
       *store = p;
       store += left;
     }
     return uint32_t(store - prims_);
-  }
-  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping, int split_bin) const {
-    return WithAxis(mapping.axis,
-                    [&](auto axis) { return Partition<axis()>(begin, end, mapping, split_bin); });
   }
 
   // Object median along the longest centroid axis (ties broken by primitive index, so the
@@ -446,7 +452,8 @@ class Builder {
   std::span<const BBox> boxes_;
   std::span<const Vec3> centroids_;
   const BinnedSahConfig& config_;
-  uint32_t* prims_;  // the one shared index array, partitioned in place
+  uint32_t* prims_;   // the one shared index array, partitioned in place
+  uint8_t* bin_of_;   // per position of prims_: the bin the last binning of it chose
   Bvh2Node* pool_;
 };
 
@@ -524,7 +531,8 @@ Bvh2 BuildBinnedSah(std::span<const BBox> boxes, std::span<const Vec3> centroids
 
   // Uninitialised: Build() writes every slot it uses, and only those are read.
   TreeVector<Bvh2Node> pool(2 * size_t(n) - 1);
-  Builder builder(boxes, centroids, config, prims, pool.data());
+  TreeVector<uint8_t> bin_of(n);
+  Builder builder(boxes, centroids, config, prims, bin_of.data(), pool.data());
   const SubtreeInfo info = builder.Build(0, 0, n, root, 0);
   LANES_CHECK(info.depth <= config.max_depth);
   bvh.max_depth = info.depth;
