@@ -25,10 +25,16 @@ constexpr uint32_t kParallelGrain = 16 * 1024;
 // How far ahead the loops that reach boxes and centroids through the index array prefetch
 // them: enough primitives to cover a cache miss.
 constexpr uint32_t kPrefetchAhead = 16;
+// Independent bin arrays the binning loop spreads primitives over, and the node size from
+// which that pays for clearing and merging the extra arrays.
+constexpr int kBinCopies = 4;
+constexpr uint32_t kBinCopiesFrom = 128;
 // Subtrees with more nodes than this are compacted as parallel tasks.
 constexpr uint32_t kCompactTaskNodes = 8 * 1024;
-// While building, an interior node's count holds this flag plus its left subtree's node count
-// (which Compact() needs); leaves hold their primitive count, at most max_leaf_size.
+// While building, an interior node above the task threshold has this flag plus its left
+// subtree's node count in its count (which Compact() needs). Interior nodes below it are
+// already in their final form (count 0, offset the right child's slot), leaves hold their
+// primitive count.
 constexpr uint32_t kInteriorFlag = 0x80000000u;
 
 // Levels a subtree of n primitives needs at least before leaves fit max_leaf: the depth
@@ -62,6 +68,7 @@ typedef double D2 __attribute__((vector_size(16)));
 inline F4 Min4(F4 a, F4 b) { return a < b ? a : b; }
 inline F4 Max4(F4 a, F4 b) { return a > b ? a : b; }
 
+static_assert(BinnedSahConfig::kMaxBins <= 256, "bins are noted in a byte");
 static_assert(sizeof(BBox) == 24 && offsetof(BBox, max) == 12, "BBox must be 6 packed floats");
 static_assert(sizeof(Vec3) == 12, "Vec3 must be 3 packed floats");
 
@@ -198,21 +205,31 @@ struct Bounds2 {
 class Builder {
  public:
   Builder(std::span<const BBox> boxes, std::span<const Vec3> centroids,
-          const BinnedSahConfig& config, uint32_t* prims, Bvh2Node* pool)
-      : boxes_(boxes), centroids_(centroids), config_(config), prims_(prims), pool_(pool) {}
+          const BinnedSahConfig& config, uint32_t* prims, uint8_t* bin_of, Bvh2Node* pool)
+      : boxes_(boxes),
+        centroids_(centroids),
+        config_(config),
+        prims_(prims),
+        bin_of_(bin_of),
+        pool_(pool) {}
 
   // Builds the subtree over prims_[begin, end) into node slots [slot, slot + 2 n - 1): a
   // binary tree over n primitives has at most 2 n - 1 nodes, so the left child over
   // [begin, mid) gets [slot + 1, slot + 2 (mid - begin)) and the right child the rest. For
   // the root (slot 0) that is the [2 b, 2 e - 1) ownership rule. Siblings never share a slot
   // and no atomic node counter is needed, which makes the tree thread-count independent.
+  // Where the children are built one after the other (no tasks), the right one starts right
+  // after the left one's nodes instead: such a subtree is dense and depth-first in its slots
+  // already, and Compact() moves it as one block.
   SubtreeInfo Build(uint32_t slot, uint32_t begin, uint32_t end, const Bounds2& bounds, int depth) {
     const uint32_t n = end - begin;
     Bvh2Node& node = pool_[slot];
     node.SetBounds(bounds.box.ToBBox());
     // The depth bound is what keeps traversal stacks from overflowing, so it wins over the
     // leaf size (which only gives way for more than max_leaf_size * 2^max_depth primitives).
-    if (n == 1 || depth >= config_.max_depth) return MakeLeaf(node, begin, n, depth);
+    if (n == 1 || n <= config_.leaf_threshold || depth >= config_.max_depth) {
+      return MakeLeaf(node, begin, n, depth);
+    }
 
     // Keep enough levels in reserve for halving splits to reach max_leaf_size before
     // max_depth: SAH splits can peel off one primitive at a time (e.g. exponentially spaced
@@ -236,7 +253,7 @@ class Builder {
         if (n <= config_.max_leaf_size && !(split_cost < leaf_cost)) {
           return MakeLeaf(node, begin, n, depth);
         }
-        mid = Partition(begin, end, mapping, sah.bin);
+        mid = Partition(begin, end, sah.bin);
         LANES_CHECK(mid - begin == sah.left.count);
         left = {sah.left.box, sah.left.centroid};
         right = {sah.right.box, sah.right.centroid};
@@ -249,19 +266,22 @@ class Builder {
       mid = MedianSplit(begin, end, bounds.centroid, &left, &right);
     }
 
-    const uint32_t right_slot = slot + 2 * (mid - begin);
     SubtreeInfo l, r;
     if (n > config_.task_threshold) {
+      const uint32_t right_slot = slot + 2 * (mid - begin);
       tbb::task_group group;
       group.run([&] { l = Build(slot + 1, begin, mid, left, depth + 1); });
       r = Build(right_slot, mid, end, right, depth + 1);
       group.wait();
+      node.offset = right_slot;  // until Compact() renumbers it
+      node.count = kInteriorFlag | l.nodes;
     } else {
       l = Build(slot + 1, begin, mid, left, depth + 1);
+      const uint32_t right_slot = slot + 1 + l.nodes;
       r = Build(right_slot, mid, end, right, depth + 1);
+      node.offset = right_slot;  // Compact() shifts it with its block
+      node.count = 0;
     }
-    node.offset = right_slot;  // until Compact() renumbers it
-    node.count = kInteriorFlag | l.nodes;
     return {1 + l.nodes + r.nodes, std::max(l.depth, r.depth)};
   }
 
@@ -284,18 +304,44 @@ class Builder {
     return true;
   }
 
+  // Adds primitive prims_[i] to its bin and notes the bin for Partition(), prefetching the
+  // one kPrefetchAhead behind it.
+  template <int kAxis>
+  void BinOne(uint32_t i, uint32_t end, const BinMapping& mapping, Bin* bins) const {
+    if (i + kPrefetchAhead < end) {
+      const uint32_t q = prims_[i + kPrefetchAhead];
+      __builtin_prefetch(&boxes_[q]);
+      __builtin_prefetch(&centroids_[q]);
+    }
+    const uint32_t p = prims_[i];
+    const F4 c = LoadVec3(centroids_[p]);
+    const int bin = mapping(c[kAxis]);
+    bin_of_[i] = uint8_t(bin);
+    bins[bin].Add(boxes_[p], c);
+  }
+
+  // Neighbouring primitives mostly fall into the same bin (meshes come in scan order and
+  // partitioning keeps it), and each update of a bin waits for the previous one's store. Over
+  // kBinCopies bin arrays, primitive by primitive in turn, those chains run side by side; the
+  // copies are merged after (exactly: min, max and counts do not depend on order).
   template <int kAxis>
   void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
-    for (uint32_t i = begin; i < end; ++i) {
-      if (i + kPrefetchAhead < end) {
-        const uint32_t q = prims_[i + kPrefetchAhead];
-        __builtin_prefetch(&boxes_[q]);
-        __builtin_prefetch(&centroids_[q]);
-      }
-      const uint32_t p = prims_[i];
-      const F4 c = LoadVec3(centroids_[p]);
-      bins[mapping(c[kAxis])].Add(boxes_[p], c);
+    if (end - begin < kBinCopiesFrom) {
+      for (uint32_t i = begin; i < end; ++i) BinOne<kAxis>(i, end, mapping, bins);
+      return;
     }
+    const int bin_count = mapping.last + 1;
+    Bin extra[kBinCopies - 1][BinnedSahConfig::kMaxBins];
+    for (auto& copy : extra)
+      for (int b = 0; b < bin_count; ++b) copy[b].Clear();
+    uint32_t i = begin;
+    for (; i + kBinCopies <= end; i += kBinCopies) {
+      BinOne<kAxis>(i, end, mapping, bins);
+      for (int k = 1; k < kBinCopies; ++k) BinOne<kAxis>(i + k, end, mapping, extra[k - 1]);
+    }
+    for (; i < end; ++i) BinOne<kAxis>(i, end, mapping, bins);
+    for (const auto& copy : extra)
+      for (int b = 0; b < bin_count; ++b) bins[b].Merge(copy[b]);
   }
   void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
     WithAxis(mapping.axis, [&](auto axis) { BinRange<axis()>(begin, end, mapping, bins); });
@@ -363,22 +409,19 @@ class Builder {
   // Lomuto: every index is swapped with the first right-side one and the boundary moves by
   // the comparison's result. Below the top levels the side an index goes to is close to
   // random, and a mispredicted branch per index (Hoare's scans) cost a third of the build.
-  template <int kAxis>
-  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping, int split_bin) const {
+  // The side comes from the bin the binning noted per position (Lomuto reads each position
+  // before it writes it), not from the centroid again: a byte read in order instead of a
+  // gather and the mapping's arithmetic.
+  uint32_t Partition(uint32_t begin, uint32_t end, int split_bin) const {
     uint32_t* store = prims_ + begin;
     for (uint32_t i = begin; i < end; ++i) {
-      if (i + kPrefetchAhead < end) __builtin_prefetch(&centroids_[prims_[i + kPrefetchAhead]]);
       const uint32_t p = prims_[i];
-      const bool left = mapping(centroids_[p][kAxis]) <= split_bin;
+      const bool left = bin_of_[i] <= split_bin;
       prims_[i] = *store;
       *store = p;
       store += left;
     }
     return uint32_t(store - prims_);
-  }
-  uint32_t Partition(uint32_t begin, uint32_t end, const BinMapping& mapping, int split_bin) const {
-    return WithAxis(mapping.axis,
-                    [&](auto axis) { return Partition<axis()>(begin, end, mapping, split_bin); });
   }
 
   // Object median along the longest centroid axis (ties broken by primitive index, so the
@@ -409,7 +452,8 @@ class Builder {
   std::span<const BBox> boxes_;
   std::span<const Vec3> centroids_;
   const BinnedSahConfig& config_;
-  uint32_t* prims_;  // the one shared index array, partitioned in place
+  uint32_t* prims_;   // the one shared index array, partitioned in place
+  uint8_t* bin_of_;   // per position of prims_: the bin the last binning of it chose
   Bvh2Node* pool_;
 };
 
@@ -421,7 +465,17 @@ void Compact(const Bvh2Node* pool, Bvh2Node* dense, uint32_t slot, uint32_t dst,
   while (true) {
     Bvh2Node node = pool[slot];
     if (!(node.count & kInteriorFlag)) {
-      dense[dst] = node;
+      if (node.count > 0) {  // a leaf
+        dense[dst] = node;
+        return;
+      }
+      // A subtree built without tasks: already dense, only its offsets move.
+      const uint32_t shift = dst - slot;  // modulo 2^32, like the sums it is added to
+      for (uint32_t k = 0; k < subtree_nodes; ++k) {
+        Bvh2Node d = pool[slot + k];
+        if (d.count == 0) d.offset += shift;
+        dense[dst + k] = d;
+      }
       return;
     }
     const uint32_t left_nodes = node.count & ~kInteriorFlag;
@@ -477,7 +531,8 @@ Bvh2 BuildBinnedSah(std::span<const BBox> boxes, std::span<const Vec3> centroids
 
   // Uninitialised: Build() writes every slot it uses, and only those are read.
   TreeVector<Bvh2Node> pool(2 * size_t(n) - 1);
-  Builder builder(boxes, centroids, config, prims, pool.data());
+  TreeVector<uint8_t> bin_of(n);
+  Builder builder(boxes, centroids, config, prims, bin_of.data(), pool.data());
   const SubtreeInfo info = builder.Build(0, 0, n, root, 0);
   LANES_CHECK(info.depth <= config.max_depth);
   bvh.max_depth = info.depth;

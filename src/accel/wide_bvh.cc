@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,14 +42,98 @@ void FillNeverHit(TriBlock* first, uint32_t blocks) {
   }
 }
 
-template <int N>
+// Where the collapse reads triangle j of the leaf order: its nine corner coordinates (v0,
+// v1, v2, each x y z) and its global id. Either a LeafTriangles copy...
+class PackedCorners {
+ public:
+  explicit PackedCorners(const LeafTriangles& tris) : tris_(tris) {}
+  size_t size() const { return tris_.size(); }
+  void Get(uint32_t j, float corner[9], uint32_t* prim) const {
+    const float c[9] = {tris_.v0x[j], tris_.v0y[j], tris_.v0z[j], tris_.v1x[j], tris_.v1y[j],
+                        tris_.v1z[j], tris_.v2x[j], tris_.v2y[j], tris_.v2z[j]};
+    std::memcpy(corner, c, sizeof(c));
+    *prim = tris_.prim[j];
+  }
+  // Already sequential in leaf order: nothing to fetch ahead.
+  void PrefetchIndices(uint32_t) const {}
+  void PrefetchCorners(uint32_t) const {}
+
+ private:
+  const LeafTriangles& tris_;
+};
+
+// ...or the meshes themselves through the tree's primitive order, which saves writing and
+// reading back a leaf-ordered copy of every triangle.
+class MeshCorners {
+ public:
+  MeshCorners(std::span<const MeshSoA* const> meshes, std::span<const uint32_t> offsets,
+              std::span<const uint32_t> order)
+      : meshes_(meshes), offsets_(offsets), order_(order) {}
+  size_t size() const { return order_.size(); }
+  void Get(uint32_t j, float corner[9], uint32_t* prim) const {
+    const uint32_t global = order_[j];
+    const size_t k = MeshOf(global);
+    const MeshSoA& mesh = *meshes_[k];
+    const uint32_t local = global - offsets_[k];
+    const uint32_t v[3] = {mesh.i0[local], mesh.i1[local], mesh.i2[local]};
+    for (int c = 0; c < 3; ++c) {
+      corner[3 * c + 0] = mesh.px[v[c]];
+      corner[3 * c + 1] = mesh.py[v[c]];
+      corner[3 * c + 2] = mesh.pz[v[c]];
+    }
+    *prim = global;
+  }
+  // Fetching ahead for Get(j): first the corner indices, later (once those have arrived)
+  // the corners themselves.
+  void PrefetchIndices(uint32_t j) const {
+    const uint32_t global = order_[j];
+    const size_t k = MeshOf(global);
+    const uint32_t local = global - offsets_[k];
+    const MeshSoA& mesh = *meshes_[k];
+    __builtin_prefetch(&mesh.i0[local]);
+    __builtin_prefetch(&mesh.i1[local]);
+    __builtin_prefetch(&mesh.i2[local]);
+  }
+  void PrefetchCorners(uint32_t j) const {
+    const uint32_t global = order_[j];
+    const size_t k = MeshOf(global);
+    const uint32_t local = global - offsets_[k];
+    const MeshSoA& mesh = *meshes_[k];
+    for (const uint32_t v : {mesh.i0[local], mesh.i1[local], mesh.i2[local]}) {
+      __builtin_prefetch(&mesh.px[v]);
+      __builtin_prefetch(&mesh.py[v]);
+      __builtin_prefetch(&mesh.pz[v]);
+    }
+  }
+
+ private:
+  // The mesh whose range holds `global`: the last offset <= global (upper_bound skips the
+  // empty meshes that share an offset with the next one).
+  size_t MeshOf(uint32_t global) const {
+    if (meshes_.size() == 1) return 0;
+    return size_t(std::upper_bound(offsets_.begin(), offsets_.end(), global) - offsets_.begin()) -
+           1;
+  }
+
+  std::span<const MeshSoA* const> meshes_;
+  std::span<const uint32_t> offsets_;
+  std::span<const uint32_t> order_;
+};
+
+template <int N, typename Corners>
 class Collapser {
  public:
-  Collapser(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options)
+  Collapser(const Bvh2& bvh, const Corners& tris, const CollapseOptions& options)
       : bvh_(bvh), tris_(tris), merge_(options.merge_leaf_triangles) {}
 
   void Run(WideBvh* out) {
     if (!bvh_.nodes.empty()) {
+      // A wide node takes at least one binary interior node and a wide leaf at least one
+      // binary leaf (bar the rare oversized leaves SplitLeaf cuts up), so neither array
+      // reallocates: growing by doubling copied them and faulted in fresh pages each time.
+      // Only the part that is written becomes resident.
+      nodes_.reserve(bvh_.nodes.size() / 2 + 1);
+      leaves_.reserve(bvh_.nodes.size() / 2 + 1);
       ComputeSubtrees();
       root_area_ = HalfArea(bvh_.nodes[0]);
       if (LeafLike(0)) {
@@ -110,26 +195,31 @@ class Collapser {
   void FillNode(uint32_t b, uint32_t index, int depth) {
     cost_ += HalfArea(bvh_.nodes[b]);  // traversal cost 1 per wide node
     uint32_t children[N];
+    // Each child's area, or -1 for one that cannot be opened: computed once per child,
+    // not once per child and round (a 16-wide node has up to 14 rounds).
+    double area[N];
     int n = 0;
-    children[n++] = b + 1;
-    children[n++] = bvh_.nodes[b].offset;
+    const auto add = [&](int k, uint32_t c) {
+      children[k] = c;
+      area[k] = LeafLike(c) ? -1.0 : HalfArea(bvh_.nodes[c]);
+    };
+    add(n++, b + 1);
+    add(n++, bvh_.nodes[b].offset);
     // Open the largest child until the node is full (the larger a box, the likelier a ray
     // enters it, and so the more a visit saved by pulling its children up is worth).
     while (n < N) {
       int best = -1;
       double best_area = -1.0;
       for (int k = 0; k < n; ++k) {
-        if (LeafLike(children[k])) continue;
-        const double area = HalfArea(bvh_.nodes[children[k]]);
-        if (area > best_area) {
-          best_area = area;
+        if (area[k] > best_area) {
+          best_area = area[k];
           best = k;
         }
       }
       if (best < 0) break;
       const uint32_t opened = children[best];
-      children[best] = opened + 1;
-      children[n++] = bvh_.nodes[opened].offset;
+      add(best, opened + 1);
+      add(n++, bvh_.nodes[opened].offset);
     }
 
     WideNode<N> node;
@@ -216,9 +306,9 @@ class Collapser {
       const uint32_t n = std::min(part, first + count - begin);
       float plo[3] = {kInf, kInf, kInf}, phi[3] = {-kInf, -kInf, -kInf};
       for (uint32_t t = begin; t < begin + n; ++t) {
-        const float p[3][3] = {{tris_.v0x[t], tris_.v0y[t], tris_.v0z[t]},
-                               {tris_.v1x[t], tris_.v1y[t], tris_.v1z[t]},
-                               {tris_.v2x[t], tris_.v2y[t], tris_.v2z[t]}};
+        float p[3][3];
+        uint32_t prim;
+        tris_.Get(t, &p[0][0], &prim);
         bool finite = true;
         for (const auto& c : p)
           for (float x : c) finite = finite && std::isfinite(x);
@@ -247,6 +337,19 @@ class Collapser {
     tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves_.size(), 1024),
                       [&](const tbb::blocked_range<size_t>& range) {
                         for (size_t i = range.begin(); i < range.end(); ++i) {
+                          // Two leaves ahead the triangles' corner indices are fetched, one
+                          // leaf ahead their vertices: a leaf's gathers otherwise wait on
+                          // one cache miss after another.
+                          if (i + 2 < range.end()) {
+                            const PendingLeaf& next = leaves_[i + 2];
+                            for (uint32_t j = 0; j < next.count; ++j)
+                              tris_.PrefetchIndices(next.first + j);
+                          }
+                          if (i + 1 < range.end()) {
+                            const PendingLeaf& next = leaves_[i + 1];
+                            for (uint32_t j = 0; j < next.count; ++j)
+                              tris_.PrefetchCorners(next.first + j);
+                          }
                           const PendingLeaf& leaf = leaves_[i];
                           const uint32_t units = (leaf.count + kTriBlockSize - 1) / kTriBlockSize;
                           const uint32_t width = units * kTriBlockSize;
@@ -254,12 +357,11 @@ class Collapser {
                           float* rows = (*blocks)[leaf.block].data;
                           for (uint32_t j = 0; j < leaf.count; ++j) {
                             const uint32_t t = leaf.first + j;
-                            const float corner[9] = {tris_.v0x[t], tris_.v0y[t], tris_.v0z[t],
-                                                     tris_.v1x[t], tris_.v1y[t], tris_.v1z[t],
-                                                     tris_.v2x[t], tris_.v2y[t], tris_.v2z[t]};
+                            float corner[9];
+                            uint32_t prim;
+                            tris_.Get(t, corner, &prim);
                             for (int r = 0; r < 9; ++r) rows[r * width + j] = corner[r];
-                            std::memcpy(rows + kPrimRow * width + j, &tris_.prim[t],
-                                        sizeof(uint32_t));
+                            std::memcpy(rows + kPrimRow * width + j, &prim, sizeof(prim));
                           }
                         }
                       });
@@ -270,12 +372,12 @@ class Collapser {
   };
 
   const Bvh2& bvh_;
-  const LeafTriangles& tris_;
+  const Corners& tris_;
   const uint32_t merge_;
   std::vector<uint32_t> first_, count_;
   std::vector<uint8_t> contiguous_;
   TreeVector<WideNode<N>> nodes_;
-  std::vector<PendingLeaf> leaves_;
+  TreeVector<PendingLeaf> leaves_;
   uint32_t block_count_ = 1;  // unit 0: the never-hit block
   uint32_t root_ = kEmptyChild;
   uint64_t leaf_count_ = 0, leaf_triangles_ = 0;
@@ -283,26 +385,38 @@ class Collapser {
   double cost_ = 0, root_area_ = 0;
 };
 
-}  // namespace
-
-WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options) {
+template <typename Corners>
+WideBvh Collapse(const Bvh2& bvh, const Corners& tris, const CollapseOptions& options) {
   LANES_CHECK(options.merge_leaf_triangles >= 1 &&
               options.merge_leaf_triangles <= kMaxLeafTriangles);
   WideBvh out;
   switch (options.width) {
     case 4:
-      Collapser<4>(bvh, tris, options).Run(&out);
+      Collapser<4, Corners>(bvh, tris, options).Run(&out);
       break;
     case 8:
-      Collapser<8>(bvh, tris, options).Run(&out);
+      Collapser<8, Corners>(bvh, tris, options).Run(&out);
       break;
     case 16:
-      Collapser<16>(bvh, tris, options).Run(&out);
+      Collapser<16, Corners>(bvh, tris, options).Run(&out);
       break;
     default:
       LANES_CHECK(false && "wide BVH width must be 4, 8 or 16");
   }
   return out;
+}
+
+}  // namespace
+
+WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options) {
+  return Collapse(bvh, PackedCorners(tris), options);
+}
+
+WideBvh CollapseBvh(const Bvh2& bvh, std::span<const MeshSoA* const> meshes,
+                    std::span<const uint32_t> offsets, const CollapseOptions& options) {
+  LANES_CHECK(offsets.size() == meshes.size() + 1);
+  LANES_CHECK(bvh.prim_indices.size() == offsets.back());
+  return Collapse(bvh, MeshCorners(meshes, offsets, bvh.prim_indices), options);
 }
 
 void FillWideBvhStats(const WideBvh& wide, BvhStats* stats) {
