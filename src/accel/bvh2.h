@@ -10,11 +10,8 @@
 #include <utility>
 #include <vector>
 
-#if defined(__linux__)
-#include <sys/mman.h>
-#endif
-
 #include "core/bbox.h"
+#include "core/huge_pages.h"
 
 namespace lanes {
 
@@ -70,10 +67,7 @@ struct TreeAllocator {
     const size_t rounded = std::max<size_t>(align, (bytes + align - 1) / align * align);
     void* p = std::aligned_alloc(align, rounded);
     if (p == nullptr) throw std::bad_alloc();
-#if defined(MADV_HUGEPAGE)
-    // Advice only: where THP is off this fails harmlessly and 4 KiB pages are used.
-    if (align == kHugePage) madvise(p, rounded, MADV_HUGEPAGE);
-#endif
+    if (align == kHugePage) AdviseHugePages(p, rounded);
     return static_cast<T*>(p);
   }
   void deallocate(T* p, size_t) { std::free(p); }
