@@ -33,6 +33,7 @@ void BuildLanes(benchmark::State& state, const MeshSpec& spec, int bvh_width, in
     {
       const Accel accel = Accel::Build(list, AccelOptions{bvh_width});
       built_width = accel.stats().bvh_width;
+      state.counters["bytes_per_tri"] = double(accel.stats().bvh_bytes) / double(mesh.TriangleCount());
       TraceResults results;
       TracePass(accel, work, TraceKernel::kAuto, &results);
       const CheckResult check = CheckTrace(work, results, reference);
@@ -74,6 +75,7 @@ void BuildEmbree(benchmark::State& state, const MeshSpec& spec, int threads) {
     {
       EmbreeScene scene(device, mesh);
       scene.Commit();
+      state.counters["bytes_per_tri"] = double(scene.bvh_bytes()) / double(mesh.TriangleCount());
       TraceResults results;
       EmbreeTracePass(scene, work, 1, &results);
       const CheckResult check = CheckHits(

@@ -154,6 +154,12 @@ EmbreeDevice::EmbreeDevice(int threads) {
   device_ = rtcNewDevice(config.c_str());
   if (!device_) throw Error("cannot create an Embree device (" + config + ")");
   rtcSetDeviceErrorFunction(device_, OnEmbreeError, nullptr);
+  rtcSetDeviceMemoryMonitorFunction(device_, &EmbreeDevice::OnMemory, this);
+}
+
+bool EmbreeDevice::OnMemory(void* device, ssize_t bytes, bool) {
+  static_cast<EmbreeDevice*>(device)->allocated_ += int64_t(bytes);
+  return true;  // never refuse an allocation
 }
 
 EmbreeDevice::~EmbreeDevice() { rtcReleaseDevice(device_); }
@@ -171,7 +177,7 @@ std::string EmbreeDevice::Describe() const {
   return buf;
 }
 
-EmbreeScene::EmbreeScene(const EmbreeDevice& device, const MeshSoA& mesh) : device_(device.get()) {
+EmbreeScene::EmbreeScene(const EmbreeDevice& device, const MeshSoA& mesh) : owner_(device), device_(device.get()) {
   scene_ = rtcNewScene(device_);
   if (!scene_) throw Error("cannot create an Embree scene");
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_MEDIUM);
@@ -205,9 +211,11 @@ EmbreeScene::EmbreeScene(const EmbreeDevice& device, const MeshSoA& mesh) : devi
 EmbreeScene::~EmbreeScene() { rtcReleaseScene(scene_); }
 
 double EmbreeScene::Commit() {
+  const int64_t before = owner_.allocated_bytes();
   const auto start = std::chrono::steady_clock::now();
   rtcCommitScene(scene_);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  bvh_bytes_ = owner_.allocated_bytes() - before;
   const RTCError error = rtcGetDeviceError(device_);
   if (error != RTC_ERROR_NONE) throw Error("Embree commit failed with error " + std::to_string(int(error)));
   return ms;

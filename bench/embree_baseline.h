@@ -8,6 +8,8 @@
 
 #include <embree3/rtcore.h>
 
+#include <atomic>
+#include <cstdint>
 #include <string>
 
 #include "geometry/mesh_soa.h"
@@ -39,9 +41,13 @@ class EmbreeDevice {
   RTCDevice get() const { return device_; }
   /// Version and the packet widths it has native kernels for, e.g. "Embree 3.13.5 (native 4/8/16)".
   std::string Describe() const;
+  /// Bytes Embree holds now, as its memory monitor reports allocations and frees.
+  int64_t allocated_bytes() const { return allocated_.load(); }
 
  private:
+  static bool OnMemory(void* device, ssize_t bytes, bool post);
   RTCDevice device_;
+  std::atomic<int64_t> allocated_{0};
 };
 
 /// One triangle geometry holding a copy of `mesh`, RTC_BUILD_QUALITY_MEDIUM, default scene
@@ -55,10 +61,15 @@ class EmbreeScene {
   /// Builds the BVH (rtcCommitScene); returns its wall time in ms. Throws Error on failure.
   double Commit();
   RTCScene get() const { return scene_; }
+  /// What the last Commit() left allocated: the BVH, its triangle leaves and whatever else
+  /// the build keeps (the mesh buffers were allocated before and do not count).
+  int64_t bvh_bytes() const { return bvh_bytes_; }
 
  private:
+  const EmbreeDevice& owner_;
   RTCDevice device_;
   RTCScene scene_;
+  int64_t bvh_bytes_ = 0;
 };
 
 /// One pass over every batch of `work` (batches in parallel, like lanes' TracePass) with
