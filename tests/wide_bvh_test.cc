@@ -209,7 +209,9 @@ TEST(WideBvhTest, LeafThresholdGivesTheSameWideTree) {
           sets.push_back(ids);
           return;
         }
-        const unsigned char* node = w.node_storage.data()->bytes + size_t(ref) * w.NodeBytes();
+        // From the storage's first byte, not through one line's array (UBSan flags that).
+        const unsigned char* node =
+            reinterpret_cast<const unsigned char*>(w.node_storage.data()) + size_t(ref) * w.NodeBytes();
         uint32_t child[16], count;
         std::memcpy(child, node + 24 * w.width, 4 * w.width);
         std::memcpy(&count, node + 28 * w.width, 4);
