@@ -1,8 +1,10 @@
 #include "fuzz/reference_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "accel/brute_force.h"
@@ -15,23 +17,105 @@ constexpr int kWidths[] = {2, 4, 8, 16};
 constexpr TraceKernel kKernels[] = {TraceKernel::kSingle,   TraceKernel::kPacket4, TraceKernel::kPacket8,
                                     TraceKernel::kPacket16, TraceKernel::kHybrid};
 
-/// A known limit, not a lost hit: where a hit's distance is below the smallest normal float,
-/// the triangle test's products underflow and it can report t = 0 for a triangle that the
-/// box test (exact there) places just outside [tnear, tfar]; brute force, which has no boxes,
-/// then reports a hit the BVH does not. The true intersection is outside the interval, so
-/// the BVH's miss is the better answer. (fuzz/regressions/ray_files/denormal_distance_*.)
-bool UnderflowedHit(const HitBatch& want, size_t i) {
-  return want.prim[i] != kInvalidPrim && std::fabs(want.t[i]) < std::numeric_limits<float>::min();
+/// Whether `ray` meets global triangle `prim` within [tnear, tfar] by a double-precision
+/// Moller-Trumbore test of the same float inputs: products of floats are nearly exact in
+/// double, so this is the geometry's answer up to about 1e-16 relative. A ray in the
+/// triangle's plane counts as missing it.
+bool HitsInDouble(std::span<const MeshSoA* const> meshes, uint32_t prim, const Ray& ray) {
+  for (const MeshSoA* m : meshes) {
+    if (prim >= m->TriangleCount()) {
+      prim -= uint32_t(m->TriangleCount());
+      continue;
+    }
+    const Vec3 a = m->Position(m->i0[prim]), b = m->Position(m->i1[prim]), c = m->Position(m->i2[prim]);
+    const double e1[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z};
+    const double e2[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
+    const double d[3] = {ray.direction.x, ray.direction.y, ray.direction.z};
+    const double o[3] = {double(ray.origin.x) - a.x, double(ray.origin.y) - a.y, double(ray.origin.z) - a.z};
+    auto cross = [](const double* x, const double* y, double* out) {
+      out[0] = x[1] * y[2] - x[2] * y[1], out[1] = x[2] * y[0] - x[0] * y[2], out[2] = x[0] * y[1] - x[1] * y[0];
+    };
+    auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+    double p[3], q[3];
+    cross(d, e2, p);
+    const double det = dot(e1, p);
+    if (det == 0 || !std::isfinite(det)) return false;
+    cross(o, e1, q);
+    const double u = dot(o, p) / det, v = dot(d, q) / det, t = dot(e2, q) / det;
+    return u >= 0 && v >= 0 && u + v <= 1 && t >= double(ray.tnear) && t <= double(ray.tfar);
+  }
+  return false;
 }
 
-bool SameClosest(const HitBatch& got, const HitBatch& want, size_t i) {
-  if (got.prim[i] == kInvalidPrim && UnderflowedHit(want, i)) return true;
+/// A known limit, not a lost hit: a hit brute force reports that the exact geometry does not
+/// have. The watertight test rounds to the coordinates' precision (and where t is below the
+/// smallest normal float its products underflow), so a ray starting within rounding of a
+/// face and moving away can "hit" it at t ~ 0, and a ray passing a hair outside an edge can
+/// hit at that edge. The box tests - node boxes, and for packets leaf-triangle boxes - are
+/// exact there and may cull such a triangle, and the BVH then answers with the next hit,
+/// which is the true one. (fuzz/regressions/ray_files/denormal_distance_*, underflow_*,
+/// rounding_hit_*.)
+bool ArtefactHit(std::span<const MeshSoA* const> meshes, const HitBatch& want, const RayBatch& rays, size_t i) {
+  if (want.prim[i] == kInvalidPrim) return false;
+  if (std::fabs(want.t[i]) < std::numeric_limits<float>::min()) return true;
+  return !HitsInDouble(meshes, want.prim[i], rays.Get(i));
+}
+
+/// For a ray whose closest hit is an artefact: the hits brute force finds after it, in
+/// order, up to and including the first that is not one (or a miss). The BVH may skip any
+/// run of artefacts, so each of these is an acceptable closest hit.
+struct ArtefactChain {
+  HitBatch next;                  ///< the later hits, one per entry
+  bool ends_in_miss = false;      ///< every hit of the ray is an artefact
+};
+
+ArtefactChain ChainAfter(std::span<const MeshSoA* const> meshes, const RayBatch& rays, const HitBatch& want, size_t i) {
+  ArtefactChain chain;
+  RayBatch one;
+  one.Resize(1);
+  one.Set(0, rays.Get(i));
+  HitBatch hit;
+  hit.Resize(1);
+  hit.t[0] = want.t[i], hit.u[0] = want.u[i], hit.v[0] = want.v[i], hit.prim[0] = want.prim[i];
+  // A few artefacts in a row at most (faces meeting near the origin).
+  for (int round = 0; round < 8; ++round) {
+    one.tnear[0] = std::nextafter(hit.t[0], std::numeric_limits<float>::infinity());
+    BruteForceIntersect(meshes, one, &hit);
+    if (hit.prim[0] == kInvalidPrim) {
+      chain.ends_in_miss = true;
+      break;
+    }
+    chain.next.t.push_back(hit.t[0]), chain.next.u.push_back(hit.u[0]), chain.next.v.push_back(hit.v[0]);
+    chain.next.prim.push_back(hit.prim[0]);
+    if (!ArtefactHit(meshes, hit, one, 0)) break;
+  }
+  return chain;
+}
+
+bool SameHit(const HitBatch& got, const HitBatch& want, size_t i) {
   if (got.prim[i] == want.prim[i]) {
     if (want.prim[i] == kInvalidPrim) return std::isinf(got.t[i]) && got.t[i] > 0;
     return got.t[i] == want.t[i] && got.u[i] == want.u[i] && got.v[i] == want.v[i];
   }
   return got.prim[i] != kInvalidPrim && want.prim[i] != kInvalidPrim &&
          std::fabs(got.t[i] - want.t[i]) <= 1e-6f * std::fabs(want.t[i]);
+}
+
+/// The closest hit matches brute force's, or - where that is an artefact - one of the hits
+/// after it that the BVH may have reached by skipping artefacts (a miss if all are).
+bool SameClosest(const HitBatch& got, const HitBatch& want, const ArtefactChain* chain, size_t i) {
+  if (SameHit(got, want, i)) return true;
+  if (chain == nullptr) return false;
+  if (got.prim[i] == kInvalidPrim) return chain->ends_in_miss;
+  HitBatch one;
+  one.t = {got.t[i]}, one.u = {got.u[i]}, one.v = {got.v[i]}, one.prim = {got.prim[i]};
+  for (size_t k = 0; k < chain->next.size(); ++k) {
+    HitBatch candidate;
+    candidate.t = {chain->next.t[k]}, candidate.u = {chain->next.u[k]}, candidate.v = {chain->next.v[k]};
+    candidate.prim = {chain->next.prim[k]};
+    if (SameHit(one, candidate, 0)) return true;
+  }
+  return false;
 }
 
 void Report(const char* query, int width, TraceKernel kernel, const RayBatch& rays, size_t i,
@@ -56,6 +140,9 @@ void ReferenceScene::Check(const RayBatch& rays) const {
   std::vector<uint8_t> want_occluded;
   BruteForceIntersect(meshes_, rays, &want_hits);
   BruteForceOccluded(meshes_, rays, &want_occluded);
+  std::vector<std::optional<ArtefactChain>> chains(rays.size());
+  for (size_t i = 0; i < rays.size(); ++i)
+    if (ArtefactHit(meshes_, want_hits, rays, i)) chains[i] = ChainAfter(meshes_, rays, want_hits, i);
   for (size_t w = 0; w < accels_.size(); ++w) {
     for (TraceKernel kernel : kKernels) {
       HitBatch hits;
@@ -64,11 +151,13 @@ void ReferenceScene::Check(const RayBatch& rays) const {
       accels_[w].Occluded(rays, &occluded, kernel);
       LANES_CHECK(hits.size() == rays.size() && occluded.size() == rays.size());
       for (size_t i = 0; i < rays.size(); ++i) {
-        if (!SameClosest(hits, want_hits, i)) {
+        const ArtefactChain* chain = chains[i] ? &*chains[i] : nullptr;
+        if (!SameClosest(hits, want_hits, chain, i)) {
           Report("closest-hit", kWidths[w], kernel, rays, i, hits, want_hits);
           LANES_CHECK(!"closest hit matches brute force");
         }
-        if (occluded[i] != want_occluded[i] && !(want_occluded[i] && !occluded[i] && UnderflowedHit(want_hits, i))) {
+        // Where every hit of the ray is an artefact, "not occluded" is right too.
+        if (occluded[i] != want_occluded[i] && !(chain && !occluded[i] && chain->ends_in_miss)) {
           Report("any-hit", kWidths[w], kernel, rays, i, hits, want_hits);
           LANES_CHECK(!"any-hit matches brute force");
         }
