@@ -47,6 +47,13 @@ bool HitsInDouble(std::span<const MeshSoA* const> meshes, uint32_t prim, const R
   return false;
 }
 
+/// One closest-hit answer.
+struct Hit {
+  float t, u, v;
+  uint32_t prim;
+};
+Hit HitOf(const HitBatch& hits, size_t i) { return {hits.t[i], hits.u[i], hits.v[i], hits.prim[i]}; }
+
 /// A known limit, not a lost hit: a hit brute force reports that the exact geometry does not
 /// have. The watertight test rounds to the coordinates' precision (and where t is below the
 /// smallest normal float its products underflow), so a ray starting within rounding of a
@@ -55,67 +62,56 @@ bool HitsInDouble(std::span<const MeshSoA* const> meshes, uint32_t prim, const R
 /// exact there and may cull such a triangle, and the BVH then answers with the next hit,
 /// which is the true one. (fuzz/regressions/ray_files/denormal_distance_*, underflow_*,
 /// rounding_hit_*.)
-bool ArtefactHit(std::span<const MeshSoA* const> meshes, const HitBatch& want, const RayBatch& rays, size_t i) {
-  if (want.prim[i] == kInvalidPrim) return false;
-  if (std::fabs(want.t[i]) < std::numeric_limits<float>::min()) return true;
-  return !HitsInDouble(meshes, want.prim[i], rays.Get(i));
+bool ArtefactHit(std::span<const MeshSoA* const> meshes, const Hit& hit, const Ray& ray) {
+  if (hit.prim == kInvalidPrim) return false;
+  if (std::fabs(hit.t) < std::numeric_limits<float>::min()) return true;
+  return !HitsInDouble(meshes, hit.prim, ray);
 }
 
 /// For a ray whose closest hit is an artefact: the hits brute force finds after it, in
 /// order, up to and including the first that is not one (or a miss). The BVH may skip any
 /// run of artefacts, so each of these is an acceptable closest hit.
 struct ArtefactChain {
-  HitBatch next;                  ///< the later hits, one per entry
-  bool ends_in_miss = false;      ///< every hit of the ray is an artefact
+  std::vector<Hit> next;
+  bool ends_in_miss = false;  ///< every hit of the ray is an artefact
 };
 
-ArtefactChain ChainAfter(std::span<const MeshSoA* const> meshes, const RayBatch& rays, const HitBatch& want, size_t i) {
+ArtefactChain ChainAfter(std::span<const MeshSoA* const> meshes, Ray ray, Hit hit) {
   ArtefactChain chain;
   RayBatch one;
   one.Resize(1);
-  one.Set(0, rays.Get(i));
-  HitBatch hit;
-  hit.Resize(1);
-  hit.t[0] = want.t[i], hit.u[0] = want.u[i], hit.v[0] = want.v[i], hit.prim[0] = want.prim[i];
+  HitBatch found;
   // A few artefacts in a row at most (faces meeting near the origin).
   for (int round = 0; round < 8; ++round) {
-    one.tnear[0] = std::nextafter(hit.t[0], std::numeric_limits<float>::infinity());
-    BruteForceIntersect(meshes, one, &hit);
-    if (hit.prim[0] == kInvalidPrim) {
+    ray.tnear = std::nextafter(hit.t, std::numeric_limits<float>::infinity());
+    one.Set(0, ray);
+    BruteForceIntersect(meshes, one, &found);
+    hit = HitOf(found, 0);
+    if (hit.prim == kInvalidPrim) {
       chain.ends_in_miss = true;
       break;
     }
-    chain.next.t.push_back(hit.t[0]), chain.next.u.push_back(hit.u[0]), chain.next.v.push_back(hit.v[0]);
-    chain.next.prim.push_back(hit.prim[0]);
-    if (!ArtefactHit(meshes, hit, one, 0)) break;
+    chain.next.push_back(hit);
+    if (!ArtefactHit(meshes, hit, ray)) break;
   }
   return chain;
 }
 
-bool SameHit(const HitBatch& got, const HitBatch& want, size_t i) {
-  if (got.prim[i] == want.prim[i]) {
-    if (want.prim[i] == kInvalidPrim) return std::isinf(got.t[i]) && got.t[i] > 0;
-    return got.t[i] == want.t[i] && got.u[i] == want.u[i] && got.v[i] == want.v[i];
+bool SameHit(const Hit& got, const Hit& want) {
+  if (got.prim == want.prim) {
+    if (want.prim == kInvalidPrim) return std::isinf(got.t) && got.t > 0;
+    return got.t == want.t && got.u == want.u && got.v == want.v;
   }
-  return got.prim[i] != kInvalidPrim && want.prim[i] != kInvalidPrim &&
-         std::fabs(got.t[i] - want.t[i]) <= 1e-6f * std::fabs(want.t[i]);
+  return got.prim != kInvalidPrim && want.prim != kInvalidPrim && std::fabs(got.t - want.t) <= 1e-6f * std::fabs(want.t);
 }
 
 /// The closest hit matches brute force's, or - where that is an artefact - one of the hits
 /// after it that the BVH may have reached by skipping artefacts (a miss if all are).
-bool SameClosest(const HitBatch& got, const HitBatch& want, const ArtefactChain* chain, size_t i) {
-  if (SameHit(got, want, i)) return true;
+bool SameClosest(const Hit& got, const Hit& want, const ArtefactChain* chain) {
+  if (SameHit(got, want)) return true;
   if (chain == nullptr) return false;
-  if (got.prim[i] == kInvalidPrim) return chain->ends_in_miss;
-  HitBatch one;
-  one.t = {got.t[i]}, one.u = {got.u[i]}, one.v = {got.v[i]}, one.prim = {got.prim[i]};
-  for (size_t k = 0; k < chain->next.size(); ++k) {
-    HitBatch candidate;
-    candidate.t = {chain->next.t[k]}, candidate.u = {chain->next.u[k]}, candidate.v = {chain->next.v[k]};
-    candidate.prim = {chain->next.prim[k]};
-    if (SameHit(one, candidate, 0)) return true;
-  }
-  return false;
+  if (got.prim == kInvalidPrim) return chain->ends_in_miss;
+  return std::any_of(chain->next.begin(), chain->next.end(), [&](const Hit& h) { return SameHit(got, h); });
 }
 
 void Report(const char* query, int width, TraceKernel kernel, const RayBatch& rays, size_t i,
@@ -142,7 +138,8 @@ void ReferenceScene::Check(const RayBatch& rays) const {
   BruteForceOccluded(meshes_, rays, &want_occluded);
   std::vector<std::optional<ArtefactChain>> chains(rays.size());
   for (size_t i = 0; i < rays.size(); ++i)
-    if (ArtefactHit(meshes_, want_hits, rays, i)) chains[i] = ChainAfter(meshes_, rays, want_hits, i);
+    if (ArtefactHit(meshes_, HitOf(want_hits, i), rays.Get(i)))
+      chains[i] = ChainAfter(meshes_, rays.Get(i), HitOf(want_hits, i));
   for (size_t w = 0; w < accels_.size(); ++w) {
     for (TraceKernel kernel : kKernels) {
       HitBatch hits;
@@ -152,7 +149,7 @@ void ReferenceScene::Check(const RayBatch& rays) const {
       LANES_CHECK(hits.size() == rays.size() && occluded.size() == rays.size());
       for (size_t i = 0; i < rays.size(); ++i) {
         const ArtefactChain* chain = chains[i] ? &*chains[i] : nullptr;
-        if (!SameClosest(hits, want_hits, chain, i)) {
+        if (!SameClosest(HitOf(hits, i), HitOf(want_hits, i), chain)) {
           Report("closest-hit", kWidths[w], kernel, rays, i, hits, want_hits);
           LANES_CHECK(!"closest hit matches brute force");
         }

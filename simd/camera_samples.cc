@@ -63,8 +63,8 @@ void SamplesBatch(const CameraSampleRequest& q, Vec2* positions, Pcg32* rngs) {
     Pcg32* const out_rngs = rngs + p * q.count;
     size_t s = 0;
     for (; s + lanes <= q.count; s += lanes) {
-      // Pcg32(pixel_state, mix ^ pixel): inc, then one step from 0 (state = inc), the seed
-      // added, one more step; then the two NextFloat calls.
+      // SampleRngFromMix's Pcg32(pixel_state, mix ^ pixel): inc, then one step from 0
+      // (state = inc), the seed added, one more step; then the two NextFloat calls.
       const VU inc = hn::Or(hn::ShiftLeft<1>(hn::Xor(hn::LoadU(du, q.sample_mix + s), pixel)), one);
       const VU seeded = hn::Add(MulLow64(du, hn::Add(inc, state0), multiplier), inc);
       const VU second = hn::Add(MulLow64(du, seeded, multiplier), inc);
@@ -74,7 +74,7 @@ void SamplesBatch(const CameraSampleRequest& q, Vec2* positions, Pcg32* rngs) {
       hn::StoreInterleaved2(final_state, inc, du, reinterpret_cast<uint64_t*>(out_rngs + s));
     }
     for (; s < q.count; ++s) {  // the tail, as the scalar loop does it
-      Pcg32 rng(q.pixel_state[p], q.sample_mix[s] ^ q.pixel_index[p]);
+      Pcg32 rng = SampleRngFromMix(q.pixel_state[p], q.pixel_index[p], q.sample_mix[s]);
       const float ox = rng.NextFloat(), oy = rng.NextFloat();
       out_positions[s] = Vec2(q.x[p] + ox, q.y[p] + oy);
       out_rngs[s] = rng;

@@ -55,9 +55,15 @@ inline uint64_t PixelRngState(uint64_t seed, uint64_t pixel_index) {
 /// many pixels' samples.
 inline uint64_t SampleStreamMix(uint64_t sample_index) { return MixBits(sample_index); }
 
+/// SampleRngForPixel given sample_mix = SampleStreamMix(sample_index) (simd/camera_samples.cc
+/// computes the same seeding in vector lanes).
+inline Pcg32 SampleRngFromMix(uint64_t pixel_state, uint64_t pixel_index, uint64_t sample_mix) {
+  return Pcg32(pixel_state, sample_mix ^ pixel_index);
+}
+
 /// SampleRng(seed, pixel_index, sample_index) given pixel_state = PixelRngState(seed, pixel_index).
 inline Pcg32 SampleRngForPixel(uint64_t pixel_state, uint64_t pixel_index, uint64_t sample_index) {
-  return Pcg32(pixel_state, SampleStreamMix(sample_index) ^ pixel_index);
+  return SampleRngFromMix(pixel_state, pixel_index, SampleStreamMix(sample_index));
 }
 
 /// The generator for one sample of one pixel under a user seed.
