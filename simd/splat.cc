@@ -41,18 +41,67 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> FloorToInt(D d, V x) {
   return hn::Add(i, hn::VecFromMask(di, hn::RebindMask(di, hn::Gt(hn::ConvertTo(d, i), x))));
 }
 
-// ReconstructionFilter::EvalTabulated of every lane of offset.
+// The filter's knots, ReconstructionFilter::EvalTabulated's table: in registers on targets of
+// 8 lanes or more (2 or 4 vectors per row, a lookup and a blend each), gathered from memory
+// on narrower ones. Zen 4 takes about 24 cycles for a 16-lane gather, and a sample needs
+// ten weights.
+template <class D>
+class FilterKnots {
+ public:
+  static constexpr int kLanes = int(hn::MaxLanes(D()));
+  static constexpr bool kInRegisters = kLanes >= 8;
+  static constexpr int kChunks = kInRegisters ? kSplatTableCells / kLanes : 1;
+
+  FilterKnots(D d, const SplatTarget& t) : base_ptr_(t.base), slope_ptr_(t.slope) {
+    if constexpr (kInRegisters) {
+      for (int c = 0; c < kChunks; ++c) {
+        base_[c] = hn::LoadU(d, t.base + c * kLanes);
+        slope_[c] = hn::LoadU(d, t.slope + c * kLanes);
+      }
+    }
+  }
+
+  // Knot rows at `cell` (every lane in 0 .. kSplatTableCells - 1).
+  template <class VI>
+  HWY_INLINE void Lookup(D d, VI cell, hn::Vec<D>* base, hn::Vec<D>* slope) const {
+    if constexpr (kInRegisters) {
+      const hn::RebindToSigned<D> di;
+      const auto index = hn::IndicesFromVec(d, hn::And(cell, hn::Set(di, kLanes - 1)));
+      *base = hn::TableLookupLanes(base_[0], index);
+      *slope = hn::TableLookupLanes(slope_[0], index);
+      for (int c = 1; c < kChunks; ++c) {
+        const auto upper = hn::RebindMask(d, hn::Gt(cell, hn::Set(di, c * kLanes - 1)));
+        *base = hn::IfThenElse(upper, hn::TableLookupLanes(base_[c], index), *base);
+        *slope = hn::IfThenElse(upper, hn::TableLookupLanes(slope_[c], index), *slope);
+      }
+    } else {
+      *base = hn::GatherIndex(d, base_ptr_, cell);
+      *slope = hn::GatherIndex(d, slope_ptr_, cell);
+    }
+  }
+
+ private:
+  const float* base_ptr_;
+  const float* slope_ptr_;
+  hn::Vec<D> base_[kChunks], slope_[kChunks];
+};
+
+// ReconstructionFilter::EvalTabulated of every lane of offset, with its float operations.
 template <class D, class V = hn::Vec<D>>
-HWY_INLINE V TabulatedWeight(D d, const SplatTarget& t, V offset) {
+HWY_INLINE V TabulatedWeight(D d, const FilterKnots<D>& knots, float table_scale, V offset) {
   const hn::RebindToSigned<D> di;
-  const auto cell = hn::ConvertTo(di, hn::Mul(hn::Abs(offset), hn::Set(d, t.table_scale)));
-  const auto weight = hn::GatherIndex(d, t.table, hn::Min(cell, hn::Set(di, t.table_size - 1)));
-  return hn::IfThenElseZero(hn::RebindMask(d, hn::Lt(cell, hn::Set(di, t.table_size))), weight);
+  const V u = hn::Mul(hn::Abs(offset), hn::Set(d, table_scale));
+  const auto inside = hn::Lt(u, hn::Set(d, float(kSplatTableCells)));  // false for NaN
+  const auto cell = hn::ConvertTo(di, hn::IfThenElseZero(inside, u));
+  V base, slope;
+  knots.Lookup(d, cell, &base, &slope);
+  const V weight = hn::Add(base, hn::Mul(hn::Sub(u, hn::ConvertTo(d, cell)), slope));
+  return hn::IfThenElseZero(inside, weight);
 }
 
 // Two passes over each group of Lanes(d) samples. The first, with the samples in the lanes,
 // finds their footprints and 1D weights and transposes them to records of 4 weights per
-// sample (the table lookups are gathers of distinct cells: no lane recomputes another's).
+// sample (the table lookups are per lane: no lane recomputes another's).
 // The second splats sample after sample, each footprint row as whole vectors of (r, g, b, w)
 // pixels from its first pixel on, the weights already in memory: reading a vector just
 // stored a float at a time would wait for those stores to retire.
@@ -87,6 +136,7 @@ void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radianc
   const auto half = hn::Set(d, 0.5f), radius = hn::Set(d, t.radius);
   const auto limit = hn::Set(d, 0x1p30f);
   const auto zero = hn::Zero(di);
+  const FilterKnots<hn::ScalableTag<float>> knots(d, t);
   for (size_t s0 = 0; s0 < count; s0 += kLanes) {
     const size_t n = std::min(size_t(kLanes), count - s0);
     const float* xy = &positions[s0].x;
@@ -123,12 +173,12 @@ void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radianc
     for (int rec = 0; rec < records; ++rec) {
       hn::Vec<decltype(d)> w[4];
       for (int j = 0; j < 4; ++j)
-        w[j] = 4 * rec + j >= span ? hn::Zero(d) : TabulatedWeight(d, t, hn::Sub(hn::Add(x0f, hn::Set(d, float(4 * rec + j))), px));
+        w[j] = 4 * rec + j >= span ? hn::Zero(d) : TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(x0f, hn::Set(d, float(4 * rec + j))), px));
       hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, wx + 4 * kLanes * rec);
     }
     const auto y0f = hn::ConvertTo(d, y0);
     for (int k = 0; k < span; ++k)
-      hn::Store(TabulatedWeight(d, t, hn::Sub(hn::Add(y0f, hn::Set(d, float(k))), py)), d, wy + kLanes * k);
+      hn::Store(TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(y0f, hn::Set(d, float(k))), py)), d, wy + kLanes * k);
     // Pass 2, sample by sample.
     for (size_t s = 0; s < n; ++s) {
       if (xmax[s] < xmin[s] || ymax[s] < ymin[s]) continue;

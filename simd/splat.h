@@ -12,6 +12,9 @@ namespace lanes {
 /// Floats SplatSamples may touch past the last pixel of its buffer (one widest vector).
 inline constexpr int kSplatPadFloats = 16;
 
+/// Cells of the filter table (ReconstructionFilter::kTableCells).
+inline constexpr int kSplatTableCells = 32;
+
 /// Where SplatSamples accumulates, and the tabulated 1D filter weight it uses. The buffer
 /// holds (r, g, b, weight) sums per stored pixel, rows `pitch` pixels apart.
 struct SplatTarget {
@@ -24,10 +27,11 @@ struct SplatTarget {
   /// lands at stored coordinates p − 0.5 − origin, where stored pixel centre i sits at i.
   float origin_x = 0, origin_y = 0;
   float radius = 0;
-  /// The weight at offset x is table[int(|x|·table_scale)], or 0 from table_size on
+  /// The weight at offset x, with u = |x|·table_scale and i = int(u), is
+  /// base[i] + (u − i)·slope[i] for u < kSplatTableCells, else 0
   /// (ReconstructionFilter::EvalTabulated).
-  const float* table = nullptr;
-  int table_size = 0;
+  const float* base = nullptr;
+  const float* slope = nullptr;
   float table_scale = 0;
 };
 

@@ -1,3 +1,6 @@
+// No contraction: EvalTabulated() must round exactly as the splat kernel does.
+#pragma GCC optimize("fp-contract=off")
+
 #include "render/filter.h"
 
 #include <algorithm>
@@ -7,10 +10,23 @@ namespace lanes {
 
 ReconstructionFilter::ReconstructionFilter(Kind kind, float radius, float p0, float p1)
     : kind_(kind), radius_(radius), p0_(p0), p1_(p1) {
-  table_scale_ = float(kTableSize) / radius_;
-  table_.resize(kTableSize);
-  // Sample each table cell at its centre.
-  for (int i = 0; i < kTableSize; ++i) table_[i] = Eval((float(i) + 0.5f) / table_scale_);
+  table_scale_ = float(kTableCells) / radius_;
+  base_.resize(kTableCells);
+  slope_.resize(kTableCells);
+  // Knots at the cell boundaries; the last one is the weight at the radius itself.
+  for (int i = 0; i < kTableCells; ++i) {
+    base_[i] = Eval(float(i) * radius_ / float(kTableCells));
+    slope_[i] = Eval(float(i + 1) * radius_ / float(kTableCells)) - base_[i];
+  }
+}
+
+float ReconstructionFilter::EvalTabulated(float x) const {
+  // The same float operations as TabulatedWeight() in simd/splat.cc, which must match this
+  // bit for bit (this file is compiled without contraction for that reason).
+  const float u = std::fabs(x) * table_scale_;
+  if (!(u < float(kTableCells))) return 0.0f;  // beyond the radius, or NaN
+  const int i = int(u);
+  return base_[i] + (u - float(i)) * slope_[i];
 }
 
 ReconstructionFilter ReconstructionFilter::Gaussian(float radius, float stddev) {

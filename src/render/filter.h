@@ -23,17 +23,19 @@ class ReconstructionFilter {
   float radius() const { return radius_; }
   /// The exact 1D weight at offset x from the sample.
   float Eval(float x) const;
-  /// The weight from a table of kTableSize entries over [0, radius] (what the film uses,
-  /// as Nori does, so that splatting costs no transcendental calls).
-  float EvalTabulated(float x) const {
-    float ax = x < 0 ? -x : x;
-    int i = int(ax * table_scale_);
-    return i < kTableSize ? table_[i] : 0.0f;
-  }
+  /// The weight the film uses: linear interpolation in a table of kTableCells cells over
+  /// [0, radius], as Nori tabulates its filters so that splatting costs no transcendental
+  /// calls. Within 5e-3 of Eval() for the smooth filters (Nori's own table, 32 cells read
+  /// without interpolation, is off by up to 0.08 for the Gaussian). 32 cells, so that a
+  /// vector target holds the table in two or four registers instead of gathering from it.
+  float EvalTabulated(float x) const;
 
-  static constexpr int kTableSize = 1024;
-  /// EvalTabulated's table and index scale, for vectorised lookups (simd/splat.h).
-  const float* table() const { return table_.data(); }
+  static constexpr int kTableCells = 32;
+  /// EvalTabulated's knots: cell i runs from base()[i] with slope()[i] per cell (the
+  /// weight at u = |x|·table_scale() is base[i] + (u − i)·slope[i], i = int(u)), for
+  /// vectorised lookups (simd/splat.h).
+  const float* base() const { return base_.data(); }
+  const float* slope() const { return slope_.data(); }
   float table_scale() const { return table_scale_; }
 
  private:
@@ -42,7 +44,7 @@ class ReconstructionFilter {
   float radius_;
   float p0_, p1_;  // gaussian: stddev, unused; mitchell: B, C
   float table_scale_;
-  std::vector<float> table_;
+  std::vector<float> base_, slope_;
 };
 
 }  // namespace lanes

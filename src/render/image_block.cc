@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "render/filter.h"
 #include "simd/splat.h"
 
 namespace lanes {
@@ -53,6 +54,8 @@ void ImageBlock::Put(Vec2 pos, Vec3 radiance) {
   }
 }
 
+static_assert(kSplatTableCells == ReconstructionFilter::kTableCells, "the splat kernel reads the filter table");
+
 void ImageBlock::PutBatch(std::span<const Vec2> positions, std::span<const Vec3> radiance) {
   // The kernel cuts footprints at 16 rows, which Put does not; the scene loader allows radii
   // up to 7, which never need more.
@@ -68,8 +71,8 @@ void ImageBlock::PutBatch(std::span<const Vec2> positions, std::span<const Vec3>
   target.origin_x = float(x0());
   target.origin_y = float(y0());
   target.radius = filter_->radius();
-  target.table = filter_->table();
-  target.table_size = ReconstructionFilter::kTableSize;
+  target.base = filter_->base();
+  target.slope = filter_->slope();
   target.table_scale = filter_->table_scale();
   SplatSamples(target, positions, radiance);
 }
