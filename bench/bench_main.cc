@@ -57,6 +57,7 @@ int main(int argc, char** argv) {
 #endif
   RegisterBuildBenchmarks(meshes);
   RegisterTraceBenchmarks(meshes);
+  RegisterSplatBenchmarks();
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

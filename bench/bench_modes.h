@@ -15,6 +15,8 @@ void RegisterBuildBenchmarks(const std::vector<MeshSpec>& meshes);
 /// Trace/lanes/<mesh>/<kind>/<kernel>/bvh:<w>/simd:<target> and
 /// Trace/embree/<mesh>/<kind>/<call>: one iteration is one pass over the kind's rays.
 void RegisterTraceBenchmarks(const std::vector<MeshSpec>& meshes);
+/// Film splatting of one tile per SIMD target (splat_bench.cc).
+void RegisterSplatBenchmarks();
 
 /// --quick: the every-configuration checks on small inputs (and Embree's), no timing.
 /// Returns the exit status.
