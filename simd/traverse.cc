@@ -31,6 +31,9 @@ void Run(simd_detail::TraceRequest& request, SimdKernel kernel) {
     case SimdKernel::kHybrid:
       request.switch_threshold = g_switch_threshold.load(std::memory_order_relaxed);
       return simd_detail::RunHybridKernel(request);
+    case SimdKernel::kHybrid32:
+      request.switch_threshold = g_switch_threshold.load(std::memory_order_relaxed);
+      return simd_detail::RunHybrid32Kernel(request);
   }
 }
 

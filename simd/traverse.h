@@ -23,6 +23,9 @@ enum class SimdKernel {
   /// still enter (Benthin et al. 2012, "Combining Single and Packet-Ray Tracing for
   /// Arbitrary Ray Distributions on the Intel MIC Architecture").
   kHybrid,
+  /// The hybrid kernel with 32-ray packets: for runs of camera rays through one pixel, whose
+  /// frustum stays as narrow at 32 rays as at 16, for half the per-node work per ray.
+  kHybrid32,
 };
 
 /// Rays as separate arrays (the layout of RayBatch). A ray is traced when tfar >= tnear and

@@ -25,6 +25,11 @@ void TraceHybridBatch(const simd_detail::TraceRequest& q) {
   traverse::PacketKernel<kHybridPacketSize, true>(q);
 }
 
+// 32 rays a packet, for runs of camera rays through one pixel (RayBatch::coherent_run): on the
+// dragon scene's 32 samples a pixel it rendered 12% faster than 16 (266-273 against 303-305
+// ms), while on rays one per pixel it lost 5% on primary and 7% on shadow rays.
+void TraceHybrid32Batch(const simd_detail::TraceRequest& q) { traverse::PacketKernel<32, true>(q); }
+
 }  // namespace HWY_NAMESPACE
 }  // namespace lanes
 HWY_AFTER_NAMESPACE();
@@ -33,9 +38,14 @@ HWY_AFTER_NAMESPACE();
 namespace lanes {
 
 HWY_EXPORT(TraceHybridBatch);
+HWY_EXPORT(TraceHybrid32Batch);
 
 void simd_detail::RunHybridKernel(const TraceRequest& request) {
   HWY_DYNAMIC_DISPATCH(TraceHybridBatch)(request);
+}
+
+void simd_detail::RunHybrid32Kernel(const TraceRequest& request) {
+  HWY_DYNAMIC_DISPATCH(TraceHybrid32Batch)(request);
 }
 
 }  // namespace lanes

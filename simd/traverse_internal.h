@@ -29,5 +29,6 @@ void RunPacket4Kernel(const TraceRequest& request);
 void RunPacket8Kernel(const TraceRequest& request);
 void RunPacket16Kernel(const TraceRequest& request);
 void RunHybridKernel(const TraceRequest& request);
+void RunHybrid32Kernel(const TraceRequest& request);
 
 }  // namespace lanes::simd_detail

@@ -218,6 +218,41 @@ TEST(SimdKernelsTest, NonFiniteVerticesAndDegenerateTriangles) {
   EXPECT_GT(a.hits, 200u);
 }
 
+// What the renderer hands the automatic kernel: each pixel's 32 camera rays next to each
+// other, from one eye point through jittered points of the pixel, promised as runs of 32
+// (so traced as 32-ray packets), with a short last run and invalid rays inside runs.
+TEST(SimdKernelsTest, AutoKernelOnRunsOfCameraRaysThroughOnePixel) {
+  const MeshSoA soup = RandomSoup(2500, 31);
+  const MeshSoA* list[] = {&soup};
+  const Vec3 eye(2.0f, 2.0f, 2.5f), f = Normalize(Vec3(0.5f) - eye);
+  const Vec3 r = Normalize(Cross(f, Vec3(0, 1, 0))), u = Cross(r, f);
+  const int w = 13, h = 11;
+  Pcg32 rng(32, 7);
+  std::vector<Ray> rays;
+  for (int p = 0; p < w * h; ++p)
+    for (int s = 0; s < 32; ++s) {
+      const float sx = (2.0f * (float(p % w) + rng.NextFloat()) / float(w) - 1.0f) * 0.4f;
+      const float sy = (1.0f - 2.0f * (float(p / w) + rng.NextFloat()) / float(h)) * 0.4f;
+      Ray ray{eye, f + r * sx + u * sy};
+      if (s == 5) ray.tfar = -1.0f;  // invalid: tfar < tnear
+      rays.push_back(ray);
+    }
+  rays.resize(rays.size() - 7);
+  Reference ref = MakeReference(list, rays);
+  ref.rays.coherent_run = 32;
+  for (int width : kWideWidths) {
+    const Accel accel = Accel::Build(list, AccelOptions{width});
+    ForEachSimdTarget([&](const std::string&) {
+      HitBatch hits;
+      std::vector<uint8_t> occluded;
+      accel.Intersect(ref.rays, &hits, TraceKernel::kAuto);
+      accel.Occluded(ref.rays, &occluded, TraceKernel::kAuto);
+      const Agreement a = ExpectSameAnswers(ref, hits, occluded, "runs of 32, width " + std::to_string(width));
+      EXPECT_GT(a.hits, 500u);  // the soup fills about a fifth of the view
+    });
+  }
+}
+
 TEST(SimdKernelsTest, HybridAtEverySwitchThreshold) {
   const MeshSoA soup = RandomSoup(2500, 24);
   const MeshSoA* list[] = {&soup};
@@ -239,6 +274,14 @@ TEST(SimdKernelsTest, HybridAtEverySwitchThreshold) {
           ExpectSameAnswers(
               ref, hits, occluded,
               "hybrid width " + std::to_string(width) + " threshold " + std::to_string(threshold));
+          // And with 32-ray packets (the automatic kernel on batches promising runs of 32).
+          RayBatch promised = ref.rays;
+          promised.coherent_run = 32;
+          accel.Intersect(promised, &hits, TraceKernel::kAuto);
+          accel.Occluded(promised, &occluded, TraceKernel::kAuto);
+          ExpectSameAnswers(
+              ref, hits, occluded,
+              "hybrid32 width " + std::to_string(width) + " threshold " + std::to_string(threshold));
         }
       }
     });
@@ -259,8 +302,8 @@ TEST(SimdKernelsTest, BigLeavesThroughTheKernelApi) {
   for (const Bvh2Node& n : binary.bvh.nodes) biggest = std::max(biggest, n.count);
   EXPECT_GT(biggest, kMaxLeafTriangles);
   const Reference ref = MakeReference(list, TowardsBox(soup.Bounds(), 700, 27));
-  const SimdKernel kernels[] = {SimdKernel::kSingle, SimdKernel::kPacket4, SimdKernel::kPacket8,
-                                SimdKernel::kPacket16, SimdKernel::kHybrid};
+  const SimdKernel kernels[] = {SimdKernel::kSingle,   SimdKernel::kPacket4, SimdKernel::kPacket8,
+                                SimdKernel::kPacket16, SimdKernel::kHybrid,  SimdKernel::kHybrid32};
   for (int width : kWideWidths) {
     const WideBvh wide = CollapseBvh(binary.bvh, binary.tris, CollapseOptions{width});
     ForEachSimdTarget([&](const std::string&) {

@@ -397,6 +397,20 @@ inline Agreement ExpectAllKernelsMatch(std::span<const MeshSoA* const> meshes,
           }
         }
       }
+      // The automatic kernel's 32-ray packets (SimdKernel::kHybrid32), which it takes for
+      // batches that promise runs of rays through one pixel. These rays do not keep that
+      // promise, and the hits must not depend on it.
+      for (size_t s = 0; s < refs.size(); ++s) {
+        RayBatch promised = refs[s].rays;
+        promised.coherent_run = 32;
+        HitBatch hits;
+        std::vector<uint8_t> occluded;
+        accels[w].Intersect(promised, &hits, TraceKernel::kAuto);
+        accels[w].Occluded(promised, &occluded, TraceKernel::kAuto);
+        ExpectSameAnswers(refs[s], hits, occluded,
+                          Label(what + " set " + std::to_string(s) + " (runs of 32)", widths[w],
+                                TraceKernel::kAuto));
+      }
     }
   });
   return total;

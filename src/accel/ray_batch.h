@@ -23,6 +23,11 @@ struct Ray {
 /// Rays as separate arrays. A ray is valid if tfar >= tnear; others are skipped (no hit).
 struct RayBatch {
   std::vector<float> ox, oy, oz, dx, dy, dz, tnear, tfar;
+  /// A promise about the order: rays come in runs of this many from index 0 on that start
+  /// at one point and head through one pixel (a camera's samples of a pixel, next to each
+  /// other, as the renderer batches them); 0 promises nothing. The automatic kernel traces
+  /// runs of 32 or more as 32-ray packets. It never changes the hits.
+  uint32_t coherent_run = 0;
 
   size_t size() const { return ox.size(); }
   void Resize(size_t n) {

@@ -52,7 +52,9 @@ RaySpans SpansOf(const RayBatch& rays) {
 // (AVX-512, BVH16) it was the fastest kernel for shadow and diffuse rays and within 1.5% of
 // 16-ray packets for primary ones, while packets lost 18% on diffuse rays and single rays
 // half the speed on primary ones. No per-batch coherence guess is needed on top.
-SimdKernel SimdKernelFor(TraceKernel kernel) {
+// The automatic choice is the hybrid kernel, with 32-ray packets for batches that promise
+// runs of at least 32 rays through one pixel (RayBatch::coherent_run).
+SimdKernel SimdKernelFor(TraceKernel kernel, const RayBatch& rays) {
   switch (kernel) {
     case TraceKernel::kSingle:
       return SimdKernel::kSingle;
@@ -67,7 +69,7 @@ SimdKernel SimdKernelFor(TraceKernel kernel) {
     case TraceKernel::kAuto:
       break;
   }
-  return SimdKernel::kHybrid;
+  return rays.coherent_run >= 32 ? SimdKernel::kHybrid32 : SimdKernel::kHybrid;
 }
 
 }  // namespace
@@ -77,7 +79,7 @@ void Accel::Intersect(const RayBatch& rays, HitBatch* hits, TraceKernel kernel) 
   hits->Resize(n);
   const AccelImpl& impl = *impl_;
   if (impl.wide.width != 0) {
-    TraceClosest(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel),
+    TraceClosest(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, rays),
                  {hits->t.data(), hits->u.data(), hits->v.data(), hits->prim.data()});
     return;
   }
@@ -97,7 +99,7 @@ void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded,
   occluded->resize(n);
   const AccelImpl& impl = *impl_;
   if (impl.wide.width != 0) {
-    TraceAny(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel), occluded->data());
+    TraceAny(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, rays), occluded->data());
     return;
   }
   for (size_t i = 0; i < n; ++i) {

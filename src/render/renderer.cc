@@ -110,6 +110,7 @@ uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, i
       // within the pixel.
       GenerateCameraSamples(request, positions.data(), rngs.data());
       scene.camera.GenerateRays(positions, &rays);
+      rays.coherent_run = uint32_t(s1 - s0);  // a pixel's samples, next to each other
       const std::span<Pcg32> batch_rngs(rngs.data(), n);
       traced += scene.integrator->Li(scene, rays, batch_rngs, scratch, radiance);
       blocks.image->PutBatch(positions, radiance);
