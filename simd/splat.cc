@@ -43,8 +43,9 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> FloorToInt(D d, V x) {
 
 // The filter's knots, ReconstructionFilter::EvalTabulated's table: in registers on targets of
 // 8 lanes or more (2 or 4 vectors per row, a lookup and a blend each), gathered from memory
-// on narrower ones. Zen 4 takes about 24 cycles for a 16-lane gather, and a sample needs
-// ten weights.
+// on narrower ones. A sample needs ten weights, and on these Zen 4 machines gathering them
+// from the former 1024-cell table took about 40% of the splat's time (measured by putting
+// constants in their place).
 template <class D>
 class FilterKnots {
  public:
