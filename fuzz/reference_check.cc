@@ -14,8 +14,15 @@ namespace lanes::fuzz {
 namespace {
 
 constexpr int kWidths[] = {2, 4, 8, 16};
-constexpr TraceKernel kKernels[] = {TraceKernel::kSingle,   TraceKernel::kPacket4, TraceKernel::kPacket8,
-                                    TraceKernel::kPacket16, TraceKernel::kHybrid};
+/// Each kernel, and the automatic one on the rays promised as runs of 32 through one pixel
+/// (RayBatch::coherent_run), which makes it trace 32-ray packets; the hits must not change.
+struct KernelRun {
+  TraceKernel kernel;
+  uint32_t coherent_run;
+};
+constexpr KernelRun kKernels[] = {{TraceKernel::kSingle, 0},   {TraceKernel::kPacket4, 0},
+                                  {TraceKernel::kPacket8, 0},  {TraceKernel::kPacket16, 0},
+                                  {TraceKernel::kHybrid, 0},   {TraceKernel::kAuto, 32}};
 
 /// Whether `ray` meets global triangle `prim` within [tnear, tfar] by a double-precision
 /// Moller-Trumbore test of the same float inputs: products of floats are nearly exact in
@@ -141,11 +148,18 @@ void ReferenceScene::Check(const RayBatch& rays) const {
     if (ArtefactHit(meshes_, HitOf(want_hits, i), rays.Get(i)))
       chains[i] = ChainAfter(meshes_, rays.Get(i), HitOf(want_hits, i));
   for (size_t w = 0; w < accels_.size(); ++w) {
-    for (TraceKernel kernel : kKernels) {
+    for (const KernelRun& run : kKernels) {
+      const TraceKernel kernel = run.kernel;
+      RayBatch promised;
+      if (run.coherent_run != 0) {
+        promised = rays;
+        promised.coherent_run = run.coherent_run;
+      }
+      const RayBatch& traced = run.coherent_run != 0 ? promised : rays;
       HitBatch hits;
       std::vector<uint8_t> occluded;
-      accels_[w].Intersect(rays, &hits, kernel);
-      accels_[w].Occluded(rays, &occluded, kernel);
+      accels_[w].Intersect(traced, &hits, kernel);
+      accels_[w].Occluded(traced, &occluded, kernel);
       LANES_CHECK(hits.size() == rays.size() && occluded.size() == rays.size());
       for (size_t i = 0; i < rays.size(); ++i) {
         const ArtefactChain* chain = chains[i] ? &*chains[i] : nullptr;
