@@ -251,6 +251,10 @@ TEST(SimdKernelsTest, AutoKernelOnRunsOfCameraRaysThroughOnePixel) {
       EXPECT_GT(a.hits, 500u);  // the soup fills about a fifth of the view
     });
   }
+  // Refilling a batch drops the promise (a path's bounce rays reuse the camera batch).
+  RayBatch reused = ref.rays;
+  reused.Resize(reused.size());
+  EXPECT_EQ(reused.coherent_run, 0u);
 }
 
 TEST(SimdKernelsTest, HybridAtEverySwitchThreshold) {

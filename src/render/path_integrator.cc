@@ -37,6 +37,7 @@ class PathIntegrator final : public Integrator {
     PathState& paths = scratch.paths;
     paths.rays = camera_rays;
     paths.Resize(n);
+    paths.rays.coherent_run = camera_rays.coherent_run;  // the camera rays, in their order
     for (size_t i = 0; i < n; ++i) {
       paths.throughput[i] = Vec3(1.0f);
       paths.owner[i] = uint32_t(i);

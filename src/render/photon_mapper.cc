@@ -120,6 +120,7 @@ class PhotonMapper final : public Integrator {
     PathState& paths = scratch.paths;
     paths.rays = camera_rays;
     paths.Resize(camera_rays.size());
+    paths.rays.coherent_run = camera_rays.coherent_run;  // the camera rays, in their order
     for (size_t i = 0; i < paths.size(); ++i) {
       paths.throughput[i] = Vec3(1.0f);
       paths.owner[i] = uint32_t(i);
