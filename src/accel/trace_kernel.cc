@@ -51,9 +51,10 @@ RaySpans SpansOf(const RayBatch& rays) {
 // are not, shadow rays are in between): on the dragon's 1024^2 ray sets at 2 threads
 // (AVX-512, BVH16) it was the fastest kernel for shadow and diffuse rays and within 1.5% of
 // 16-ray packets for primary ones, while packets lost 18% on diffuse rays and single rays
-// half the speed on primary ones. No per-batch coherence guess is needed on top.
-// The automatic choice is the hybrid kernel, with 32-ray packets for batches that promise
-// runs of at least 32 rays through one pixel (RayBatch::coherent_run).
+// half the speed on primary ones. No per-batch coherence guess is needed on top, but a
+// batch's promise is used: runs of at least 32 rays through one pixel (RayBatch::
+// coherent_run, the renderer's camera rays) go in 32-ray packets, which rendered the dragon
+// scene 12% faster than 16-ray ones.
 SimdKernel SimdKernelFor(TraceKernel kernel, const RayBatch& rays) {
   switch (kernel) {
     case TraceKernel::kSingle:
