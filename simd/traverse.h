@@ -28,6 +28,10 @@ enum class SimdKernel {
   kHybrid32,
 };
 
+/// Rays per packet of SimdKernel::kHybrid32, and the shortest coherent run (RayBatch::
+/// coherent_run) for which the automatic kernel picks it.
+inline constexpr uint32_t kHybrid32Rays = 32;
+
 /// Rays as separate arrays (the layout of RayBatch). A ray is traced when tfar >= tnear and
 /// its origin and direction are finite with a non-zero direction; other rays miss.
 struct RaySpans {

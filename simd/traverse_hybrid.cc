@@ -28,7 +28,9 @@ void TraceHybridBatch(const simd_detail::TraceRequest& q) {
 // 32 rays a packet, for runs of camera rays through one pixel (RayBatch::coherent_run): on the
 // dragon scene's 32 samples a pixel it rendered 12% faster than 16 (266-273 against 303-305
 // ms), while on rays one per pixel it lost 5% on primary and 7% on shadow rays.
-void TraceHybrid32Batch(const simd_detail::TraceRequest& q) { traverse::PacketKernel<32, true>(q); }
+void TraceHybrid32Batch(const simd_detail::TraceRequest& q) {
+  traverse::PacketKernel<int(kHybrid32Rays), true>(q);
+}
 
 }  // namespace HWY_NAMESPACE
 }  // namespace lanes

@@ -280,7 +280,7 @@ TEST(SimdKernelsTest, HybridAtEverySwitchThreshold) {
               "hybrid width " + std::to_string(width) + " threshold " + std::to_string(threshold));
           // And with 32-ray packets (the automatic kernel on batches promising runs of 32).
           RayBatch promised = ref.rays;
-          promised.coherent_run = 32;
+          promised.coherent_run = kHybrid32Rays;
           accel.Intersect(promised, &hits, TraceKernel::kAuto);
           accel.Occluded(promised, &occluded, TraceKernel::kAuto);
           ExpectSameAnswers(

@@ -24,6 +24,7 @@
 #include "core/rng.h"
 #include "geometry/mesh_soa.h"
 #include "simd/simd_targets.h"
+#include "simd/traverse.h"
 
 namespace lanes::wide_testing {
 
@@ -402,7 +403,7 @@ inline Agreement ExpectAllKernelsMatch(std::span<const MeshSoA* const> meshes,
       // promise, and the hits must not depend on it.
       for (size_t s = 0; s < refs.size(); ++s) {
         RayBatch promised = refs[s].rays;
-        promised.coherent_run = 32;
+        promised.coherent_run = kHybrid32Rays;
         HitBatch hits;
         std::vector<uint8_t> occluded;
         accels[w].Intersect(promised, &hits, TraceKernel::kAuto);

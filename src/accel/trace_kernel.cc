@@ -70,7 +70,7 @@ SimdKernel SimdKernelFor(TraceKernel kernel, const RayBatch& rays) {
     case TraceKernel::kAuto:
       break;
   }
-  return rays.coherent_run >= 32 ? SimdKernel::kHybrid32 : SimdKernel::kHybrid;
+  return rays.coherent_run >= kHybrid32Rays ? SimdKernel::kHybrid32 : SimdKernel::kHybrid;
 }
 
 }  // namespace

@@ -35,9 +35,8 @@ class PathIntegrator final : public Integrator {
     const size_t n = camera_rays.size();
     std::fill(radiance.begin(), radiance.end(), Vec3(0.0f));
     PathState& paths = scratch.paths;
-    paths.rays = camera_rays;
     paths.Resize(n);
-    paths.rays.coherent_run = camera_rays.coherent_run;  // the camera rays, in their order
+    paths.rays = camera_rays;  // after Resize, which would drop the batch's coherent-run promise
     for (size_t i = 0; i < n; ++i) {
       paths.throughput[i] = Vec3(1.0f);
       paths.owner[i] = uint32_t(i);

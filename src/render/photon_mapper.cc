@@ -118,9 +118,8 @@ class PhotonMapper final : public Integrator {
               std::span<Vec3> radiance) const override {
     std::fill(radiance.begin(), radiance.end(), Vec3(0.0f));
     PathState& paths = scratch.paths;
-    paths.rays = camera_rays;
     paths.Resize(camera_rays.size());
-    paths.rays.coherent_run = camera_rays.coherent_run;  // the camera rays, in their order
+    paths.rays = camera_rays;  // after Resize, which would drop the batch's coherent-run promise
     for (size_t i = 0; i < paths.size(); ++i) {
       paths.throughput[i] = Vec3(1.0f);
       paths.owner[i] = uint32_t(i);
