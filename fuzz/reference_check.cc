@@ -24,11 +24,16 @@ constexpr KernelRun kKernels[] = {{TraceKernel::kSingle, 0},   {TraceKernel::kPa
                                   {TraceKernel::kPacket8, 0},  {TraceKernel::kPacket16, 0},
                                   {TraceKernel::kHybrid, 0},   {TraceKernel::kAuto, 32}};
 
-/// Whether `ray` meets global triangle `prim` within [tnear, tfar] by a double-precision
-/// Moller-Trumbore test of the same float inputs: products of floats are nearly exact in
-/// double, so this is the geometry's answer up to about 1e-16 relative. A ray in the
+/// What double precision can say about whether `ray` meets a triangle.
+enum class ExactAnswer { kHit, kMiss, kUnsure };
+
+/// Whether `ray` meets global triangle `prim` within [tnear, tfar], by a double-precision
+/// Moller-Trumbore test of the same float inputs. Products of floats are exact in double, but
+/// a difference such as 1 - 2^-142 is not, so each of the test's quantities carries an error
+/// bound; where one of them is within its bound of its threshold (the ray meets the triangle
+/// within rounding of an edge, or of tnear or tfar), the answer is kUnsure. A ray in the
 /// triangle's plane counts as missing it.
-bool HitsInDouble(std::span<const MeshSoA* const> meshes, uint32_t prim, const Ray& ray) {
+ExactAnswer HitInDouble(std::span<const MeshSoA* const> meshes, uint32_t prim, const Ray& ray) {
   for (const MeshSoA* m : meshes) {
     if (prim >= m->TriangleCount()) {
       prim -= uint32_t(m->TriangleCount());
@@ -43,15 +48,38 @@ bool HitsInDouble(std::span<const MeshSoA* const> meshes, uint32_t prim, const R
       out[0] = x[1] * y[2] - x[2] * y[1], out[1] = x[2] * y[0] - x[0] * y[2], out[2] = x[0] * y[1] - x[1] * y[0];
     };
     auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+    auto norm = [](const double* x) { return std::fabs(x[0]) + std::fabs(x[1]) + std::fabs(x[2]); };
     double p[3], q[3];
     cross(d, e2, p);
     const double det = dot(e1, p);
-    if (det == 0 || !std::isfinite(det)) return false;
+    if (det == 0 || !std::isfinite(det)) return ExactAnswer::kMiss;
     cross(o, e1, q);
-    const double u = dot(o, p) / det, v = dot(d, q) / det, t = dot(e2, q) / det;
-    return u >= 0 && v >= 0 && u + v <= 1 && t >= double(ray.tnear) && t <= double(ray.tfar);
+    // Scaled by det, so that only sums of triple products remain to bound: u = u_det / det.
+    double u_det = dot(o, p), v_det = dot(d, q), t_det = dot(e2, q);
+    if (det < 0) u_det = -u_det, v_det = -v_det, t_det = -t_det;
+    const double abs_det = std::fabs(det);
+    // Every triple product here is bounded by the product of its factors' 1-norms, and
+    // computed (from rounded differences) within a few units of 2^-53 of that bound; 2^-40
+    // leaves a wide margin.
+    constexpr double kRelativeError = 0x1.0p-40;
+    const double uv_error = kRelativeError * norm(o) * norm(d) * (norm(e1) + norm(e2));
+    const double det_error = kRelativeError * norm(e1) * norm(d) * norm(e2);
+    const double t_error = kRelativeError * norm(e2) * norm(o) * norm(e1);
+    const double w_det = abs_det - u_det - v_det;
+    // t = t_det / det against a finite bound: t_det against bound * det, whose error is the
+    // bound times det's.
+    auto near_bound = [&](float bound) {
+      if (!std::isfinite(bound)) return false;
+      return std::fabs(t_det - double(bound) * abs_det) <= t_error + std::fabs(double(bound)) * det_error;
+    };
+    if (std::fabs(u_det) <= uv_error || std::fabs(v_det) <= uv_error ||
+        std::fabs(w_det) <= 2 * uv_error + det_error || near_bound(ray.tnear) || near_bound(ray.tfar))
+      return ExactAnswer::kUnsure;
+    const bool hit = u_det >= 0 && v_det >= 0 && w_det >= 0 && t_det >= double(ray.tnear) * abs_det &&
+                     t_det <= double(ray.tfar) * abs_det;
+    return hit ? ExactAnswer::kHit : ExactAnswer::kMiss;
   }
-  return false;
+  return ExactAnswer::kMiss;
 }
 
 /// One closest-hit answer.
@@ -62,17 +90,17 @@ struct Hit {
 Hit HitOf(const HitBatch& hits, size_t i) { return {hits.t[i], hits.u[i], hits.v[i], hits.prim[i]}; }
 
 /// A known limit, not a lost hit: a hit brute force reports that the exact geometry does not
-/// have. The watertight test rounds to the coordinates' precision (and where t is below the
-/// smallest normal float its products underflow), so a ray starting within rounding of a
-/// face and moving away can "hit" it at t ~ 0, and a ray passing a hair outside an edge can
-/// hit at that edge. The box tests - node boxes, and for packets leaf-triangle boxes - are
+/// have, or may not have (double precision cannot tell). The watertight test rounds to the
+/// coordinates' precision (and where t is below the smallest normal float its products
+/// underflow), so a ray starting within rounding of a face and moving away can "hit" it at
+/// t ~ 0, and a ray passing a hair outside an edge can hit at that edge. The box tests - node boxes, and for packets leaf-triangle boxes - are
 /// exact there and may cull such a triangle, and the BVH then answers with the next hit,
 /// which is the true one. (fuzz/regressions/ray_files/denormal_distance_*, underflow_*,
-/// rounding_hit_*.)
+/// rounding_hit_*, unresolved_edge_*.)
 bool ArtefactHit(std::span<const MeshSoA* const> meshes, const Hit& hit, const Ray& ray) {
   if (hit.prim == kInvalidPrim) return false;
   if (std::fabs(hit.t) < std::numeric_limits<float>::min()) return true;
-  return !HitsInDouble(meshes, hit.prim, ray);
+  return HitInDouble(meshes, hit.prim, ray) != ExactAnswer::kHit;
 }
 
 /// For a ray whose closest hit is an artefact: the hits brute force finds after it, in
