@@ -1,11 +1,14 @@
 #include "accel/binned_sah_builder.h"
 
 #include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/concurrent_vector.h>
+#include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/parallel_reduce.h>
 #include <oneapi/tbb/task_group.h>
 
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstddef>
@@ -31,10 +34,10 @@ constexpr int kBinCopies = 4;
 constexpr uint32_t kBinCopiesFrom = 128;
 // Subtrees with more nodes than this are compacted as parallel tasks.
 constexpr uint32_t kCompactTaskNodes = 8 * 1024;
-// While building, an interior node above the task threshold has this flag plus its left
-// subtree's node count in its count (which Compact() needs). Interior nodes below it are
-// already in their final form (count 0, offset the right child's slot), leaves hold their
-// primitive count.
+// While building, an interior node above the task threshold has this flag as its count and
+// the index of its TaskLink as its offset. Nodes of the serial subtrees below it are already
+// in their final form relative to their block (interior: count 0, offset the right child's
+// slot; leaves: their primitive count).
 constexpr uint32_t kInteriorFlag = 0x80000000u;
 
 // Levels a subtree of n primitives needs at least before leaves fit max_leaf: the depth
@@ -185,6 +188,19 @@ struct SubtreeInfo {
   int depth = 0;
 };
 
+// A finished subtree of the task levels: where its root landed in the pool.
+struct PlacedSubtree {
+  uint32_t slot = 0;
+  SubtreeInfo info;
+};
+
+// The children of an interior node of the task levels, which the pool places wherever their
+// builds finished first.
+struct TaskLink {
+  uint32_t left_slot, right_slot;
+  uint32_t left_nodes;
+};
+
 // What a node's build needs to know about its primitives.
 struct Bounds2 {
   Box4 box;       // union of the primitive boxes
@@ -213,79 +229,112 @@ class Builder {
         bin_of_(bin_of),
         pool_(pool) {}
 
-  // Builds the subtree over prims_[begin, end) into node slots [slot, slot + 2 n - 1): a
-  // binary tree over n primitives has at most 2 n - 1 nodes, so the left child over
-  // [begin, mid) gets [slot + 1, slot + 2 (mid - begin)) and the right child the rest. For
-  // the root (slot 0) that is the [2 b, 2 e - 1) ownership rule. Siblings never share a slot
-  // and no atomic node counter is needed, which makes the tree thread-count independent.
-  // Where the children are built one after the other (no tasks), the right one starts right
-  // after the left one's nodes instead: such a subtree is dense and depth-first in its slots
-  // already, and Compact() moves it as one block.
-  SubtreeInfo Build(uint32_t slot, uint32_t begin, uint32_t end, const Bounds2& bounds, int depth) {
-    const uint32_t n = end - begin;
+  // Builds the subtree over prims_[begin, end) into the pool and says where its root went.
+  // Every node is written once, to slots handed out in order from one counter, so the pool
+  // is dense: a pool addressed by primitive ranges (2 n - 1 slots, sparsely written) cost a
+  // zero-filled huge page for nearly every 2 MiB of it, an eighth of the build. Nodes above
+  // the task threshold take a slot each and name their children through a TaskLink. Below
+  // it a subtree is built serially into this thread's scratch array, depth-first from its
+  // slot 0, and moved into the pool as one block once its size is known. Slots depend on
+  // which task asks first, but Compact() lays the same tree out the same way whatever
+  // the thread count.
+  PlacedSubtree Build(uint32_t begin, uint32_t end, const Bounds2& bounds, int depth) {
+    if (end - begin <= config_.task_threshold) return BuildBlock(begin, end, bounds, depth);
+    const uint32_t slot = next_slot_.fetch_add(1, std::memory_order_relaxed);
     Bvh2Node& node = pool_[slot];
     node.SetBounds(bounds.box.ToBBox());
+    uint32_t mid;
+    Bounds2 left, right;
+    if (!ChooseSplit(begin, end, bounds, depth, /*parallel=*/true, &mid, &left, &right)) {
+      return {slot, MakeLeaf(node, begin, end - begin, depth)};
+    }
+    PlacedSubtree l, r;
+    tbb::task_group group;
+    group.run([&] { l = Build(begin, mid, left, depth + 1); });
+    r = Build(mid, end, right, depth + 1);
+    group.wait();
+    node.offset = uint32_t(links_.push_back({l.slot, r.slot, l.info.nodes}) - links_.begin());
+    node.count = kInteriorFlag;
+    return {slot, {1 + l.info.nodes + r.info.nodes, std::max(l.info.depth, r.info.depth)}};
+  }
+
+  uint32_t SlotsUsed() const { return next_slot_.load(); }
+  const tbb::concurrent_vector<TaskLink>& links() const { return links_; }
+
+ private:
+  // A subtree at or below the task threshold, built serially into scratch and then moved
+  // into the pool with its right-child offsets shifted by where it lands.
+  PlacedSubtree BuildBlock(uint32_t begin, uint32_t end, const Bounds2& bounds, int depth) {
+    TreeVector<Bvh2Node>& scratch = scratch_.local();
+    const size_t most_nodes = 2 * size_t(end - begin) - 1;
+    if (scratch.size() < most_nodes) scratch.resize(most_nodes);
+    const SubtreeInfo info = BuildSerial(scratch.data(), 0, begin, end, bounds, depth);
+    const uint32_t base = next_slot_.fetch_add(info.nodes, std::memory_order_relaxed);
+    for (uint32_t k = 0; k < info.nodes; ++k) {
+      Bvh2Node d = scratch[k];
+      if (d.count == 0) d.offset += base;
+      pool_[base + k] = d;
+    }
+    return {base, info};
+  }
+
+  // Depth-first into nodes[slot, ...): the left child right after its parent, the right one
+  // after the left one's subtree. No TBB calls in here (binning included), so no other task
+  // can run on this thread and reuse its scratch array meanwhile.
+  SubtreeInfo BuildSerial(Bvh2Node* nodes, uint32_t slot, uint32_t begin, uint32_t end,
+                          const Bounds2& bounds, int depth) {
+    Bvh2Node& node = nodes[slot];
+    node.SetBounds(bounds.box.ToBBox());
+    uint32_t mid;
+    Bounds2 left, right;
+    if (!ChooseSplit(begin, end, bounds, depth, /*parallel=*/false, &mid, &left, &right)) {
+      return MakeLeaf(node, begin, end - begin, depth);
+    }
+    const SubtreeInfo l = BuildSerial(nodes, slot + 1, begin, mid, left, depth + 1);
+    const uint32_t right_slot = slot + 1 + l.nodes;
+    const SubtreeInfo r = BuildSerial(nodes, right_slot, mid, end, right, depth + 1);
+    node.offset = right_slot;
+    node.count = 0;
+    return {1 + l.nodes + r.nodes, std::max(l.depth, r.depth)};
+  }
+
+  // Whether the node over prims_[begin, end) splits; if so, partitions it at *mid and gives
+  // both sides' bounds.
+  bool ChooseSplit(uint32_t begin, uint32_t end, const Bounds2& bounds, int depth, bool parallel,
+                   uint32_t* mid, Bounds2* left, Bounds2* right) const {
+    const uint32_t n = end - begin;
     // The depth bound is what keeps traversal stacks from overflowing, so it wins over the
     // leaf size (which only gives way for more than max_leaf_size * 2^max_depth primitives).
-    if (n == 1 || n <= config_.leaf_threshold || depth >= config_.max_depth) {
-      return MakeLeaf(node, begin, n, depth);
-    }
+    if (n == 1 || n <= config_.leaf_threshold || depth >= config_.max_depth) return false;
 
     // Keep enough levels in reserve for halving splits to reach max_leaf_size before
     // max_depth: SAH splits can peel off one primitive at a time (e.g. exponentially spaced
     // input), so without this an adversarial scene could exceed any fixed depth.
     const bool depth_guard = depth + LevelsNeeded(n, config_.max_leaf_size) >= config_.max_depth;
-
-    uint32_t mid = begin;
-    Bounds2 left, right;
-    bool split = false;
     if (!depth_guard) {
       BinMapping mapping;
       SahSplit sah;
       // No more bins than primitives: the sweep then costs no more than the binning.
       const int bin_count = int(std::min<uint32_t>(n, uint32_t(config_.bin_count)));
       if (MakeMapping(bounds.centroid, bin_count, &mapping) &&
-          FindSahSplit(begin, end, mapping, &sah)) {
+          FindSahSplit(begin, end, mapping, parallel, &sah)) {
         const double area = bounds.box.HalfArea();
         const double leaf_cost = config_.intersection_cost * double(n) * area;
         const double split_cost =
             config_.traversal_cost * area + config_.intersection_cost * sah.cost;
-        if (n <= config_.max_leaf_size && !(split_cost < leaf_cost)) {
-          return MakeLeaf(node, begin, n, depth);
-        }
-        mid = Partition(begin, end, sah.bin);
-        LANES_CHECK(mid - begin == sah.left.count);
-        left = {sah.left.box, sah.left.centroid};
-        right = {sah.right.box, sah.right.centroid};
-        split = true;
-      } else if (n <= config_.max_leaf_size) {
-        return MakeLeaf(node, begin, n, depth);
+        if (n <= config_.max_leaf_size && !(split_cost < leaf_cost)) return false;
+        *mid = Partition(begin, end, sah.bin);
+        LANES_CHECK(*mid - begin == sah.left.count);
+        *left = {sah.left.box, sah.left.centroid};
+        *right = {sah.right.box, sah.right.centroid};
+        return true;
       }
+      if (n <= config_.max_leaf_size) return false;
     }
-    if (!split) {
-      mid = MedianSplit(begin, end, bounds.centroid, &left, &right);
-    }
-
-    SubtreeInfo l, r;
-    if (n > config_.task_threshold) {
-      const uint32_t right_slot = slot + 2 * (mid - begin);
-      tbb::task_group group;
-      group.run([&] { l = Build(slot + 1, begin, mid, left, depth + 1); });
-      r = Build(right_slot, mid, end, right, depth + 1);
-      group.wait();
-      node.offset = right_slot;  // until Compact() renumbers it
-      node.count = kInteriorFlag | l.nodes;
-    } else {
-      l = Build(slot + 1, begin, mid, left, depth + 1);
-      const uint32_t right_slot = slot + 1 + l.nodes;
-      r = Build(right_slot, mid, end, right, depth + 1);
-      node.offset = right_slot;  // Compact() shifts it with its block
-      node.count = 0;
-    }
-    return {1 + l.nodes + r.nodes, std::max(l.depth, r.depth)};
+    *mid = MedianSplit(begin, end, bounds.centroid, left, right);
+    return true;
   }
 
- private:
   static SubtreeInfo MakeLeaf(Bvh2Node& node, uint32_t begin, uint32_t n, int depth) {
     node.offset = begin;
     node.count = n;
@@ -349,10 +398,11 @@ class Builder {
 
   // Bins [begin, end) and sweeps the bin boundaries for the cheapest split. Min/max and
   // integer counts are exact in any order, so parallel binning gives the same bins as serial.
-  bool FindSahSplit(uint32_t begin, uint32_t end, const BinMapping& mapping, SahSplit* best) const {
+  bool FindSahSplit(uint32_t begin, uint32_t end, const BinMapping& mapping, bool parallel,
+                    SahSplit* best) const {
     const int bin_count = mapping.last + 1;
     BinSet set(bin_count);
-    if (end - begin > config_.parallel_binning_threshold) {
+    if (parallel && end - begin > config_.parallel_binning_threshold) {
       set = tbb::parallel_reduce(
           tbb::blocked_range<uint32_t>(begin, end, kParallelGrain), set,
           [&](const tbb::blocked_range<uint32_t>& r, BinSet acc) {
@@ -455,21 +505,19 @@ class Builder {
   uint32_t* prims_;   // the one shared index array, partitioned in place
   uint8_t* bin_of_;   // per position of prims_: the bin the last binning of it chose
   Bvh2Node* pool_;
+  std::atomic<uint32_t> next_slot_{0};
+  tbb::concurrent_vector<TaskLink> links_;
+  tbb::enumerable_thread_specific<TreeVector<Bvh2Node>> scratch_;
 };
 
-// Copies the slot-addressed tree into a dense depth-first array. Slot order is already
-// depth-first (left child right after its parent, right subtree after the left one's slots),
-// so this only closes the gaps and renumbers right-child offsets.
-void Compact(const Bvh2Node* pool, Bvh2Node* dense, uint32_t slot, uint32_t dst,
-             uint32_t subtree_nodes) {
+// Copies the pool into a dense depth-first array: task-level nodes are followed through
+// their links, and each serial block (already depth-first) is copied whole with its offsets
+// renumbered.
+void Compact(const Bvh2Node* pool, const tbb::concurrent_vector<TaskLink>& links, Bvh2Node* dense,
+             uint32_t slot, uint32_t dst, uint32_t subtree_nodes) {
   while (true) {
     Bvh2Node node = pool[slot];
-    if (!(node.count & kInteriorFlag)) {
-      if (node.count > 0) {  // a leaf
-        dense[dst] = node;
-        return;
-      }
-      // A subtree built without tasks: already dense, only its offsets move.
+    if (node.count != kInteriorFlag) {
       const uint32_t shift = dst - slot;  // modulo 2^32, like the sums it is added to
       for (uint32_t k = 0; k < subtree_nodes; ++k) {
         Bvh2Node d = pool[slot + k];
@@ -478,22 +526,21 @@ void Compact(const Bvh2Node* pool, Bvh2Node* dense, uint32_t slot, uint32_t dst,
       }
       return;
     }
-    const uint32_t left_nodes = node.count & ~kInteriorFlag;
-    const uint32_t right_slot = node.offset;
-    const uint32_t right_dst = dst + 1 + left_nodes;
-    const uint32_t right_nodes = subtree_nodes - 1 - left_nodes;
+    const TaskLink link = links[node.offset];
+    const uint32_t right_dst = dst + 1 + link.left_nodes;
+    const uint32_t right_nodes = subtree_nodes - 1 - link.left_nodes;
     node.offset = right_dst;
     node.count = 0;
     dense[dst] = node;
     if (subtree_nodes > kCompactTaskNodes) {
       tbb::task_group group;
-      group.run([=] { Compact(pool, dense, slot + 1, dst + 1, left_nodes); });
-      Compact(pool, dense, right_slot, right_dst, right_nodes);
+      group.run([=, &links] { Compact(pool, links, dense, link.left_slot, dst + 1, link.left_nodes); });
+      Compact(pool, links, dense, link.right_slot, right_dst, right_nodes);
       group.wait();
       return;
     }
-    Compact(pool, dense, slot + 1, dst + 1, left_nodes);
-    slot = right_slot;
+    Compact(pool, links, dense, link.left_slot, dst + 1, link.left_nodes);
+    slot = link.right_slot;
     dst = right_dst;
     subtree_nodes = right_nodes;
   }
@@ -507,7 +554,7 @@ Bvh2 BuildBinnedSah(std::span<const BBox> boxes, std::span<const Vec3> centroids
   LANES_CHECK(config.bin_count >= 2 && config.bin_count <= BinnedSahConfig::kMaxBins);
   LANES_CHECK(config.max_leaf_size >= 1 && config.max_leaf_size < kInteriorFlag);
   LANES_CHECK(config.max_depth >= 0 && config.max_depth <= kBvhMaxDepth);
-  // 2n - 1 slots must be addressable by uint32_t, and left subtree sizes fit under the flag.
+  // 2n - 1 slots must be addressable by uint32_t, and leaf counts stay below the flag.
   LANES_CHECK(boxes.size() < (size_t{1} << 30));
   Bvh2 bvh;
   const uint32_t n = uint32_t(boxes.size());
@@ -529,16 +576,18 @@ Bvh2 BuildBinnedSah(std::span<const BBox> boxes, std::span<const Vec3> centroids
         return a;
       });
 
-  // Uninitialised: Build() writes every slot it uses, and only those are read.
+  // Uninitialised, and only its first tree.info.nodes slots are ever touched: a binary tree
+  // over n primitives has at most 2 n - 1 nodes, but leaves of several primitives make far
+  // fewer, and the untouched pages are never faulted in.
   TreeVector<Bvh2Node> pool(2 * size_t(n) - 1);
   TreeVector<uint8_t> bin_of(n);
   Builder builder(boxes, centroids, config, prims, bin_of.data(), pool.data());
-  const SubtreeInfo info = builder.Build(0, 0, n, root, 0);
-  LANES_CHECK(info.depth <= config.max_depth);
-  bvh.max_depth = info.depth;
+  const PlacedSubtree tree = builder.Build(0, n, root, 0);
+  LANES_CHECK(tree.info.depth <= config.max_depth && builder.SlotsUsed() == tree.info.nodes);
+  bvh.max_depth = tree.info.depth;
 
-  bvh.nodes.resize(info.nodes);
-  Compact(pool.data(), bvh.nodes.data(), 0, 0, info.nodes);
+  bvh.nodes.resize(tree.info.nodes);
+  Compact(pool.data(), builder.links(), bvh.nodes.data(), tree.slot, 0, tree.info.nodes);
   return bvh;
 }
 
