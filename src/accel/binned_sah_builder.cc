@@ -26,8 +26,11 @@ namespace {
 // work dwarfs the task overhead, small enough to balance two to sixteen threads.
 constexpr uint32_t kParallelGrain = 16 * 1024;
 // How far ahead the loops that reach boxes and centroids through the index array prefetch
-// them: enough primitives to cover a cache miss.
+// them: enough primitives to cover a cache miss. Binning prefetches only for nodes above
+// kPrefetchFrom primitives: smaller ones are mostly in cache from their parent's binning,
+// and the extra index load and prefetches cost more than they save (3% of the build).
 constexpr uint32_t kPrefetchAhead = 16;
+constexpr uint32_t kPrefetchFrom = 16 * 1024;
 // Independent bin arrays the binning loop spreads primitives over, and the node size from
 // which that pays for clearing and merging the extra arrays.
 constexpr int kBinCopies = 4;
@@ -353,11 +356,11 @@ class Builder {
     return true;
   }
 
-  // Adds primitive prims_[i] to its bin and notes the bin for Partition(), prefetching the
-  // one kPrefetchAhead behind it.
-  template <int kAxis>
+  // Adds primitive prims_[i] to its bin and notes the bin for Partition(), prefetching (if
+  // kPrefetch) the one kPrefetchAhead positions further on.
+  template <int kAxis, bool kPrefetch>
   void BinOne(uint32_t i, uint32_t end, const BinMapping& mapping, Bin* bins) const {
-    if (i + kPrefetchAhead < end) {
+    if (kPrefetch && i + kPrefetchAhead < end) {
       const uint32_t q = prims_[i + kPrefetchAhead];
       __builtin_prefetch(&boxes_[q]);
       __builtin_prefetch(&centroids_[q]);
@@ -373,10 +376,10 @@ class Builder {
   // partitioning keeps it), and each update of a bin waits for the previous one's store. Over
   // kBinCopies bin arrays, primitive by primitive in turn, those chains run side by side; the
   // copies are merged after (exactly: min, max and counts do not depend on order).
-  template <int kAxis>
+  template <int kAxis, bool kPrefetch>
   void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
     if (end - begin < kBinCopiesFrom) {
-      for (uint32_t i = begin; i < end; ++i) BinOne<kAxis>(i, end, mapping, bins);
+      for (uint32_t i = begin; i < end; ++i) BinOne<kAxis, kPrefetch>(i, end, mapping, bins);
       return;
     }
     const int bin_count = mapping.last + 1;
@@ -385,15 +388,21 @@ class Builder {
       for (int b = 0; b < bin_count; ++b) copy[b].Clear();
     uint32_t i = begin;
     for (; i + kBinCopies <= end; i += kBinCopies) {
-      BinOne<kAxis>(i, end, mapping, bins);
-      for (int k = 1; k < kBinCopies; ++k) BinOne<kAxis>(i + k, end, mapping, extra[k - 1]);
+      BinOne<kAxis, kPrefetch>(i, end, mapping, bins);
+      for (int k = 1; k < kBinCopies; ++k) BinOne<kAxis, kPrefetch>(i + k, end, mapping, extra[k - 1]);
     }
-    for (; i < end; ++i) BinOne<kAxis>(i, end, mapping, bins);
+    for (; i < end; ++i) BinOne<kAxis, kPrefetch>(i, end, mapping, bins);
     for (const auto& copy : extra)
       for (int b = 0; b < bin_count; ++b) bins[b].Merge(copy[b]);
   }
-  void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
-    WithAxis(mapping.axis, [&](auto axis) { BinRange<axis()>(begin, end, mapping, bins); });
+  void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, bool prefetch, Bin* bins) const {
+    WithAxis(mapping.axis, [&](auto axis) {
+      if (prefetch) {
+        BinRange<axis(), true>(begin, end, mapping, bins);
+      } else {
+        BinRange<axis(), false>(begin, end, mapping, bins);
+      }
+    });
   }
 
   // Bins [begin, end) and sweeps the bin boundaries for the cheapest split. Min/max and
@@ -406,7 +415,7 @@ class Builder {
       set = tbb::parallel_reduce(
           tbb::blocked_range<uint32_t>(begin, end, kParallelGrain), set,
           [&](const tbb::blocked_range<uint32_t>& r, BinSet acc) {
-            BinRange(r.begin(), r.end(), mapping, acc.bins);
+            BinRange(r.begin(), r.end(), mapping, true, acc.bins);
             return acc;
           },
           [](BinSet a, const BinSet& b) {
@@ -414,7 +423,7 @@ class Builder {
             return a;
           });
     } else {
-      BinRange(begin, end, mapping, set.bins);
+      BinRange(begin, end, mapping, end - begin > kPrefetchFrom, set.bins);
     }
 
     // Right-to-left sweep: area * count of everything right of each boundary.
