@@ -356,20 +356,31 @@ class Builder {
     return true;
   }
 
-  // Adds primitive prims_[i] to its bin and notes the bin for Partition(), prefetching (if
+  // What binning reads and writes, copied into locals: bin_of is a byte array, and a byte
+  // store may alias anything, so through the members every primitive would reload every
+  // pointer and the mapping after writing its bin.
+  struct BinContext {
+    const uint32_t* prims;
+    const BBox* boxes;
+    const Vec3* centroids;
+    uint8_t* bin_of;
+    BinMapping mapping;
+  };
+
+  // Adds primitive prims[i] to its bin and notes the bin for Partition(), prefetching (if
   // kPrefetch) the one kPrefetchAhead positions further on.
   template <int kAxis, bool kPrefetch>
-  void BinOne(uint32_t i, uint32_t end, const BinMapping& mapping, Bin* bins) const {
+  static void BinOne(const BinContext& ctx, uint32_t i, uint32_t end, Bin* bins) {
     if (kPrefetch && i + kPrefetchAhead < end) {
-      const uint32_t q = prims_[i + kPrefetchAhead];
-      __builtin_prefetch(&boxes_[q]);
-      __builtin_prefetch(&centroids_[q]);
+      const uint32_t q = ctx.prims[i + kPrefetchAhead];
+      __builtin_prefetch(&ctx.boxes[q]);
+      __builtin_prefetch(&ctx.centroids[q]);
     }
-    const uint32_t p = prims_[i];
-    const F4 c = LoadVec3(centroids_[p]);
-    const int bin = mapping(c[kAxis]);
-    bin_of_[i] = uint8_t(bin);
-    bins[bin].Add(boxes_[p], c);
+    const uint32_t p = ctx.prims[i];
+    const F4 c = LoadVec3(ctx.centroids[p]);
+    const int bin = ctx.mapping(c[kAxis]);
+    ctx.bin_of[i] = uint8_t(bin);
+    bins[bin].Add(ctx.boxes[p], c);
   }
 
   // Neighbouring primitives mostly fall into the same bin (meshes come in scan order and
@@ -378,8 +389,9 @@ class Builder {
   // copies are merged after (exactly: min, max and counts do not depend on order).
   template <int kAxis, bool kPrefetch>
   void BinRange(uint32_t begin, uint32_t end, const BinMapping& mapping, Bin* bins) const {
+    const BinContext ctx{prims_, boxes_.data(), centroids_.data(), bin_of_, mapping};
     if (end - begin < kBinCopiesFrom) {
-      for (uint32_t i = begin; i < end; ++i) BinOne<kAxis, kPrefetch>(i, end, mapping, bins);
+      for (uint32_t i = begin; i < end; ++i) BinOne<kAxis, kPrefetch>(ctx, i, end, bins);
       return;
     }
     const int bin_count = mapping.last + 1;
@@ -388,10 +400,10 @@ class Builder {
       for (int b = 0; b < bin_count; ++b) copy[b].Clear();
     uint32_t i = begin;
     for (; i + kBinCopies <= end; i += kBinCopies) {
-      BinOne<kAxis, kPrefetch>(i, end, mapping, bins);
-      for (int k = 1; k < kBinCopies; ++k) BinOne<kAxis, kPrefetch>(i + k, end, mapping, extra[k - 1]);
+      BinOne<kAxis, kPrefetch>(ctx, i, end, bins);
+      for (int k = 1; k < kBinCopies; ++k) BinOne<kAxis, kPrefetch>(ctx, i + k, end, extra[k - 1]);
     }
-    for (; i < end; ++i) BinOne<kAxis, kPrefetch>(i, end, mapping, bins);
+    for (; i < end; ++i) BinOne<kAxis, kPrefetch>(ctx, i, end, bins);
     for (const auto& copy : extra)
       for (int b = 0; b < bin_count; ++b) bins[b].Merge(copy[b]);
   }
