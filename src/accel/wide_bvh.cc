@@ -132,7 +132,7 @@ class Collapser {
       // binary leaf (bar the rare oversized leaves SplitLeaf cuts up), so neither array
       // reallocates: growing by doubling copied them and faulted in fresh pages each time.
       // Only the part that is written becomes resident.
-      nodes_.reserve(bvh_.nodes.size() / 2 + 1);
+      node_lines_.reserve((bvh_.nodes.size() / 2 + 1) * kLinesPerNode);
       leaves_.reserve(bvh_.nodes.size() / 2 + 1);
       ComputeSubtrees();
       root_area_ = HalfArea(bvh_.nodes[0]);
@@ -140,8 +140,7 @@ class Collapser {
         const Bvh2Node& r = bvh_.nodes[0];
         root_ = EmitLeaf(first_[0], count_[0], r.lo, r.hi, 0);
       } else {
-        root_ = uint32_t(nodes_.size());
-        nodes_.emplace_back();
+        root_ = NewNode();
         FillNode(0, root_, 0);
       }
     }
@@ -149,10 +148,8 @@ class Collapser {
       throw Error("wide BVH deeper than " + std::to_string(simd_detail::kWideMaxDepth) + " levels");
     }
     out->width = N;
-    out->node_count = nodes_.size();
-    out->node_storage.resize(nodes_.size() * sizeof(WideNode<N>) / sizeof(NodeLine));
-    std::copy(nodes_.begin(), nodes_.end(),
-              reinterpret_cast<WideNode<N>*>(out->node_storage.data()));
+    out->node_count = node_count_;
+    out->node_storage = std::move(node_lines_);  // written in place: no copy
     FillBlocks(&out->blocks);
     out->root = root_;
     out->leaf_count = leaf_count_;
@@ -222,22 +219,20 @@ class Collapser {
       add(n++, bvh_.nodes[opened].offset);
     }
 
-    WideNode<N> node;
-    for (int k = 0; k < N; ++k) {
-      for (int a = 0; a < 3; ++a) {
-        node.bounds[a][k] = kInf;
-        node.bounds[3 + a][k] = -kInf;
+    // Written in place (a 512-byte node copied from the stack cost a third of this
+    // function); the reference is fetched again after anything that may add nodes.
+    {
+      WideNode<N>& node = NodeAt(index);
+      for (int k = 0; k < N; ++k) {
+        const Bvh2Node* c = k < n ? &bvh_.nodes[children[k]] : nullptr;
+        for (int a = 0; a < 3; ++a) {
+          node.bounds[a][k] = c ? c->lo[a] : kInf;
+          node.bounds[3 + a][k] = c ? c->hi[a] : -kInf;
+        }
+        node.child[k] = kEmptyChild;
       }
-      node.child[k] = kEmptyChild;
-    }
-    node.child_count = uint32_t(n);
-    for (uint32_t& r : node.reserved) r = 0;
-    for (int k = 0; k < n; ++k) {
-      const Bvh2Node& c = bvh_.nodes[children[k]];
-      for (int a = 0; a < 3; ++a) {
-        node.bounds[a][k] = c.lo[a];
-        node.bounds[3 + a][k] = c.hi[a];
-      }
+      node.child_count = uint32_t(n);
+      for (uint32_t& r : node.reserved) r = 0;
     }
     // Leaves first, then the interior children as one contiguous run of nodes, so a node's
     // children sit side by side in memory before their own subtrees.
@@ -246,20 +241,27 @@ class Collapser {
     for (int k = 0; k < n; ++k) {
       const uint32_t c = children[k];
       if (LeafLike(c)) {
-        node.child[k] =
+        const uint32_t ref =
             EmitLeaf(first_[c], count_[c], bvh_.nodes[c].lo, bvh_.nodes[c].hi, depth + 1);
+        NodeAt(index).child[k] = ref;
       } else {
-        node.child[k] = uint32_t(nodes_.size());
-        nodes_.emplace_back();
+        const uint32_t child = NewNode();
+        NodeAt(index).child[k] = child;
         pending[pending_count++] = uint32_t(k);
       }
     }
-    nodes_[index] = node;
     for (int p = 0; p < pending_count; ++p) {
       const int k = int(pending[p]);
-      FillNode(children[k], node.child[k], depth + 1);
+      FillNode(children[k], NodeAt(index).child[k], depth + 1);
     }
   }
+
+  // A new node at the end of the node array (contents unset).
+  uint32_t NewNode() {
+    node_lines_.resize(size_t(node_count_ + 1) * kLinesPerNode);
+    return node_count_++;
+  }
+  WideNode<N>& NodeAt(uint32_t i) { return reinterpret_cast<WideNode<N>*>(node_lines_.data())[i]; }
 
   // A leaf over triangles [first, first + count) at `depth` with box (lo, hi): one reference
   // if it fits, else a node splitting it into references that do.
@@ -287,8 +289,7 @@ class Collapser {
   uint32_t SplitLeaf(uint32_t first, uint32_t count, const float lo[3], const float hi[3],
                      int depth) {
     cost_ += HalfArea(lo, hi);
-    const uint32_t index = uint32_t(nodes_.size());
-    nodes_.emplace_back();
+    const uint32_t index = NewNode();
     const uint32_t parts =
         std::min<uint32_t>(N, (count + kMaxLeafTriangles - 1) / kMaxLeafTriangles);
     const uint32_t part = (count + parts - 1) / parts;
@@ -326,7 +327,7 @@ class Collapser {
       node.child[k] = EmitLeaf(begin, n, plo, phi, depth + 1);
     }
     node.child_count = k;
-    nodes_[index] = node;
+    NodeAt(index) = node;
     return index;
   }
 
@@ -376,7 +377,10 @@ class Collapser {
   const uint32_t merge_;
   std::vector<uint32_t> first_, count_;
   std::vector<uint8_t> contiguous_;
-  TreeVector<WideNode<N>> nodes_;
+  static constexpr size_t kLinesPerNode = sizeof(WideNode<N>) / sizeof(NodeLine);
+  static_assert(sizeof(WideNode<N>) % sizeof(NodeLine) == 0, "nodes are whole lines");
+  TreeVector<NodeLine> node_lines_;  // the output's node storage, WideNode<N>[node_count_]
+  uint32_t node_count_ = 0;
   TreeVector<PendingLeaf> leaves_;
   uint32_t block_count_ = 1;  // unit 0: the never-hit block
   uint32_t root_ = kEmptyChild;
