@@ -38,9 +38,9 @@ constexpr uint32_t kBinCopiesFrom = 128;
 // Subtrees with more nodes than this are compacted as parallel tasks.
 constexpr uint32_t kCompactTaskNodes = 8 * 1024;
 // While building, an interior node above the task threshold has this flag as its count and
-// the index of its TaskLink as its offset. Nodes of the serial subtrees below it are already
-// in their final form relative to their block (interior: count 0, offset the right child's
-// slot; leaves: their primitive count).
+// the index of its TaskLink as its offset. The serial blocks below are dense and depth-first
+// (interior nodes: count 0, offset the right child's pool slot; leaves: their primitive
+// count), and Compact() only shifts their offsets.
 constexpr uint32_t kInteriorFlag = 0x80000000u;
 
 // Levels a subtree of n primitives needs at least before leaves fit max_leaf: the depth
@@ -197,8 +197,8 @@ struct PlacedSubtree {
   SubtreeInfo info;
 };
 
-// The children of an interior node of the task levels, which the pool places wherever their
-// builds finished first.
+// The children of an interior node of the task levels, which land in the pool wherever their
+// builds asked for slots.
 struct TaskLink {
   uint32_t left_slot, right_slot;
   uint32_t left_nodes;
