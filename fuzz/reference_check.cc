@@ -9,6 +9,7 @@
 
 #include "accel/brute_force.h"
 #include "core/error.h"
+#include "simd/traverse.h"
 
 namespace lanes::fuzz {
 namespace {
@@ -22,7 +23,7 @@ struct KernelRun {
 };
 constexpr KernelRun kKernels[] = {{TraceKernel::kSingle, 0},   {TraceKernel::kPacket4, 0},
                                   {TraceKernel::kPacket8, 0},  {TraceKernel::kPacket16, 0},
-                                  {TraceKernel::kHybrid, 0},   {TraceKernel::kAuto, 32}};
+                                  {TraceKernel::kHybrid, 0},   {TraceKernel::kAuto, kHybrid32Rays}};
 
 /// What double precision can say about whether `ray` meets a triangle.
 enum class ExactAnswer { kHit, kMiss, kUnsure };
@@ -93,9 +94,9 @@ Hit HitOf(const HitBatch& hits, size_t i) { return {hits.t[i], hits.u[i], hits.v
 /// have, or may not have (double precision cannot tell). The watertight test rounds to the
 /// coordinates' precision (and where t is below the smallest normal float its products
 /// underflow), so a ray starting within rounding of a face and moving away can "hit" it at
-/// t ~ 0, and a ray passing a hair outside an edge can hit at that edge. The box tests - node boxes, and for packets leaf-triangle boxes - are
-/// exact there and may cull such a triangle, and the BVH then answers with the next hit,
-/// which is the true one. (fuzz/regressions/ray_files/denormal_distance_*, underflow_*,
+/// t ~ 0, and a ray passing a hair outside an edge can hit at that edge. The box tests -
+/// node boxes, and for packets leaf-triangle boxes - are exact there and may cull such a
+/// triangle, and the BVH then answers with the next hit, which is the true one. (fuzz/regressions/ray_files/denormal_distance_*, underflow_*,
 /// rounding_hit_*, unresolved_edge_*.)
 bool ArtefactHit(std::span<const MeshSoA* const> meshes, const Hit& hit, const Ray& ray) {
   if (hit.prim == kInvalidPrim) return false;

@@ -221,6 +221,16 @@ struct Bounds2 {
   }
 };
 
+// Copies a dense depth-first block of `count` nodes from `src` to `dst`, whose first node
+// lies `shift` slots after `src`'s: interior nodes' right-child offsets move with it.
+void MoveBlock(const Bvh2Node* src, uint32_t count, uint32_t shift, Bvh2Node* dst) {
+  for (uint32_t k = 0; k < count; ++k) {
+    Bvh2Node d = src[k];
+    if (d.count == 0) d.offset += shift;  // modulo 2^32, like the sums it is added to
+    dst[k] = d;
+  }
+}
+
 class Builder {
  public:
   Builder(std::span<const BBox> boxes, std::span<const Vec3> centroids,
@@ -273,11 +283,7 @@ class Builder {
     if (scratch.size() < most_nodes) scratch.resize(most_nodes);
     const SubtreeInfo info = BuildSerial(scratch.data(), 0, begin, end, bounds, depth);
     const uint32_t base = next_slot_.fetch_add(info.nodes, std::memory_order_relaxed);
-    for (uint32_t k = 0; k < info.nodes; ++k) {
-      Bvh2Node d = scratch[k];
-      if (d.count == 0) d.offset += base;
-      pool_[base + k] = d;
-    }
+    MoveBlock(scratch.data(), info.nodes, base, pool_ + base);
     return {base, info};
   }
 
@@ -422,12 +428,13 @@ class Builder {
   bool FindSahSplit(uint32_t begin, uint32_t end, const BinMapping& mapping, bool parallel,
                     SahSplit* best) const {
     const int bin_count = mapping.last + 1;
+    const bool prefetch = end - begin > kPrefetchFrom;
     BinSet set(bin_count);
     if (parallel && end - begin > config_.parallel_binning_threshold) {
       set = tbb::parallel_reduce(
           tbb::blocked_range<uint32_t>(begin, end, kParallelGrain), set,
           [&](const tbb::blocked_range<uint32_t>& r, BinSet acc) {
-            BinRange(r.begin(), r.end(), mapping, true, acc.bins);
+            BinRange(r.begin(), r.end(), mapping, prefetch, acc.bins);
             return acc;
           },
           [](BinSet a, const BinSet& b) {
@@ -435,7 +442,7 @@ class Builder {
             return a;
           });
     } else {
-      BinRange(begin, end, mapping, end - begin > kPrefetchFrom, set.bins);
+      BinRange(begin, end, mapping, prefetch, set.bins);
     }
 
     // Right-to-left sweep: area * count of everything right of each boundary.
@@ -539,12 +546,7 @@ void Compact(const Bvh2Node* pool, const tbb::concurrent_vector<TaskLink>& links
   while (true) {
     Bvh2Node node = pool[slot];
     if (node.count != kInteriorFlag) {
-      const uint32_t shift = dst - slot;  // modulo 2^32, like the sums it is added to
-      for (uint32_t k = 0; k < subtree_nodes; ++k) {
-        Bvh2Node d = pool[slot + k];
-        if (d.count == 0) d.offset += shift;
-        dense[dst + k] = d;
-      }
+      MoveBlock(pool + slot, subtree_nodes, dst - slot, dense + dst);
       return;
     }
     const TaskLink link = links[node.offset];
