@@ -196,17 +196,23 @@ std::string JsonValue(const std::string& json, const std::string& key) {
   return v;
 }
 
+/// The report in a command's output, which mixes in stderr (warnings): the one line that is
+/// a JSON object, or "" if there is none.
+std::string JsonReportLine(const std::string& output) {
+  std::string json;
+  std::istringstream lines(output);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line.front() == '{' && line.back() == '}') json = line;
+  return json;
+}
+
 TEST(RayCommands, TraceJsonReport) {
   const auto& env = RayCommandsEnv::Get();
   ASSERT_TRUE(env.ok()) << env.error();
   const auto r = RunLanesBinary("trace " + Quote(env.File("mesh.obj")) + " " + Quote(env.RaysFile(RayKind::kDiffuse)) +
                                 " --kernel packet8 --bvh-width 4 --simd scalar --threads 1 --min-time 0.01 --json");
   ASSERT_EQ(r.status, 0) << r.output;
-  // The output mixes in stderr (warnings); the report is the one line that is a JSON object.
-  std::string json;
-  std::istringstream lines(r.output);
-  for (std::string line; std::getline(lines, line);)
-    if (!line.empty() && line.front() == '{' && line.back() == '}') json = line;
+  const std::string json = JsonReportLine(r.output);
   ASSERT_FALSE(json.empty()) << r.output;
   EXPECT_EQ(JsonValue(json, "rays"), std::to_string(CountValidRays(env.rays(RayKind::kDiffuse).rays)));
   EXPECT_EQ(JsonValue(json, "records"), "384");
@@ -217,8 +223,7 @@ TEST(RayCommands, TraceJsonReport) {
   const std::string simd = JsonValue(json, "simd");
   EXPECT_TRUE(simd == "EMU128" || simd == "SCALAR") << simd;
   EXPECT_EQ(JsonValue(json, "lanes"), simd == "EMU128" ? "4" : "1");
-  const std::string bvh_width = JsonValue(json, "bvh_width");
-  EXPECT_TRUE(bvh_width == "4" || bvh_width == "2") << bvh_width;  // 2 until wide trees land
+  EXPECT_EQ(JsonValue(json, "bvh_width"), "4");
   EXPECT_EQ(JsonValue(json, "threads"), "1");
   EXPECT_GT(std::stod(JsonValue(json, "seconds")), 0.0);
   EXPECT_GT(std::stod(JsonValue(json, "mrays_per_s")), 0.0);
@@ -237,6 +242,21 @@ TEST(RayCommands, BvhTakesSimdAndWidth) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("\"bvh_width\""), std::string::npos) << r.output;
   EXPECT_EQ(JsonValue(r.output, "triangles"), "1200");
+}
+
+// Without --bvh-width, trace and bvh measure the tree the renderer uses, not the binary one.
+TEST(RayCommands, DefaultBvhWidthIsTheRenderers) {
+  const auto& env = RayCommandsEnv::Get();
+  ASSERT_TRUE(env.ok()) << env.error();
+  const std::string expected = std::to_string(AccelOptions{}.bvh_width);
+  const auto bvh = RunLanesBinary("bvh " + Quote(env.File("mesh.obj")) + " --json");
+  ASSERT_EQ(bvh.status, 0) << bvh.output;
+  EXPECT_EQ(JsonValue(bvh.output, "bvh_width"), expected) << bvh.output;
+  const auto trace = RunLanesBinary("trace " + Quote(env.File("mesh.obj")) + " " +
+                                    Quote(env.RaysFile(RayKind::kPrimary)) + " --min-time 0 --json");
+  ASSERT_EQ(trace.status, 0) << trace.output;
+  const std::string json = JsonReportLine(trace.output);
+  EXPECT_EQ(JsonValue(json, "bvh_width"), expected) << trace.output;
 }
 
 TEST(RayCommands, BadArgumentsExit2) {

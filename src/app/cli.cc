@@ -248,7 +248,7 @@ int RunRender(const std::vector<std::string>& argv_rest) {
 int RunBvh(const std::vector<std::string>& args) {
   std::string mesh_path;
   int threads = 0;
-  int bvh_width = 2;
+  int bvh_width = AccelOptions{}.bvh_width;  // the renderer's tree unless asked otherwise
   std::string simd = "auto";
   bool json_out = false;
   for (size_t i = 0; i < args.size(); ++i) {

@@ -17,7 +17,8 @@ namespace {
 struct TraceArgs {
   std::string mesh, rays, output;
   TraceKernel kernel = TraceKernel::kAuto;
-  int bvh_width = 2, threads = 0;
+  int bvh_width = AccelOptions{}.bvh_width;  // the renderer's tree unless asked otherwise
+  int threads = 0;
   std::string simd = "auto";
   TimingOptions timing;
   bool json = false;

@@ -133,7 +133,8 @@ std::vector<std::string> RunQuickChecks(const QuickCheckOptions& options, int* c
 
 struct SimdTableOptions {
   int width = 512, height = 512;   ///< rays per kind = width x height records
-  int bvh_width = 8;               ///< one tree for every target, so only the SIMD width varies
+  /// One tree for every target, so only the SIMD width varies; the renderer's by default.
+  int bvh_width = AccelOptions{}.bvh_width;
   uint64_t seed = 1;
   TimingOptions timing;
   /// Called with a line per measurement while the sweep runs (may be empty).
