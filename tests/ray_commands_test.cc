@@ -259,6 +259,35 @@ TEST(RayCommands, DefaultBvhWidthIsTheRenderers) {
   EXPECT_EQ(JsonValue(json, "bvh_width"), expected) << trace.output;
 }
 
+// --stats adds the counting walk's figures, which must agree with the facade's own count.
+TEST(RayCommands, TraceStatsCountTheWalk) {
+  const auto& env = RayCommandsEnv::Get();
+  ASSERT_TRUE(env.ok()) << env.error();
+  const auto r = RunLanesBinary("trace " + Quote(env.File("mesh.obj")) + " " +
+                                Quote(env.RaysFile(RayKind::kDiffuse)) + " --bvh-width 8 --min-time 0 --stats --json");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string json = JsonReportLine(r.output);
+  const MeshSoA mesh = LoadObj(env.File("mesh.obj"));
+  const MeshSoA* list[] = {&mesh};
+  const Accel accel = Accel::Build(list, AccelOptions{8});
+  const RayFile& rays = env.rays(RayKind::kDiffuse);
+  const WalkCounts counts = accel.CountWalks(rays.rays, false);
+  ASSERT_GT(counts.rays, 0u);
+  EXPECT_EQ(counts.rays, CountValidRays(rays.rays));
+  // The report prints six significant digits.
+  const auto expect_per_ray = [&](const char* key, uint64_t total) {
+    const double want = double(total) / double(counts.rays);
+    EXPECT_NEAR(std::stod(JsonValue(json, key)), want, 1e-5 * want) << key << " in " << json;
+  };
+  expect_per_ray("nodes_per_ray", counts.nodes);
+  expect_per_ray("leaves_per_ray", counts.leaves);
+  expect_per_ray("triangles_per_ray", counts.triangles);
+  const auto text = RunLanesBinary("trace " + Quote(env.File("mesh.obj")) + " " +
+                                   Quote(env.RaysFile(RayKind::kShadow)) + " --min-time 0 --stats");
+  ASSERT_EQ(text.status, 0) << text.output;
+  EXPECT_NE(text.output.find("per ray"), std::string::npos) << text.output;
+}
+
 TEST(RayCommands, BadArgumentsExit2) {
   const auto& env = RayCommandsEnv::Get();
   const std::string mesh = Quote(env.File("mesh.obj"));
@@ -285,6 +314,7 @@ TEST(RayCommands, BadArgumentsExit2) {
       "trace " + mesh + " " + rays + " --min-time soon",
       "trace " + mesh + " " + rays + " --kernel",
       "trace " + mesh + " " + rays + " --fast",
+      "trace " + mesh + " " + rays + " --stats --bvh-width 2",
       "bvh " + mesh + " --bvh-width 5",
       "bvh " + mesh + " --simd neon",
       "bench-simd --width 0",

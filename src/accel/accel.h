@@ -28,6 +28,23 @@ struct BvhStats {
   double build_ms = 0;
 };
 
+/// What scalar nearest-first walks of a wide tree visited, summed over rays (see
+/// accel/wide_bvh_walk.h): the work a tree asks of single-ray traversal, counted, not timed.
+struct WalkCounts {
+  uint64_t rays = 0;       ///< valid rays walked
+  uint64_t nodes = 0;      ///< interior nodes whose child boxes were tested
+  uint64_t leaves = 0;     ///< leaves whose triangles were tested
+  uint64_t triangles = 0;  ///< triangles tested (padding lanes not counted)
+
+  WalkCounts& operator+=(const WalkCounts& o) {
+    rays += o.rays;
+    nodes += o.nodes;
+    leaves += o.leaves;
+    triangles += o.triangles;
+    return *this;
+  }
+};
+
 class AccelImpl;
 
 /// How rays are traced. kAuto picks what measures fastest for the query.
@@ -67,6 +84,10 @@ class Accel {
   void Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, TraceKernel kernel) const;
 
   const BvhStats& stats() const;
+
+  /// What a scalar single-ray walk in the single-ray kernel's order visits for these rays
+  /// (closest hit, or any hit). Wide trees only: throws Error for the binary one.
+  WalkCounts CountWalks(const RayBatch& rays, bool any_hit) const;
 
  private:
   explicit Accel(std::unique_ptr<AccelImpl> impl);

@@ -77,15 +77,16 @@ inline float WidenDistance(float t) {
   return t + std::fabs(t) * kGamma3x2;
 }
 
-/// Slab test of one node's box against [r.tnear, tmax]; on a hit, *entry is where the ray
+/// Slab test of the box [lo, hi] against [r.tnear, tmax]; on a hit, *entry is where the ray
 /// enters it. Conservative: the exit distance (tmax included) is widened by WidenDistance(),
 /// and a 0 * inf = NaN slab (origin on a slab plane, direction parallel to it) constrains
 /// nothing, so a ray in the plane of a flat box still enters it.
-inline bool IntersectBox(const PreparedRay& r, const Bvh2Node& node, float tmax, float* entry) {
+inline bool IntersectBox(const PreparedRay& r, const float lo[3], const float hi[3], float tmax,
+                         float* entry) {
   float t0 = r.tnear, t1 = tmax;
   for (int a = 0; a < 3; ++a) {
-    const float tlo = (node.lo[a] - r.org[a]) * r.inv_dir[a];
-    const float thi = (node.hi[a] - r.org[a]) * r.inv_dir[a];
+    const float tlo = (lo[a] - r.org[a]) * r.inv_dir[a];
+    const float thi = (hi[a] - r.org[a]) * r.inv_dir[a];
     const float tn = r.near_is_hi[a] ? thi : tlo;
     const float tf = r.near_is_hi[a] ? tlo : thi;
     // Written as compare-and-select so a NaN operand leaves the interval unchanged.
@@ -94,6 +95,11 @@ inline bool IntersectBox(const PreparedRay& r, const Bvh2Node& node, float tmax,
   }
   *entry = t0;
   return t0 <= WidenDistance(t1);
+}
+
+/// IntersectBox() with a binary node's box.
+inline bool IntersectBox(const PreparedRay& r, const Bvh2Node& node, float tmax, float* entry) {
+  return IntersectBox(r, node.lo, node.hi, tmax, entry);
 }
 
 /// Closest hit of one ray in [tnear, tfar] over the tree. Of hits at exactly equal t the lower

@@ -46,7 +46,7 @@ constexpr const char* kUsage =
     "                      [--threads N] -o FILE.rays\n"
     "  lanes trace MESH.obj FILE.rays [--kernel single|packet4|packet8|packet16|hybrid|auto]\n"
     "                      [--bvh-width 2|4|8|16] [--simd auto|scalar|sse4|avx2|avx512]\n"
-    "                      [--threads N] [--min-time SECONDS] [-o FILE.hits] [--json]\n"
+    "                      [--threads N] [--min-time SECONDS] [-o FILE.hits] [--json] [--stats]\n"
     "  lanes bench-simd [MESH.obj] [--threads N] [--out-dir DIR] [--width W] [--height H]\n"
     "                   [--bvh-width 2|4|8|16] [--triangles N] [--min-time SECONDS]\n"
     "  lanes warptest WARP [--alpha A] [--kd K] [--theta DEG] [--pdf WARP] [--samples N]\n"

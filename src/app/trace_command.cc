@@ -22,6 +22,7 @@ struct TraceArgs {
   std::string simd = "auto";
   TimingOptions timing;
   bool json = false;
+  bool walk_stats = false;
 };
 
 TraceArgs ParseTraceArgs(const std::vector<std::string>& args) {
@@ -36,12 +37,14 @@ TraceArgs ParseTraceArgs(const std::vector<std::string>& args) {
     else if (a == "--min-time") r.timing.min_seconds = ParseSecondsOption(a, TakeArgValue(args, i));
     else if (a == "-o" || a == "--output") r.output = TakeArgValue(args, i);
     else if (a == "--json") r.json = true;
+    else if (a == "--stats") r.walk_stats = true;
     else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "'"};
     else files.push_back(a);
   }
   if (files.size() != 2) throw UsageError{"trace needs a mesh and a ray file (got " + std::to_string(files.size()) + " files)"};
   r.mesh = files[0];
   r.rays = files[1];
+  if (r.walk_stats && r.bvh_width == 2) throw UsageError{"--stats counts the walk of a wide BVH: use --bvh-width 4, 8 or 16"};
   return r;
 }
 
@@ -93,6 +96,10 @@ int RunTraceCommand(const std::vector<std::string>& argv_rest) {
     hits += work.occlusion() ? (prim != 0) : (prim != kInvalidPrim);
   }
   if (!args.output.empty()) WriteHitFile(args.output, ToHitFile(rays, work, results, mesh));
+  WalkCounts walk;
+  if (args.walk_stats)
+    for (const RayBatch& batch : work.batches) walk += accel.CountWalks(batch, work.occlusion());
+  const auto per_ray = [&](uint64_t n) { return walk.rays == 0 ? 0.0 : double(n) / double(walk.rays); };
 
   const SimdTarget simd = ActiveSimdTarget();
   if (args.json) {
@@ -117,6 +124,11 @@ int RunTraceCommand(const std::vector<std::string>& argv_rest) {
     json.Add("build_ms", bvh.build_ms);
     json.Add("threads", ActiveThreadCount());
     if (!args.output.empty()) json.Add("hits_file", args.output);
+    if (args.walk_stats) {
+      json.Add("nodes_per_ray", per_ray(walk.nodes));
+      json.Add("leaves_per_ray", per_ray(walk.leaves));
+      json.Add("triangles_per_ray", per_ray(walk.triangles));
+    }
     std::printf("%s\n", json.ToString().c_str());
     return 0;
   }
@@ -132,6 +144,9 @@ int RunTraceCommand(const std::vector<std::string>& argv_rest) {
               TraceKernelName(args.kernel), simd.name.c_str(), simd.float_lanes, bvh.bvh_width, width_note.c_str());
   std::printf("%s %s of %s rays\n", work.occlusion() ? "occluded" : "hits    ", GroupDigits(hits).c_str(),
               GroupDigits(work.rays).c_str());
+  if (args.walk_stats)
+    std::printf("walk     per ray %.2f nodes, %.2f leaves, %.2f triangles (a scalar walk in the single-ray order)\n",
+                per_ray(walk.nodes), per_ray(walk.leaves), per_ray(walk.triangles));
   if (!args.output.empty()) std::printf("output   %s\n", args.output.c_str());
   return 0;
 }

@@ -1,0 +1,152 @@
+#include "accel/wide_bvh_walk.h"
+
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
+#include "core/error.h"
+
+namespace lanes {
+namespace {
+
+/// A child waiting on the walk's stack, with the distance at which the ray enters its box.
+struct Pending {
+  uint32_t ref;
+  float entry;
+};
+
+template <int N>
+class Walk {
+ public:
+  Walk(const WideBvh& bvh, const PreparedRay& r, WalkCounts* counts)
+      : nodes_(bvh.Nodes<N>()), blocks_(bvh.blocks.data()), r_(r), counts_(counts) {}
+
+  /// Closest hit from `root`, visiting the nearest hit child first as the single-ray kernel.
+  TriangleHit Closest(uint32_t root) {
+    TriangleHit best;
+    best.t = r_.tfar;
+    uint32_t current = root;
+    while (true) {
+      if (!IsLeafRef(current)) {
+        const size_t base = stack_.size();
+        HitChildren(current, best.t, [&](Pending child) {
+          // Insertion into the stack's top, farthest deepest, so the nearest is popped first.
+          stack_.push_back(child);
+          size_t b = stack_.size() - 1;
+          for (; b > base && stack_[b - 1].entry < child.entry; --b) stack_[b] = stack_[b - 1];
+          stack_[b] = child;
+        });
+      } else {
+        Leaf(current, [&](float t, float u, float v, uint32_t prim) {
+          if (t < best.t || (t == best.t && prim < best.prim)) best = {t, u, v, prim};
+          return false;
+        });
+      }
+      // The next pending child the best hit has not passed since it was pushed.
+      const float cull = WidenDistance(best.t);
+      while (!stack_.empty() && stack_.back().entry > cull) stack_.pop_back();
+      if (stack_.empty()) break;
+      current = stack_.back().ref;
+      stack_.pop_back();
+    }
+    if (!best.Hit()) best = TriangleHit{};
+    return best;
+  }
+
+  /// Any hit from `root`, visiting children in slot order as the any-hit kernel.
+  bool Any(uint32_t root) {
+    stack_.push_back({root, 0.0f});
+    while (!stack_.empty()) {
+      const uint32_t current = stack_.back().ref;
+      stack_.pop_back();
+      if (!IsLeafRef(current)) {
+        // As the kernel: the lowest hit slot next, then the others from the highest down.
+        const size_t base = stack_.size();
+        HitChildren(current, r_.tfar, [&](Pending child) { stack_.push_back(child); });
+        if (stack_.size() > base) std::rotate(stack_.begin() + base, stack_.begin() + base + 1, stack_.end());
+      } else if (Leaf(current, [](float, float, float, uint32_t) { return true; })) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  /// Tests the child boxes of node `index` against [tnear, tmax]; calls take(child) for each
+  /// hit child, in slot order.
+  template <typename Take>
+  void HitChildren(uint32_t index, float tmax, Take&& take) {
+    const WideNode<N>& node = nodes_[index];
+    ++counts_->nodes;
+    for (int i = 0; i < N; ++i) {
+      const float lo[3] = {node.bounds[0][i], node.bounds[1][i], node.bounds[2][i]};
+      const float hi[3] = {node.bounds[3][i], node.bounds[4][i], node.bounds[5][i]};
+      float entry;
+      if (IntersectBox(r_, lo, hi, tmax, &entry)) take(Pending{node.child[i], entry});
+    }
+  }
+
+  /// Tests the triangles of leaf `ref`; calls hit(t, u, v, prim) for each hit in
+  /// [tnear, tfar] and returns true as soon as it does.
+  template <typename Hit>
+  bool Leaf(uint32_t ref, Hit&& hit) {
+    const uint32_t count = LeafTriangleCount(ref);
+    ++counts_->leaves;
+    counts_->triangles += count;
+    const float* rows[kPrimRow + 1];
+    for (int row = 0; row <= kPrimRow; ++row) rows[row] = LeafRow(blocks_, ref, row);
+    for (uint32_t k = 0; k < count; ++k) {
+      const float p0[3] = {rows[0][k], rows[1][k], rows[2][k]};
+      const float p1[3] = {rows[3][k], rows[4][k], rows[5][k]};
+      const float p2[3] = {rows[6][k], rows[7][k], rows[8][k]};
+      float t, u, v;
+      if (!IntersectTriangle(r_, p0, p1, p2, &t, &u, &v) || !(t >= r_.tnear && t <= r_.tfar)) continue;
+      uint32_t prim;
+      std::memcpy(&prim, rows[kPrimRow] + k, sizeof(prim));
+      if (hit(t, u, v, prim)) return true;
+    }
+    return false;
+  }
+
+  const WideNode<N>* nodes_;
+  const TriBlock* blocks_;
+  const PreparedRay& r_;
+  WalkCounts* counts_;
+  std::vector<Pending> stack_;
+};
+
+/// Runs `walk` on a Walk of the tree's width, or returns `empty` for a tree with nothing in it.
+template <typename Result, typename Run>
+Result WithWalk(const WideBvh& bvh, const Ray& ray, WalkCounts* counts, Result empty, Run&& run) {
+  PreparedRay r;
+  if (bvh.node_count == 0 && bvh.root == kEmptyChild) return empty;
+  if (!PrepareRay(ray, &r)) return empty;
+  ++counts->rays;
+  switch (bvh.width) {
+    case 4: {
+      Walk<4> walk(bvh, r, counts);
+      return run(walk);
+    }
+    case 8: {
+      Walk<8> walk(bvh, r, counts);
+      return run(walk);
+    }
+    default: {
+      LANES_CHECK(bvh.width == 16);
+      Walk<16> walk(bvh, r, counts);
+      return run(walk);
+    }
+  }
+}
+
+}  // namespace
+
+TriangleHit WalkClosest(const WideBvh& bvh, const Ray& ray, WalkCounts* counts) {
+  return WithWalk(bvh, ray, counts, TriangleHit{}, [&](auto& walk) { return walk.Closest(bvh.root); });
+}
+
+bool WalkAny(const WideBvh& bvh, const Ray& ray, WalkCounts* counts) {
+  return WithWalk(bvh, ray, counts, false, [&](auto& walk) { return walk.Any(bvh.root); });
+}
+
+}  // namespace lanes
