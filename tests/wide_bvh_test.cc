@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -224,38 +226,84 @@ TEST(WideBvhTest, LeafThresholdGivesTheSameWideTree) {
   }
 }
 
-TEST(WideBvhTest, NodesFillUpWithChildren) {
+TEST(WideBvhTest, EveryNodeIsAChildOnce) {
   const MeshSoA soup = RandomSoup(20000, 32);
   const MeshSoA* list[] = {&soup};
   const BinaryScene binary = BuildBinary(list);
   double previous_sah = 1e30;
   for (int width : kWideWidths) {
     const WideBvh wide = CollapseBvh(binary.bvh, binary.tris, CollapseOptions{width});
-    // A node has fewer than N children only when none of them was left to open.
     size_t children = 0;
     for (size_t i = 0; i < wide.node_count; ++i) {
-      uint32_t count = 0;
-      const uint32_t* child = nullptr;
-      if (width == 4) {
-        count = wide.Nodes<4>()[i].child_count;
-        child = wide.Nodes<4>()[i].child;
-      } else if (width == 8) {
-        count = wide.Nodes<8>()[i].child_count;
-        child = wide.Nodes<8>()[i].child;
-      } else {
-        count = wide.Nodes<16>()[i].child_count;
-        child = wide.Nodes<16>()[i].child;
-      }
+      const uint32_t count = width == 4   ? wide.Nodes<4>()[i].child_count
+                             : width == 8 ? wide.Nodes<8>()[i].child_count
+                                          : wide.Nodes<16>()[i].child_count;
+      EXPECT_GE(count, 2u) << width << " " << i;
+      EXPECT_LE(count, uint32_t(width)) << width << " " << i;
       children += count;
-      if (count < uint32_t(width)) {
-        for (uint32_t k = 0; k < count; ++k) EXPECT_TRUE(IsLeafRef(child[k])) << width << " " << i;
-      }
     }
     EXPECT_EQ(children, wide.node_count + wide.leaf_count - 1) << width;  // a tree
     // Wider nodes mean fewer levels and, with a wide node costing one step, a lower SAH.
     EXPECT_GT(wide.sah_cost, 1.0);
     EXPECT_LT(wide.sah_cost, previous_sah) << width;
     previous_sah = wide.sah_cost;
+  }
+}
+
+// The collapse's cut (which binary nodes are opened into the wide node above them) is the
+// cheapest there is: on a tree small enough to try every cut, none has a lower SAH cost.
+TEST(WideBvhTest, CutIsTheCheapest) {
+  const MeshSoA soup = RandomSoup(34, 8);
+  const MeshSoA* list[] = {&soup};
+  const BinaryScene binary = BuildBinary(list);
+  const auto& nodes = binary.bvh.nodes;
+  constexpr uint32_t kMerge = 2;
+  // Triangles under each node (children follow their parent, so a backward pass sees them).
+  std::vector<uint32_t> under(nodes.size());
+  for (size_t i = nodes.size(); i-- > 0;)
+    under[i] = nodes[i].IsLeaf() ? nodes[i].count : under[i + 1] + under[nodes[i].offset];
+  const auto leaf_like = [&](uint32_t b) { return nodes[b].IsLeaf() || under[b] <= kMerge; };
+  const auto area = [&](uint32_t b) {
+    const double ex = double(nodes[b].hi[0]) - nodes[b].lo[0], ey = double(nodes[b].hi[1]) - nodes[b].lo[1],
+                 ez = double(nodes[b].hi[2]) - nodes[b].lo[2];
+    return ex * ey + ey * ez + ez * ex;
+  };
+  // The binary nodes a cut may open (the root is always a wide node), and the fixed leaves.
+  std::vector<uint32_t> openable;
+  double leaf_cost = 0;
+  std::vector<uint32_t> todo = {0};
+  while (!todo.empty()) {
+    const uint32_t b = todo.back();
+    todo.pop_back();
+    if (leaf_like(b)) {
+      leaf_cost += area(b) * under[b];
+      continue;
+    }
+    if (b != 0) openable.push_back(b);
+    todo.push_back(b + 1);
+    todo.push_back(nodes[b].offset);
+  }
+  ASSERT_GE(openable.size(), 10u);
+  ASSERT_LE(openable.size(), 20u);
+  for (int width : kWideWidths) {
+    const WideBvh wide = CollapseBvh(binary.bvh, binary.tris, CollapseOptions{width, kMerge});
+    std::vector<uint8_t> opened(nodes.size());
+    // Children of the wide node made from b under the cut `opened`.
+    std::function<int(uint32_t)> frontier = [&](uint32_t c) {
+      return opened[c] ? frontier(c + 1) + frontier(nodes[c].offset) : 1;
+    };
+    double best = std::numeric_limits<double>::infinity();
+    for (uint32_t mask = 0; mask < (1u << openable.size()); ++mask) {
+      for (size_t k = 0; k < openable.size(); ++k) opened[openable[k]] = (mask >> k) & 1;
+      bool fits = true;
+      double cost = 0;
+      for (uint32_t b : openable)
+        if (!opened[b]) fits = fits && frontier(b + 1) + frontier(nodes[b].offset) <= width, cost += area(b);
+      fits = fits && frontier(1) + frontier(nodes[0].offset) <= width;
+      if (fits) best = std::min(best, cost + area(0));
+    }
+    const double cheapest_sah = (best + leaf_cost) / area(0);
+    EXPECT_NEAR(wide.sah_cost, cheapest_sah, 1e-9 * cheapest_sah) << width;
   }
 }
 

@@ -60,11 +60,11 @@ struct WideBvh {
 };
 
 /// Collapses `bvh` (whose leaves index `tris`, in leaf order) into options.width-wide nodes:
-/// from each binary node, the child with the largest surface area is opened until N
-/// children remain or all are leaves (the greedy collapse of Wald, Benthin, Boulos 2008,
-/// "Getting Rid of Packets", and of Embree's BVHN builders). Leaves become blocks of
-/// kTriBlockSize triangles padded with never-hit triangles. Throws Error if the tree is
-/// deeper than the kernels' stacks allow or has more blocks than a leaf reference can name.
+/// of the ways to open binary nodes into the wide node above them (at most N children
+/// each), the one whose wide nodes have the least summed surface area, found by dynamic
+/// programming (Ylitie, Karras, Laine 2017). Leaves become blocks of kTriBlockSize triangles
+/// padded with never-hit triangles. Throws Error if the tree is deeper than the kernels'
+/// stacks allow or has more blocks than a leaf reference can name.
 WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options);
 
 /// The same collapse reading the triangles straight from `meshes` (`offsets` from
