@@ -307,6 +307,24 @@ TEST(WideBvhTest, CutIsTheCheapest) {
   }
 }
 
+// The cut searched as parallel tasks is the serial search's, byte for byte.
+TEST(WideBvhTest, ParallelCutIsTheSerialCut) {
+  const MeshSoA soup = RandomSoup(20000, 36);
+  const MeshSoA* list[] = {&soup};
+  const BinaryScene binary = BuildBinary(list);
+  for (int width : kWideWidths) {
+    CollapseOptions serial{width}, parallel{width};
+    serial.parallel_cut_triangles = UINT32_MAX;
+    parallel.parallel_cut_triangles = 64;
+    const WideBvh a = CollapseBvh(binary.bvh, binary.tris, serial);
+    const WideBvh b = CollapseBvh(binary.bvh, binary.tris, parallel);
+    ASSERT_EQ(a.node_storage.size(), b.node_storage.size()) << width;
+    EXPECT_EQ(std::memcmp(a.node_storage.data(), b.node_storage.data(), a.node_storage.size() * sizeof(NodeLine)), 0)
+        << width;
+    EXPECT_EQ(a.sah_cost, b.sah_cost) << width;
+  }
+}
+
 TEST(WideBvhTest, TinyAndEmptyTrees) {
   MeshSoA one;
   Triangle(&one, Vertex(&one, {0, 0, 0}), Vertex(&one, {1, 0, 0}), Vertex(&one, {0, 1, 0}));
@@ -364,7 +382,8 @@ TEST(WideBvhTest, FacadeStatsForEachWidth) {
 }
 
 TEST(WideBvhTest, SameTreeForAnyThreadCount) {
-  const MeshSoA soup = RandomSoup(30000, 34);
+  // Big enough that the collapse's cut search splits into parallel tasks too.
+  const MeshSoA soup = RandomSoup(80000, 34);
   const MeshSoA* list[] = {&soup};
   BvhStats stats[2];
   for (int threads : {1, 2}) {

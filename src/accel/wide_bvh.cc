@@ -2,6 +2,7 @@
 
 #include <oneapi/tbb/blocked_range.h>
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <array>
@@ -125,7 +126,10 @@ template <int N, typename Corners>
 class Collapser {
  public:
   Collapser(const Bvh2& bvh, const Corners& tris, const CollapseOptions& options)
-      : bvh_(bvh), tris_(tris), merge_(options.merge_leaf_triangles) {}
+      : bvh_(bvh),
+        tris_(tris),
+        merge_(options.merge_leaf_triangles),
+        parallel_cut_(options.parallel_cut_triangles) {}
 
   void Run(WideBvh* out) {
     if (!bvh_.nodes.empty()) {
@@ -196,42 +200,63 @@ class Collapser {
   // needs about half the wide nodes that opening the largest child first did (the dragon's
   // BVH16: 8.8k against 19.6k) and traces every ray kind about 10% faster.
   //
-  // Returns cost[k - 1], the least area of wide nodes in which subtree b reaches its parent
-  // as at most k children, and records how in cut_split_[b * N + k - 1]: 0 for as one child
-  // (a leaf, or a wide node of its own), else how many of the k its left subtree takes.
-  // node_split_[b] is how b shares the N slots between its subtrees when it is a wide node.
-  std::array<double, N> Cut(uint32_t b) {
-    std::array<double, N> cost;
+  // Cut(b) returns at_most[k - 1], the least area of wide nodes in which subtree b reaches
+  // its parent as at most k children, and records how in cut_split_[b * N + k - 1]: 0 for
+  // as one child (a leaf, or a wide node of its own), else how many of the k its left
+  // subtree takes. node_split_[b] is how b shares the N slots between its subtrees when it
+  // is a wide node.
+  struct CutCost {
+    std::array<double, N> at_most;
+    // Leaves under the subtree, capped at N: a budget past them buys nothing more (all
+    // opened, no wide node left), which keeps the search short for the many small subtrees.
+    int items;
+  };
+  CutCost Cut(uint32_t b) {
+    CutCost out;
     if (LeafLike(b)) {
-      cost.fill(0.0);
-      return cost;
+      out.at_most.fill(0.0);
+      out.items = 1;
+      return out;
     }
-    const std::array<double, N> left = Cut(b + 1), right = Cut(bvh_.nodes[b].offset);
-    // Opened: the subtrees' own cuts side by side, i children from the left, k - i from
-    // the right.
+    CutCost left, right;
+    // Large subtrees' cuts in parallel: each writes only its own nodes' entries.
+    if (count_[b] > parallel_cut_) {
+      tbb::parallel_invoke([&] { left = Cut(b + 1); }, [&] { right = Cut(bvh_.nodes[b].offset); });
+    } else {
+      left = Cut(b + 1);
+      right = Cut(bvh_.nodes[b].offset);
+    }
+    out.items = std::min(N, left.items + right.items);
+    // Opened: the subtrees' own cuts side by side, i children from the left and k - i from
+    // the right, i only where neither side gets more than its items.
     double open[N + 1];
     uint8_t open_split[N + 1];
-    for (int k = 2; k <= N; ++k) {
-      open[k] = left[0] + right[k - 2];
-      open_split[k] = 1;
-      for (int i = 2; i < k; ++i) {
-        const double c = left[i - 1] + right[k - i - 1];
+    for (int k = 2; k <= out.items; ++k) {
+      const int lo = std::max(1, k - right.items), hi = std::min(k - 1, left.items);
+      open[k] = std::numeric_limits<double>::infinity();
+      open_split[k] = uint8_t(lo);
+      for (int i = lo; i <= hi; ++i) {
+        const double c = left.at_most[i - 1] + right.at_most[k - i - 1];
         if (c < open[k]) {
           open[k] = c;
           open_split[k] = uint8_t(i);
         }
       }
     }
+    for (int k = out.items + 1; k <= N; ++k) {
+      open[k] = open[out.items];
+      open_split[k] = open_split[out.items];
+    }
     // A wide node of its own: its area, and its subtrees cut into at most N children.
-    cost[0] = HalfArea(bvh_.nodes[b]) + open[N];
+    out.at_most[0] = HalfArea(bvh_.nodes[b]) + open[N];
     node_split_[b] = open_split[N];
     uint8_t* split = &cut_split_[size_t(b) * N];
     for (int k = 2; k <= N; ++k) {
-      const bool opened = open[k] < cost[0];
-      cost[k - 1] = opened ? open[k] : cost[0];
+      const bool opened = open[k] < out.at_most[0];
+      out.at_most[k - 1] = opened ? open[k] : out.at_most[0];
       split[k - 1] = opened ? open_split[k] : 0;
     }
-    return cost;
+    return out;
   }
 
   // Appends the children in which subtree b reaches its parent under a budget of k.
@@ -414,6 +439,7 @@ class Collapser {
   const Bvh2& bvh_;
   const Corners& tris_;
   const uint32_t merge_;
+  const uint32_t parallel_cut_;
   std::vector<uint32_t> first_, count_;
   std::vector<uint8_t> contiguous_;
   std::vector<uint8_t> cut_split_, node_split_;  // see Cut()

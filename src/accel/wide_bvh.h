@@ -25,6 +25,9 @@ struct CollapseOptions {
   /// merging up to 16 beat 4, 8 and 12 on every ray kind and kernel, and 24 and 32 (with a
   /// wider count field) were slower again. At most kMaxLeafTriangles.
   uint32_t merge_leaf_triangles = kMaxLeafTriangles;
+  /// Subtrees of more triangles than this search their cut as parallel tasks (the tree is
+  /// the same whatever this is).
+  uint32_t parallel_cut_triangles = 32 * 1024;
 };
 
 /// One 64-byte unit of node storage (what keeps the node array line-aligned).
