@@ -198,7 +198,7 @@ class Collapser {
   // binary tree: the collapse of Ylitie, Karras, Laine 2017, "Efficient Incoherent Ray
   // Traversal on GPUs Through Compressed Wide BVHs", without their choice of leaves. It
   // needs about half the wide nodes that opening the largest child first did (the dragon's
-  // BVH16: 8.8k against 19.6k) and traces every ray kind about 10% faster.
+  // BVH16: 8.8k against 19.6k) and traces every ray kind about 9% faster.
   //
   // Cut(b) returns at_most[k - 1], the least area of wide nodes in which subtree b reaches
   // its parent as at most k children, and records how in cut_split_[b * N + k - 1]: 0 for
