@@ -163,13 +163,6 @@ struct SingleHit {
   uint32_t prim;
 };
 
-/// Primitive id of lane `k` of a leaf (ids are stored as bits in the float rows).
-HWY_INLINE uint32_t LeafPrim(const TriBlock* blocks, uint32_t ref, uint32_t k) {
-  uint32_t prim;
-  std::memcpy(&prim, LeafRow(blocks, ref, kPrimRow) + k, sizeof(prim));
-  return prim;
-}
-
 /// One ray against a leaf's triangles, up to kCap lanes at a time (so a 4-triangle leaf is
 /// one 128-bit test even on AVX-512). Closest hit: updates `hit` with the reference's
 /// tie-break; any hit: returns true at the first hit.

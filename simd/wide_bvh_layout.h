@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace lanes {
 
@@ -94,6 +95,13 @@ inline const float* LeafRow(const TriBlock* blocks, uint32_t ref, int row) {
 }
 /// The row of primitive ids (uint32 bits; read them with memcpy).
 inline constexpr int kPrimRow = 9;
+
+/// Primitive id of lane `k` of leaf `ref`.
+inline uint32_t LeafPrim(const TriBlock* blocks, uint32_t ref, uint32_t k) {
+  uint32_t prim;
+  std::memcpy(&prim, LeafRow(blocks, ref, kPrimRow) + k, sizeof(prim));
+  return prim;
+}
 
 /// The id of padding lanes, and of misses (the facade's kInvalidPrim).
 inline constexpr uint32_t kPaddingPrim = 0xFFFFFFFFu;

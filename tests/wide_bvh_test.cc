@@ -31,11 +31,7 @@ struct Walk {
   size_t nodes_seen = 0;
   int deepest = 0;
 
-  uint32_t Prim(uint32_t ref, uint32_t k) const {
-    uint32_t prim;
-    std::memcpy(&prim, LeafRow(wide.blocks.data(), ref, kPrimRow) + k, sizeof(prim));
-    return prim;
-  }
+  uint32_t Prim(uint32_t ref, uint32_t k) const { return LeafPrim(wide.blocks.data(), ref, k); }
 
   // Visits `ref`, which its parent bounds by [lo, hi]; checks what it can on the way.
   void Visit(uint32_t ref, const float lo[3], const float hi[3], int depth) {
@@ -204,9 +200,7 @@ TEST(WideBvhTest, LeafThresholdGivesTheSameWideTree) {
       const auto visit = [&](auto&& self, uint32_t ref) -> void {
         if (IsLeafRef(ref)) {
           std::vector<uint32_t> ids(LeafTriangleCount(ref));
-          for (uint32_t k = 0; k < ids.size(); ++k) {
-            std::memcpy(&ids[k], LeafRow(w.blocks.data(), ref, kPrimRow) + k, sizeof(uint32_t));
-          }
+          for (uint32_t k = 0; k < ids.size(); ++k) ids[k] = LeafPrim(w.blocks.data(), ref, k);
           std::sort(ids.begin(), ids.end());
           sets.push_back(ids);
           return;
@@ -263,11 +257,7 @@ TEST(WideBvhTest, CutIsTheCheapest) {
   for (size_t i = nodes.size(); i-- > 0;)
     under[i] = nodes[i].IsLeaf() ? nodes[i].count : under[i + 1] + under[nodes[i].offset];
   const auto leaf_like = [&](uint32_t b) { return nodes[b].IsLeaf() || under[b] <= kMerge; };
-  const auto area = [&](uint32_t b) {
-    const double ex = double(nodes[b].hi[0]) - nodes[b].lo[0], ey = double(nodes[b].hi[1]) - nodes[b].lo[1],
-                 ez = double(nodes[b].hi[2]) - nodes[b].lo[2];
-    return ex * ey + ey * ez + ez * ex;
-  };
+  const auto area = [&](uint32_t b) { return nodes[b].HalfArea(); };
   // The binary nodes a cut may open (the root is always a wide node), and the fixed leaves.
   std::vector<uint32_t> openable;
   double leaf_cost = 0;

@@ -90,7 +90,7 @@ WalkCounts Accel::CountWalks(const RayBatch& rays, bool any_hit) const {
   if (wide.width == 0) throw Error("traversal counts need a wide BVH (width 4, 8 or 16)");
   // Integer sums: the same totals whatever the split.
   return tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, rays.size(), 4096), WalkCounts{},
+      tbb::blocked_range<size_t>(0, rays.size(), 256), WalkCounts{},
       [&](const tbb::blocked_range<size_t>& range, WalkCounts counts) {
         for (size_t i = range.begin(); i < range.end(); ++i) {
           if (any_hit) WalkAny(wide, rays.Get(i), &counts);

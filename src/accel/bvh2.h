@@ -26,6 +26,14 @@ inline constexpr int kBvhMaxDepth = 64;
 /// 32 bytes = half a 64-byte cache line: lo/offset and hi/count each fill one 16-byte lane
 /// group, so a later SIMD kernel loads a node with two aligned 128-bit loads, and two nodes
 /// share each line (a parent and its left child, half the time).
+/// Half the surface area of the box [lo, hi] (the SAH's weight), in double so that huge
+/// scenes do not overflow; 0 for an empty or NaN box. The builder evaluates its bins the same way.
+inline double HalfArea(const float lo[3], const float hi[3]) {
+  const double ex = double(hi[0]) - lo[0], ey = double(hi[1]) - lo[1], ez = double(hi[2]) - lo[2];
+  if (!(ex >= 0 && ey >= 0 && ez >= 0)) return 0.0;
+  return ex * ey + ey * ez + ez * ex;
+}
+
 struct Bvh2Node {
   float lo[3];
   uint32_t offset;
@@ -33,6 +41,7 @@ struct Bvh2Node {
   uint32_t count;
 
   bool IsLeaf() const { return count > 0; }
+  double HalfArea() const { return lanes::HalfArea(lo, hi); }
   BBox Bounds() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
   void SetBounds(const BBox& b) {
     lo[0] = b.min.x;

@@ -6,17 +6,6 @@
 #include <cmath>
 
 namespace lanes {
-namespace {
-
-double HalfArea(const Bvh2Node& n) {
-  // Same double evaluation as the builder, so huge scenes do not overflow to inf here either.
-  double ex = double(n.hi[0]) - n.lo[0], ey = double(n.hi[1]) - n.lo[1],
-         ez = double(n.hi[2]) - n.lo[2];
-  if (ex < 0 || ey < 0 || ez < 0) return 0.0;
-  return ex * ey + ey * ez + ez * ex;
-}
-
-}  // namespace
 
 void FillBvh2Stats(const Bvh2& bvh, BvhStats* stats) {
   stats->interior_nodes = 0;
@@ -40,7 +29,7 @@ void FillBvh2Stats(const Bvh2& bvh, BvhStats* stats) {
       [&](const tbb::blocked_range<size_t>& r, Sums acc) {
         for (size_t i = r.begin(); i < r.end(); ++i) {
           const Bvh2Node& n = bvh.nodes[i];
-          const double area = HalfArea(n);
+          const double area = n.HalfArea();
           if (n.IsLeaf()) {
             ++acc.leaves;
             acc.leaf_tris += n.count;
@@ -63,7 +52,7 @@ void FillBvh2Stats(const Bvh2& bvh, BvhStats* stats) {
   stats->interior_nodes = sums.interior;
   const uint64_t leaf_tris = sums.leaf_tris;
   const double cost = sums.cost;
-  const double root_area = HalfArea(bvh.nodes[0]);
+  const double root_area = bvh.nodes[0].HalfArea();
   stats->sah_cost =
       root_area > 0 && std::isfinite(root_area) && std::isfinite(cost) ? cost / root_area : 0.0;
   stats->avg_tris_per_leaf = double(leaf_tris) / double(stats->leaf_nodes);

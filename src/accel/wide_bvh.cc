@@ -24,14 +24,6 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 static_assert(simd_detail::kWideMaxDepth >= kBvhMaxDepth,
               "a collapsed tree is never deeper than its binary tree");
 
-// Half area in double, as FillBvh2Stats computes it, so huge scenes do not overflow.
-double HalfArea(const float lo[3], const float hi[3]) {
-  const double ex = double(hi[0]) - lo[0], ey = double(hi[1]) - lo[1], ez = double(hi[2]) - lo[2];
-  if (!(ex >= 0 && ey >= 0 && ez >= 0)) return 0.0;
-  return ex * ey + ey * ez + ez * ex;
-}
-double HalfArea(const Bvh2Node& n) { return HalfArea(n.lo, n.hi); }
-
 constexpr uint32_t kNaNBits = 0x7FC00000u;
 
 // A leaf span of `blocks` units with rows of 4 * blocks lanes: NaN corners, padding ids.
@@ -143,7 +135,7 @@ class Collapser {
       cut_split_.assign(bvh_.nodes.size() * N, 0);
       node_split_.assign(bvh_.nodes.size(), 1);
       Cut(0);
-      root_area_ = HalfArea(bvh_.nodes[0]);
+      root_area_ = bvh_.nodes[0].HalfArea();
       if (LeafLike(0)) {
         const Bvh2Node& r = bvh_.nodes[0];
         root_ = EmitLeaf(first_[0], count_[0], r.lo, r.hi, 0);
@@ -248,7 +240,7 @@ class Collapser {
       open_split[k] = open_split[out.items];
     }
     // A wide node of its own: its area, and its subtrees cut into at most N children.
-    out.at_most[0] = HalfArea(bvh_.nodes[b]) + open[N];
+    out.at_most[0] = bvh_.nodes[b].HalfArea() + open[N];
     node_split_[b] = open_split[N];
     uint8_t* split = &cut_split_[size_t(b) * N];
     for (int k = 2; k <= N; ++k) {
@@ -276,7 +268,7 @@ class Collapser {
 
   // Fills wide node `index` from the binary interior node `b` at depth `depth`.
   void FillNode(uint32_t b, uint32_t index, int depth) {
-    cost_ += HalfArea(bvh_.nodes[b]);  // traversal cost 1 per wide node
+    cost_ += bvh_.nodes[b].HalfArea();  // traversal cost 1 per wide node
     uint32_t children[N];
     int n = 0;
     const int left = node_split_[b];

@@ -1,7 +1,6 @@
 #include "accel/wide_bvh_walk.h"
 
 #include <algorithm>
-#include <cstring>
 #include <vector>
 
 #include "core/error.h"
@@ -93,17 +92,15 @@ class Walk {
     const uint32_t count = LeafTriangleCount(ref);
     ++counts_->leaves;
     counts_->triangles += count;
-    const float* rows[kPrimRow + 1];
-    for (int row = 0; row <= kPrimRow; ++row) rows[row] = LeafRow(blocks_, ref, row);
+    const float* rows[9];
+    for (int row = 0; row < 9; ++row) rows[row] = LeafRow(blocks_, ref, row);
     for (uint32_t k = 0; k < count; ++k) {
       const float p0[3] = {rows[0][k], rows[1][k], rows[2][k]};
       const float p1[3] = {rows[3][k], rows[4][k], rows[5][k]};
       const float p2[3] = {rows[6][k], rows[7][k], rows[8][k]};
       float t, u, v;
       if (!IntersectTriangle(r_, p0, p1, p2, &t, &u, &v) || !(t >= r_.tnear && t <= r_.tfar)) continue;
-      uint32_t prim;
-      std::memcpy(&prim, rows[kPrimRow] + k, sizeof(prim));
-      if (hit(t, u, v, prim)) return true;
+      if (hit(t, u, v, LeafPrim(blocks_, ref, k))) return true;
     }
     return false;
   }
@@ -119,8 +116,7 @@ class Walk {
 template <typename Result, typename Run>
 Result WithWalk(const WideBvh& bvh, const Ray& ray, WalkCounts* counts, Result empty, Run&& run) {
   PreparedRay r;
-  if (bvh.node_count == 0 && bvh.root == kEmptyChild) return empty;
-  if (!PrepareRay(ray, &r)) return empty;
+  if (bvh.root == kEmptyChild || !PrepareRay(ray, &r)) return empty;
   ++counts->rays;
   switch (bvh.width) {
     case 4: {
