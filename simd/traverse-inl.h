@@ -236,14 +236,80 @@ HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedR
   }
 }
 
-/// Single-ray traversal of the subtree under `start` (a node or a leaf reference): each
-/// node's N child boxes are tested side by side (N / L vectors when N > L), hit children are
-/// visited nearest first (closest hit) or in slot order (any hit), the rest wait on a stack
-/// that an ordered descent bounds by kWideMaxDepth * (N - 1) + N entries.
+/// Closest hit of a single ray in the subtree under `start` when a node's N boxes fill one
+/// vector: the hit children are pushed in the node's order for the ray's octant (farthest
+/// first, WideNode::order), compressed into the stack as one vector each for their
+/// references and entry distances, and the top is popped. No branch depends on how many
+/// children were hit, nor on their distances.
+template <int N>
+HWY_NOINLINE void SingleClosestInOctantOrder(const WideNode<N>* nodes, const TriBlock* blocks,
+                                             uint32_t start, const PreparedRay& r,
+                                             SingleHit* hit) {
+  const hn::CappedTag<float, N> d;
+  const hn::RebindToUnsigned<decltype(d)> du;
+  const hn::Rebind<uint8_t, decltype(d)> d8;
+  using V = hn::Vec<decltype(d)>;
+  const V ox = hn::Set(d, r.org[0]), oy = hn::Set(d, r.org[1]), oz = hn::Set(d, r.org[2]);
+  const V ix = hn::Set(d, r.inv_dir[0]), iy = hn::Set(d, r.inv_dir[1]),
+          iz = hn::Set(d, r.inv_dir[2]);
+  const V tnear = hn::Set(d, r.tnear);
+  const int near_x = r.near_is_hi[0] ? 3 : 0, near_y = r.near_is_hi[1] ? 4 : 1, near_z = r.near_is_hi[2] ? 5 : 2;
+  const int far_x = 3 - near_x, far_y = 5 - near_y, far_z = 7 - near_z;
+  const OctantOrder octant = OctantOrderOf(r.near_is_hi[0] | r.near_is_hi[1] << 1 | r.near_is_hi[2] << 2);
+
+  // A push stores a whole vector at the top; the capacity bound leaves room for it.
+  alignas(64) uint32_t stack_ref[StackCapacity(N, kWideMaxDepth)];
+  alignas(64) float stack_dist[StackCapacity(N, kWideMaxDepth)];
+  size_t size = 0;
+  uint32_t current = start;
+  while (true) {
+    if (!IsLeafRef(current)) {
+      const WideNode<N>& node = nodes[current];
+      auto slots = hn::PromoteTo(du, hn::LoadU(d8, node.order[octant.list]));
+      if (octant.backwards) slots = hn::Reverse(du, slots);
+      const auto by_order = hn::IndicesFromVec(d, slots);
+      const V t0x = (hn::Load(d, node.bounds[near_x]) - ox) * ix;
+      const V t0y = (hn::Load(d, node.bounds[near_y]) - oy) * iy;
+      const V t0z = (hn::Load(d, node.bounds[near_z]) - oz) * iz;
+      const V t1x = (hn::Load(d, node.bounds[far_x]) - ox) * ix;
+      const V t1y = (hn::Load(d, node.bounds[far_y]) - oy) * iy;
+      const V t1z = (hn::Load(d, node.bounds[far_z]) - oz) * iz;
+      // As in SingleTraverse: a NaN slab leaves the accumulated interval alone.
+      const V t0 = hn::Max(t0z, hn::Max(t0y, hn::Max(t0x, tnear)));
+      const V t1 = hn::Min(t1z, hn::Min(t1y, hn::Min(t1x, hn::Set(d, hit->t))));
+      const V entry = hn::TableLookupLanes(t0, by_order);
+      const auto hits = hn::Le(entry, hn::TableLookupLanes(Widen(d, t1), by_order));
+      const auto refs = hn::TableLookupLanes(hn::Load(du, node.child), hn::IndicesFromVec(du, slots));
+      hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
+      hn::StoreU(hn::Compress(entry, hits), d, stack_dist + size);
+      size += hn::CountTrue(d, hits);
+    } else {
+      SingleLeaf<false>(blocks, current, r, hit);
+    }
+    // Pop the nearest pending child the closest hit has not ruled out since it was pushed.
+    const float cull = WidenScalar(hit->t);
+    do {
+      if (size == 0) return;
+      --size;
+    } while (stack_dist[size] > cull);
+    current = stack_ref[size];
+  }
+}
+
+/// Single-ray traversal of the subtree under `start` (a node or a leaf reference). The
+/// closest hit goes to SingleClosestInOctantOrder when a node's boxes fill one vector
+/// (N <= L); otherwise each node's N child boxes are tested N / L vectors at a time and hit
+/// children are visited nearest first by entry distance (closest hit) or in slot order (any
+/// hit). The rest wait on a stack that an ordered descent bounds by
+/// kWideMaxDepth * (N - 1) + N entries.
 template <int N, bool kAny>
 HWY_NOINLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* blocks, uint32_t start,
                                  const PreparedRay& r, SingleHit* hit) {
   const hn::CappedTag<float, N> d;
+  if constexpr (!kAny && hn::MaxLanes(d) >= size_t(N)) {
+    SingleClosestInOctantOrder<N>(nodes, blocks, start, r, hit);
+    return false;
+  }
   using V = hn::Vec<decltype(d)>;
   const V ox = hn::Set(d, r.org[0]), oy = hn::Set(d, r.org[1]), oz = hn::Set(d, r.org[2]);
   const V ix = hn::Set(d, r.inv_dir[0]), iy = hn::Set(d, r.inv_dir[1]),
@@ -854,7 +920,7 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
     }
 
     const WideNode<N>& node = nodes[ref];
-    const int children = int(node.child_count);
+    const int children = ChildCount(node);
     // Children some ray may enter: all of them, or those the packet's frustum overlaps.
     uint32_t candidates = children >= 32 ? ~0u : (1u << children) - 1;
     if constexpr (kOneOctant) {

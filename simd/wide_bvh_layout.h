@@ -47,20 +47,44 @@ inline constexpr uint32_t MakeLeafRef(uint32_t first_block, uint32_t triangle_co
 /// One N-wide node. bounds[a][i] is child i's minimum along axis a (a = 0, 1, 2) and
 /// bounds[3 + a][i] its maximum, so a ray picks the near and far planes of each axis by its
 /// direction's sign once per ray, not per child. Unused slots hold kEmptyChild and the
-/// inverted box (+inf, -inf), which every slab test misses. Children are packed: the
-/// first child_count slots are used.
+/// inverted box (+inf, -inf), which every slab test misses. Children are packed: the used
+/// slots come first (ChildCount()).
 ///
-/// Cache lines: 28 N bytes of payload rounded up to 32 N (N = 4: 2 lines, N = 8: 4 lines,
-/// N = 16: 8 lines); every coordinate row starts on a 16 N byte boundary, so each row is a
-/// single aligned vector load (or N / lanes of them) and never straddles a line.
+/// order[p] lists all N slots farthest first for a ray of direction octant p (0..3, see
+/// OctantOrder()), by the children's box centres along the octant's diagonal; the opposite
+/// octant 7 - p reads the same list backwards. Kernels push hit children in this order, so a
+/// ray visits the nearest first without sorting by entry distance (Fuetterling, Lojewski,
+/// Pfreundt, Ebert 2017, "Accelerated Single Ray Tracing for Wide Vector Units").
+///
+/// Cache lines: 32 N bytes (N = 4: 2 lines, N = 8: 4 lines, N = 16: 8 lines); every row
+/// starts on a 16 N byte boundary, so each row is a single aligned vector load (or N / lanes
+/// of them) and never straddles a line.
 template <int N>
 struct alignas(64) WideNode {
   static_assert(N == 4 || N == 8 || N == 16, "wide nodes have 4, 8 or 16 children");
   float bounds[6][N];
   uint32_t child[N];
-  uint32_t child_count;  ///< used slots, 1..N
-  uint32_t reserved[N - 1];
+  uint8_t order[4][N];
 };
+
+/// Used slots of `node`, 1..N (the first slots; the rest hold kEmptyChild).
+template <int N>
+inline int ChildCount(const WideNode<N>& node) {
+  int n = 0;
+  while (n < N && node.child[n] != kEmptyChild) ++n;
+  return n;
+}
+
+/// Which of WideNode::order a ray reads, and whether backwards, from its direction's sign
+/// bits (bit a set: axis a negative). Octants with z positive (0..3) read their own list;
+/// the others read the opposite octant's list backwards.
+struct OctantOrder {
+  int list;
+  bool backwards;
+};
+inline constexpr OctantOrder OctantOrderOf(int sign_bits) {
+  return sign_bits < 4 ? OctantOrder{sign_bits, false} : OctantOrder{7 - sign_bits, true};
+}
 static_assert(sizeof(WideNode<4>) == 128, "BVH4 node: two cache lines");
 static_assert(sizeof(WideNode<8>) == 256, "BVH8 node: four cache lines");
 static_assert(sizeof(WideNode<16>) == 512, "BVH16 node: eight cache lines");

@@ -23,6 +23,33 @@ namespace {
 
 using namespace wide_testing;
 
+// Each of node's octant lists holds every slot once, the unused ones first, then the used
+// ones by box centre along the octant's diagonal, farthest first.
+template <int N>
+void CheckOctantOrders(const WideNode<N>& node, uint32_t child_count) {
+  for (int p = 0; p < 4; ++p) {
+    std::set<int> seen;
+    double previous = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < N; ++i) {
+      const int slot = node.order[p][i];
+      ASSERT_LT(slot, N);
+      EXPECT_TRUE(seen.insert(slot).second) << "slot " << slot << " twice in list " << p;
+      EXPECT_EQ(uint32_t(slot) < child_count, uint32_t(i) >= N - child_count)
+          << "list " << p << " position " << i;
+      if (uint32_t(slot) >= child_count) continue;
+      double along = 0.0;
+      for (int a = 0; a < 3; ++a) {
+        const double sign = a < 2 && (p >> a & 1) ? -1.0 : 1.0;
+        along += sign * (double(node.bounds[a][slot]) + double(node.bounds[3 + a][slot]));
+      }
+      if (!std::isfinite(along)) continue;
+      // The builder sums in float: allow its rounding.
+      EXPECT_LE(along, previous + 1e-5 * (std::fabs(along) + 1.0)) << "list " << p << " position " << i;
+      previous = along;
+    }
+  }
+}
+
 template <int N>
 struct Walk {
   const WideBvh& wide;
@@ -67,15 +94,16 @@ struct Walk {
     ASSERT_LT(ref, wide.node_count);
     ++nodes_seen;
     const WideNode<N>& node = wide.Nodes<N>()[ref];
-    ASSERT_GE(node.child_count, 1u);
-    ASSERT_LE(node.child_count, uint32_t(N));
+    const uint32_t child_count = uint32_t(ChildCount(node));
+    ASSERT_GE(child_count, 1u);
+    CheckOctantOrders(node, child_count);
     for (uint32_t k = 0; k < uint32_t(N); ++k) {
       float clo[3], chi[3];
       for (int a = 0; a < 3; ++a) {
         clo[a] = node.bounds[a][k];
         chi[a] = node.bounds[3 + a][k];
       }
-      if (k >= node.child_count) {
+      if (k >= child_count) {
         EXPECT_EQ(node.child[k], kEmptyChild);
         for (int a = 0; a < 3; ++a) {
           EXPECT_EQ(clo[a], kInf);
@@ -193,8 +221,8 @@ TEST(WideBvhTest, LeafThresholdGivesTheSameWideTree) {
     EXPECT_EQ(a.max_depth, b.max_depth);
     ASSERT_EQ(a.blocks.size(), b.blocks.size());
     // Same triangles in every leaf, leaves met in the same order. A node is read through
-    // the layout's byte offsets (child refs after the 6 N bounds, then the count), which
-    // holds for every width.
+    // the layout's byte offsets (child refs after the 6 N bounds), which holds for every
+    // width.
     const auto leaf_sets = [&](const WideBvh& w) {
       std::vector<std::vector<uint32_t>> sets;
       const auto visit = [&](auto&& self, uint32_t ref) -> void {
@@ -208,10 +236,9 @@ TEST(WideBvhTest, LeafThresholdGivesTheSameWideTree) {
         // From the storage's first byte, not through one line's array (UBSan flags that).
         const unsigned char* node =
             reinterpret_cast<const unsigned char*>(w.node_storage.data()) + size_t(ref) * w.NodeBytes();
-        uint32_t child[16], count;
+        uint32_t child[16];
         std::memcpy(child, node + 24 * w.width, 4 * w.width);
-        std::memcpy(&count, node + 28 * w.width, 4);
-        for (uint32_t k = 0; k < count; ++k) self(self, child[k]);
+        for (int k = 0; k < w.width && child[k] != kEmptyChild; ++k) self(self, child[k]);
       };
       if (w.root != kEmptyChild) visit(visit, w.root);
       return sets;
@@ -229,9 +256,9 @@ TEST(WideBvhTest, EveryNodeIsAChildOnce) {
     const WideBvh wide = CollapseBvh(binary.bvh, binary.tris, CollapseOptions{width});
     size_t children = 0;
     for (size_t i = 0; i < wide.node_count; ++i) {
-      const uint32_t count = width == 4   ? wide.Nodes<4>()[i].child_count
-                             : width == 8 ? wide.Nodes<8>()[i].child_count
-                                          : wide.Nodes<16>()[i].child_count;
+      const uint32_t count = uint32_t(width == 4   ? ChildCount(wide.Nodes<4>()[i])
+                                      : width == 8 ? ChildCount(wide.Nodes<8>()[i])
+                                                   : ChildCount(wide.Nodes<16>()[i]));
       EXPECT_GE(count, 2u) << width << " " << i;
       EXPECT_LE(count, uint32_t(width)) << width << " " << i;
       children += count;

@@ -36,6 +36,33 @@ void FillNeverHit(TriBlock* first, uint32_t blocks) {
   }
 }
 
+// Fills node.order from the child boxes (the first n slots used): for each octant list p,
+// the slots by the box centre's projection on p's diagonal, largest (farthest) first,
+// unused slots before all of them. Ties keep slot order, so the tree is the same for any
+// thread count.
+template <int N>
+void FillOctantOrders(WideNode<N>* node, int n) {
+  for (int p = 0; p < 4; ++p) {
+    const float sign[3] = {(p & 1) ? -1.0f : 1.0f, (p & 2) ? -1.0f : 1.0f, 1.0f};
+    float key[N];
+    uint8_t slots[N];
+    for (int k = 0; k < N; ++k) {
+      slots[k] = uint8_t(k);
+      key[k] = 0.0f;
+      if (k < n) {
+        for (int a = 0; a < 3; ++a) key[k] += sign[a] * (node->bounds[a][k] + node->bounds[3 + a][k]);
+        if (!std::isfinite(key[k])) key[k] = 0.0f;  // overflow: any place will do
+      }
+    }
+    std::stable_sort(slots, slots + N, [&](uint8_t x, uint8_t y) {
+      const bool used_x = x < n, used_y = y < n;
+      if (used_x != used_y) return !used_x;
+      return key[x] > key[y];
+    });
+    std::memcpy(node->order[p], slots, N);
+  }
+}
+
 // Where the collapse reads triangle j of the leaf order: its nine corner coordinates (v0,
 // v1, v2, each x y z) and its global id. Either a LeafTriangles copy...
 class PackedCorners {
@@ -287,8 +314,7 @@ class Collapser {
         }
         node.child[k] = kEmptyChild;
       }
-      node.child_count = uint32_t(n);
-      for (uint32_t& r : node.reserved) r = 0;
+      FillOctantOrders(&node, n);
     }
     // Leaves first, then the interior children as one contiguous run of nodes, so a node's
     // children sit side by side in memory before their own subtrees.
@@ -357,7 +383,6 @@ class Collapser {
       }
       node.child[k] = kEmptyChild;
     }
-    for (uint32_t& r : node.reserved) r = 0;
     uint32_t k = 0;
     for (uint32_t begin = first; begin < first + count; begin += part, ++k) {
       const uint32_t n = std::min(part, first + count - begin);
@@ -382,7 +407,7 @@ class Collapser {
       }
       node.child[k] = EmitLeaf(begin, n, plo, phi, depth + 1);
     }
-    node.child_count = k;
+    FillOctantOrders(&node, int(k));
     NodeAt(index) = node;
     return index;
   }

@@ -20,21 +20,25 @@ class Walk {
   Walk(const WideBvh& bvh, const PreparedRay& r, WalkCounts* counts)
       : nodes_(bvh.Nodes<N>()), blocks_(bvh.blocks.data()), r_(r), counts_(counts) {}
 
-  /// Closest hit from `root`, visiting the nearest hit child first as the single-ray kernel.
+  /// Closest hit from `root`, visiting hit children in the node's octant order as the
+  /// single-ray kernel does when a node fills one vector (SingleClosestInOctantOrder).
   TriangleHit Closest(uint32_t root) {
     TriangleHit best;
     best.t = r_.tfar;
     uint32_t current = root;
     while (true) {
       if (!IsLeafRef(current)) {
-        const size_t base = stack_.size();
-        HitChildren(current, best.t, [&](Pending child) {
-          // Insertion into the stack's top, farthest deepest, so the nearest is popped first.
-          stack_.push_back(child);
-          size_t b = stack_.size() - 1;
-          for (; b > base && stack_[b - 1].entry < child.entry; --b) stack_[b] = stack_[b - 1];
-          stack_[b] = child;
-        });
+        // Pushed in the node's order for the ray's octant, farthest first.
+        const WideNode<N>& node = nodes_[current];
+        const OctantOrder octant =
+            OctantOrderOf(r_.near_is_hi[0] | r_.near_is_hi[1] << 1 | r_.near_is_hi[2] << 2);
+        Pending hit[N];
+        bool is_hit[N];
+        HitChildrenBySlot(current, best.t, hit, is_hit);
+        for (int i = 0; i < N; ++i) {
+          const int slot = node.order[octant.list][octant.backwards ? N - 1 - i : i];
+          if (is_hit[slot]) stack_.push_back(hit[slot]);
+        }
       } else {
         Leaf(current, [&](float t, float u, float v, uint32_t prim) {
           if (t < best.t || (t == best.t && prim < best.prim)) best = {t, u, v, prim};
@@ -73,6 +77,17 @@ class Walk {
  private:
   /// Tests the child boxes of node `index` against [tnear, tmax]; calls take(child) for each
   /// hit child, in slot order.
+  void HitChildrenBySlot(uint32_t index, float tmax, Pending hit[N], bool is_hit[N]) {
+    const WideNode<N>& node = nodes_[index];
+    ++counts_->nodes;
+    for (int i = 0; i < N; ++i) {
+      const float lo[3] = {node.bounds[0][i], node.bounds[1][i], node.bounds[2][i]};
+      const float hi[3] = {node.bounds[3][i], node.bounds[4][i], node.bounds[5][i]};
+      hit[i].ref = node.child[i];
+      is_hit[i] = IntersectBox(r_, lo, hi, tmax, &hit[i].entry);
+    }
+  }
+
   template <typename Take>
   void HitChildren(uint32_t index, float tmax, Take&& take) {
     const WideNode<N>& node = nodes_[index];

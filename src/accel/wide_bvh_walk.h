@@ -2,8 +2,9 @@
 // A scalar walk of a wide BVH that counts what it visits: the work a tree asks of a
 // single-ray traversal (nodes, leaves, triangles per ray), measured without timing, so two
 // trees or ray sets can be compared on a noisy machine. It visits in the single-ray
-// kernel's order (nearest hit child first; pending children the best hit has passed are
-// skipped), with the scalar reference's box and triangle tests, so its hits are the
+// kernel's order (closest hit: hit children in the node's order for the ray's octant,
+// nearest first, as the kernels whose node fills one vector go; pending children the best
+// hit has passed are skipped), with the scalar reference's box and triangle tests, so its hits are the
 // reference's too.
 
 #include <cstdint>
