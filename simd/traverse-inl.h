@@ -400,27 +400,6 @@ HWY_NOINLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* block
   }
 }
 
-template <int N, bool kAny>
-void SingleBatch(const simd_detail::TraceRequest& q) {
-  const auto* nodes = static_cast<const WideNode<N>*>(q.bvh.nodes);
-  for (size_t i = 0; i < q.rays.count; ++i) {
-    PreparedRay r;
-    const bool valid = simd_detail::PrepareRay(q.rays, i, &r);
-    SingleHit hit{valid ? r.tfar : kInf, 0.0f, 0.0f, kPaddingPrim};
-    if constexpr (kAny) {
-      q.occluded[i] =
-          valid && SingleTraverse<N, true>(nodes, q.bvh.blocks, q.bvh.root, r, &hit) ? 1 : 0;
-    } else {
-      if (valid) SingleTraverse<N, false>(nodes, q.bvh.blocks, q.bvh.root, r, &hit);
-      const bool found = hit.prim != kPaddingPrim;
-      q.hits.t[i] = found ? hit.t : kInf;
-      q.hits.u[i] = found ? hit.u : 0.0f;
-      q.hits.v[i] = found ? hit.v : 0.0f;
-      q.hits.prim[i] = hit.prim;
-    }
-  }
-}
-
 // ---- Packets ---------------------------------------------------------------------------------
 
 /// (kx, ky, kz) of each shear class (simd_detail::ShearClass()).
@@ -997,6 +976,41 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
       stack_ref[size] = node.child[j];
       if (a + 1 < n) PrefetchChild(nodes, blocks, node.child[j]);  // the last one is next
       ++size;
+    }
+  }
+}
+
+template <int N, bool kAny>
+void SingleBatch(const simd_detail::TraceRequest& q) {
+  const auto* nodes = static_cast<const WideNode<N>*>(q.bvh.nodes);
+  // Rays are set up 16 at a time in vectors (the scalar PrepareRay's numbers, bit for bit),
+  // then traced one by one: the set-up's divisions and branches cost as much as the walk
+  // itself on a small mesh.
+  constexpr int kSetUp = 16;
+  Packet<kSetUp> p;
+  for (size_t begin = 0; begin < q.rays.count; begin += kSetUp) {
+    LoadPacket(q.rays, begin, &p);
+    const size_t n = std::min<size_t>(kSetUp, q.rays.count - begin);
+    for (size_t l = 0; l < n; ++l) {
+      const size_t i = begin + l;
+      const bool valid = (p.valid >> l & 1u) != 0;
+      SingleHit hit{kInf, 0.0f, 0.0f, kPaddingPrim};
+      PreparedRay r;
+      if (valid) {
+        r = RayOfLane(p, int(l));
+        hit.t = r.tfar;
+      }
+      if constexpr (kAny) {
+        q.occluded[i] =
+            valid && SingleTraverse<N, true>(nodes, q.bvh.blocks, q.bvh.root, r, &hit) ? 1 : 0;
+      } else {
+        if (valid) SingleTraverse<N, false>(nodes, q.bvh.blocks, q.bvh.root, r, &hit);
+        const bool found = hit.prim != kPaddingPrim;
+        q.hits.t[i] = found ? hit.t : kInf;
+        q.hits.u[i] = found ? hit.u : 0.0f;
+        q.hits.v[i] = found ? hit.v : 0.0f;
+        q.hits.prim[i] = hit.prim;
+      }
     }
   }
 }
