@@ -236,15 +236,15 @@ HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedR
   }
 }
 
-/// Closest hit of a single ray in the subtree under `start` when a node's N boxes fill one
-/// vector: the hit children are pushed in the node's order for the ray's octant (farthest
-/// first, WideNode::order), compressed into the stack as one vector each for their
-/// references and entry distances, and the top is popped. No branch depends on how many
-/// children were hit, nor on their distances.
-template <int N>
-HWY_NOINLINE void SingleClosestInOctantOrder(const WideNode<N>* nodes, const TriBlock* blocks,
-                                             uint32_t start, const PreparedRay& r,
-                                             SingleHit* hit) {
+/// A single ray in the subtree under `start` when a node's N boxes fill one vector: the hit
+/// children are pushed in the node's order for the ray's octant (farthest first,
+/// WideNode::order), compressed into the stack as one vector each for their references and
+/// entry distances, and the top is popped. No branch depends on how many children were
+/// hit, nor on their distances. Closest hit: updates `hit`, returns false; any hit: returns
+/// whether something is hit.
+template <int N, bool kAny>
+HWY_NOINLINE bool SingleInOctantOrder(const WideNode<N>* nodes, const TriBlock* blocks,
+                                      uint32_t start, const PreparedRay& r, SingleHit* hit) {
   const hn::CappedTag<float, N> d;
   const hn::RebindToUnsigned<decltype(d)> du;
   const hn::Rebind<uint8_t, decltype(d)> d8;
@@ -265,9 +265,6 @@ HWY_NOINLINE void SingleClosestInOctantOrder(const WideNode<N>* nodes, const Tri
   while (true) {
     if (!IsLeafRef(current)) {
       const WideNode<N>& node = nodes[current];
-      auto slots = hn::PromoteTo(du, hn::LoadU(d8, node.order[octant.list]));
-      if (octant.backwards) slots = hn::Reverse(du, slots);
-      const auto by_order = hn::IndicesFromVec(d, slots);
       const V t0x = (hn::Load(d, node.bounds[near_x]) - ox) * ix;
       const V t0y = (hn::Load(d, node.bounds[near_y]) - oy) * iy;
       const V t0z = (hn::Load(d, node.bounds[near_z]) - oz) * iz;
@@ -277,27 +274,44 @@ HWY_NOINLINE void SingleClosestInOctantOrder(const WideNode<N>* nodes, const Tri
       // As in SingleTraverse: a NaN slab leaves the accumulated interval alone.
       const V t0 = hn::Max(t0z, hn::Max(t0y, hn::Max(t0x, tnear)));
       const V t1 = hn::Min(t1z, hn::Min(t1y, hn::Min(t1x, hn::Set(d, hit->t))));
-      const V entry = hn::TableLookupLanes(t0, by_order);
-      const auto hits = hn::Le(entry, hn::TableLookupLanes(Widen(d, t1), by_order));
-      const auto refs = hn::TableLookupLanes(hn::Load(du, node.child), hn::IndicesFromVec(du, slots));
-      hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
-      hn::StoreU(hn::Compress(entry, hits), d, stack_dist + size);
-      size += hn::CountTrue(d, hits);
-    } else {
-      SingleLeaf<false>(blocks, current, r, hit);
+      if constexpr (kAny) {
+        // Any hit needs no order (the octant's nearest-first measured no faster): slot
+        // order, the highest hit slot popped first.
+        const auto hits = hn::Le(t0, Widen(d, t1));
+        const auto refs = hn::Load(du, node.child);
+        hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
+        size += hn::CountTrue(d, hits);
+      } else {
+        auto slots = hn::PromoteTo(du, hn::LoadU(d8, node.order[octant.list]));
+        if (octant.backwards) slots = hn::Reverse(du, slots);
+        const auto by_order = hn::IndicesFromVec(d, slots);
+        const V entry = hn::TableLookupLanes(t0, by_order);
+        const auto hits = hn::Le(entry, hn::TableLookupLanes(Widen(d, t1), by_order));
+        const auto refs = hn::TableLookupLanes(hn::Load(du, node.child), hn::IndicesFromVec(du, slots));
+        hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
+        hn::StoreU(hn::Compress(entry, hits), d, stack_dist + size);
+        size += hn::CountTrue(d, hits);
+      }
+    } else if (SingleLeaf<kAny>(blocks, current, r, hit)) {
+      return true;  // any hit
     }
-    // Pop the nearest pending child the closest hit has not ruled out since it was pushed.
-    const float cull = WidenScalar(hit->t);
-    do {
-      if (size == 0) return;
-      --size;
-    } while (stack_dist[size] > cull);
-    current = stack_ref[size];
+    if constexpr (kAny) {
+      if (size == 0) return false;
+      current = stack_ref[--size];
+    } else {
+      // Pop the nearest pending child the closest hit has not ruled out since it was pushed.
+      const float cull = WidenScalar(hit->t);
+      do {
+        if (size == 0) return false;
+        --size;
+      } while (stack_dist[size] > cull);
+      current = stack_ref[size];
+    }
   }
 }
 
 /// Single-ray traversal of the subtree under `start` (a node or a leaf reference). The
-/// closest hit goes to SingleClosestInOctantOrder when a node's boxes fill one vector
+/// walk goes to SingleInOctantOrder when a node's boxes fill one vector
 /// (N <= L); otherwise each node's N child boxes are tested N / L vectors at a time and hit
 /// children are visited nearest first by entry distance (closest hit) or in slot order (any
 /// hit). The rest wait on a stack that an ordered descent bounds by
@@ -306,9 +320,8 @@ template <int N, bool kAny>
 HWY_NOINLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* blocks, uint32_t start,
                                  const PreparedRay& r, SingleHit* hit) {
   const hn::CappedTag<float, N> d;
-  if constexpr (!kAny && hn::MaxLanes(d) >= size_t(N)) {
-    SingleClosestInOctantOrder<N>(nodes, blocks, start, r, hit);
-    return false;
+  if constexpr (hn::MaxLanes(d) >= size_t(N)) {
+    return SingleInOctantOrder<N, kAny>(nodes, blocks, start, r, hit);
   }
   using V = hn::Vec<decltype(d)>;
   const V ox = hn::Set(d, r.org[0]), oy = hn::Set(d, r.org[1]), oz = hn::Set(d, r.org[2]);

@@ -1,6 +1,5 @@
 #include "accel/wide_bvh_walk.h"
 
-#include <algorithm>
 #include <vector>
 
 #include "core/error.h"
@@ -21,7 +20,7 @@ class Walk {
       : nodes_(bvh.Nodes<N>()), blocks_(bvh.blocks.data()), r_(r), counts_(counts) {}
 
   /// Closest hit from `root`, visiting hit children in the node's octant order as the
-  /// single-ray kernel does when a node fills one vector (SingleClosestInOctantOrder).
+  /// single-ray kernel does when a node fills one vector (SingleInOctantOrder).
   TriangleHit Closest(uint32_t root) {
     TriangleHit best;
     best.t = r_.tfar;
@@ -56,17 +55,15 @@ class Walk {
     return best;
   }
 
-  /// Any hit from `root`, visiting children in slot order as the any-hit kernel.
+  /// Any hit from `root`, visiting hit children from the highest slot down as the any-hit
+  /// kernel does when a node fills one vector.
   bool Any(uint32_t root) {
     stack_.push_back({root, 0.0f});
     while (!stack_.empty()) {
       const uint32_t current = stack_.back().ref;
       stack_.pop_back();
       if (!IsLeafRef(current)) {
-        // As the kernel: the lowest hit slot next, then the others from the highest down.
-        const size_t base = stack_.size();
         HitChildren(current, r_.tfar, [&](Pending child) { stack_.push_back(child); });
-        if (stack_.size() > base) std::rotate(stack_.begin() + base, stack_.begin() + base + 1, stack_.end());
       } else if (Leaf(current, [](float, float, float, uint32_t) { return true; })) {
         return true;
       }

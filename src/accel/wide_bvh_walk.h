@@ -20,8 +20,8 @@ namespace lanes {
 /// what the walk visited to `counts`. An invalid ray (see PrepareRay) misses and counts nothing.
 TriangleHit WalkClosest(const WideBvh& bvh, const Ray& ray, WalkCounts* counts);
 
-/// Whether anything is hit in [tnear, tfar]; the walk stops at the first hit, in child slot
-/// order as the any-hit kernel goes.
+/// Whether anything is hit in [tnear, tfar]; the walk stops at the first hit, taking hit
+/// children from the highest slot down as the any-hit kernel goes.
 bool WalkAny(const WideBvh& bvh, const Ray& ray, WalkCounts* counts);
 
 }  // namespace lanes
