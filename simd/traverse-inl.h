@@ -236,6 +236,38 @@ HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedR
   }
 }
 
+/// One ray as the single-ray node tests take it: origin, reciprocals and tnear in every lane,
+/// and the rows of WideNode::bounds that hold each axis's entry and exit planes for it.
+template <class D>
+struct SlabRay {
+  using V = hn::Vec<D>;
+  V ox, oy, oz, ix, iy, iz, tnear;
+  int near_x, near_y, near_z, far_x, far_y, far_z;
+
+  SlabRay(D d, const PreparedRay& r)
+      : ox(hn::Set(d, r.org[0])), oy(hn::Set(d, r.org[1])), oz(hn::Set(d, r.org[2])),
+        ix(hn::Set(d, r.inv_dir[0])), iy(hn::Set(d, r.inv_dir[1])), iz(hn::Set(d, r.inv_dir[2])),
+        tnear(hn::Set(d, r.tnear)),
+        near_x(r.near_is_hi[0] ? 3 : 0), near_y(r.near_is_hi[1] ? 4 : 1), near_z(r.near_is_hi[2] ? 5 : 2),
+        far_x(3 - near_x), far_y(5 - near_y), far_z(7 - near_z) {}
+
+  /// Entry (t0) and exit (t1, capped at tmax, not yet widened) distances of the ray into the
+  /// boxes of children [i, i + Lanes(d)) of `node`.
+  template <int N>
+  HWY_INLINE void Interval(D d, const WideNode<N>& node, size_t i, V tmax, V* t0, V* t1) const {
+    const V t0x = (hn::Load(d, node.bounds[near_x] + i) - ox) * ix;
+    const V t0y = (hn::Load(d, node.bounds[near_y] + i) - oy) * iy;
+    const V t0z = (hn::Load(d, node.bounds[near_z] + i) - oz) * iz;
+    const V t1x = (hn::Load(d, node.bounds[far_x] + i) - ox) * ix;
+    const V t1y = (hn::Load(d, node.bounds[far_y] + i) - oy) * iy;
+    const V t1z = (hn::Load(d, node.bounds[far_z] + i) - oz) * iz;
+    // Max/Min(slab, acc) return acc when the slab is NaN (0 * inf: origin on the plane,
+    // direction parallel to it) on every target, so such a slab constrains nothing.
+    *t0 = hn::Max(t0z, hn::Max(t0y, hn::Max(t0x, tnear)));
+    *t1 = hn::Min(t1z, hn::Min(t1y, hn::Min(t1x, tmax)));
+  }
+};
+
 /// A single ray in the subtree under `start` when a node's N boxes fill one vector: the hit
 /// children are pushed in the node's order for the ray's octant (farthest first,
 /// WideNode::order), compressed into the stack as one vector each for their references and
@@ -249,12 +281,7 @@ HWY_NOINLINE bool SingleInOctantOrder(const WideNode<N>* nodes, const TriBlock* 
   const hn::RebindToUnsigned<decltype(d)> du;
   const hn::Rebind<uint8_t, decltype(d)> d8;
   using V = hn::Vec<decltype(d)>;
-  const V ox = hn::Set(d, r.org[0]), oy = hn::Set(d, r.org[1]), oz = hn::Set(d, r.org[2]);
-  const V ix = hn::Set(d, r.inv_dir[0]), iy = hn::Set(d, r.inv_dir[1]),
-          iz = hn::Set(d, r.inv_dir[2]);
-  const V tnear = hn::Set(d, r.tnear);
-  const int near_x = r.near_is_hi[0] ? 3 : 0, near_y = r.near_is_hi[1] ? 4 : 1, near_z = r.near_is_hi[2] ? 5 : 2;
-  const int far_x = 3 - near_x, far_y = 5 - near_y, far_z = 7 - near_z;
+  const SlabRay<decltype(d)> slabs(d, r);
   const OctantOrder octant = OctantOrderOf(r.near_is_hi[0] | r.near_is_hi[1] << 1 | r.near_is_hi[2] << 2);
 
   // A push stores a whole vector at the top; the capacity bound leaves room for it.
@@ -265,15 +292,8 @@ HWY_NOINLINE bool SingleInOctantOrder(const WideNode<N>* nodes, const TriBlock* 
   while (true) {
     if (!IsLeafRef(current)) {
       const WideNode<N>& node = nodes[current];
-      const V t0x = (hn::Load(d, node.bounds[near_x]) - ox) * ix;
-      const V t0y = (hn::Load(d, node.bounds[near_y]) - oy) * iy;
-      const V t0z = (hn::Load(d, node.bounds[near_z]) - oz) * iz;
-      const V t1x = (hn::Load(d, node.bounds[far_x]) - ox) * ix;
-      const V t1y = (hn::Load(d, node.bounds[far_y]) - oy) * iy;
-      const V t1z = (hn::Load(d, node.bounds[far_z]) - oz) * iz;
-      // As in SingleTraverse: a NaN slab leaves the accumulated interval alone.
-      const V t0 = hn::Max(t0z, hn::Max(t0y, hn::Max(t0x, tnear)));
-      const V t1 = hn::Min(t1z, hn::Min(t1y, hn::Min(t1x, hn::Set(d, hit->t))));
+      V t0, t1;
+      slabs.Interval(d, node, 0, hn::Set(d, hit->t), &t0, &t1);
       if constexpr (kAny) {
         // Any hit needs no order (the octant's nearest-first measured no faster): slot
         // order, the highest hit slot popped first.
@@ -324,13 +344,7 @@ HWY_NOINLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* block
     return SingleInOctantOrder<N, kAny>(nodes, blocks, start, r, hit);
   }
   using V = hn::Vec<decltype(d)>;
-  const V ox = hn::Set(d, r.org[0]), oy = hn::Set(d, r.org[1]), oz = hn::Set(d, r.org[2]);
-  const V ix = hn::Set(d, r.inv_dir[0]), iy = hn::Set(d, r.inv_dir[1]),
-          iz = hn::Set(d, r.inv_dir[2]);
-  const V tnear = hn::Set(d, r.tnear);
-  // Rows of WideNode::bounds holding each axis's entry and exit planes for this ray.
-  const int near_x = r.near_is_hi[0] ? 3 : 0, near_y = r.near_is_hi[1] ? 4 : 1, near_z = r.near_is_hi[2] ? 5 : 2;
-  const int far_x = 3 - near_x, far_y = 5 - near_y, far_z = 7 - near_z;
+  const SlabRay<decltype(d)> slabs(d, r);
 
   struct Entry {
     uint32_t ref;
@@ -346,16 +360,8 @@ HWY_NOINLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* block
       const V tmax = hn::Set(d, hit->t);
       uint32_t hit_bits = 0;
       for (size_t i = 0; i < size_t(N); i += hn::Lanes(d)) {
-        const V t0x = (hn::Load(d, node.bounds[near_x] + i) - ox) * ix;
-        const V t0y = (hn::Load(d, node.bounds[near_y] + i) - oy) * iy;
-        const V t0z = (hn::Load(d, node.bounds[near_z] + i) - oz) * iz;
-        const V t1x = (hn::Load(d, node.bounds[far_x] + i) - ox) * ix;
-        const V t1y = (hn::Load(d, node.bounds[far_y] + i) - oy) * iy;
-        const V t1z = (hn::Load(d, node.bounds[far_z] + i) - oz) * iz;
-        // Max/Min(slab, acc) return acc when the slab is NaN (0 * inf: origin on the plane,
-        // direction parallel to it) on every target, so such a slab constrains nothing.
-        const V t0 = hn::Max(t0z, hn::Max(t0y, hn::Max(t0x, tnear)));
-        const V t1 = hn::Min(t1z, hn::Min(t1y, hn::Min(t1x, tmax)));
+        V t0, t1;
+        slabs.Interval(d, node, i, tmax, &t0, &t1);
         hit_bits |= MaskBits(d, hn::Le(t0, Widen(d, t1))) << i;
         hn::Store(t0, d, entry + i);
       }
@@ -934,7 +940,7 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
       for (uint32_t bits = candidates; bits != 0; bits &= bits - 1) {
         const int j = __builtin_ctz(bits);
         V t0, t1;
-        // As in SingleTraverse: a NaN slab leaves the accumulated interval alone.
+        // As in SlabRay::Interval: a NaN slab leaves the accumulated interval alone.
         if constexpr (kOneOctant) {
           const V nx = (hn::Set(d, node.bounds[near_x][j]) - ox) * ix;
           const V fx = (hn::Set(d, node.bounds[far_x][j]) - ox) * ix;
