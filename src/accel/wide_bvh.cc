@@ -54,8 +54,8 @@ void FillOctantOrders(WideNode<N>* node, int n) {
         if (!std::isfinite(key[k])) key[k] = 0.0f;  // overflow: any place will do
       }
     }
-    // An insertion sort: 16 slots at most, and std::stable_sort's buffer would be a heap
-    // allocation per list (a sixth of the collapse's time on the dragon).
+    // An insertion sort, stable: 16 slots at most, where std::stable_sort would allocate a
+    // buffer per list.
     const auto before = [&](uint8_t x, uint8_t y) {
       const bool used_x = x < n, used_y = y < n;
       if (used_x != used_y) return !used_x;
@@ -419,8 +419,8 @@ class Collapser {
     return index;
   }
 
-  // Every node's octant lists, from its finished boxes, in parallel: in FillNode they were
-  // 3 ms of the dragon's serial collapse.
+  // Every node's octant lists, from its finished boxes, in parallel: filled in FillNode
+  // (with std::stable_sort) they were about 3 ms of the dragon's serial collapse.
   static void FillOrders(WideBvh* out) {
     auto* nodes = reinterpret_cast<WideNode<N>*>(out->node_storage.data());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, out->node_count, 256),

@@ -17,7 +17,11 @@ template <int N>
 class Walk {
  public:
   Walk(const WideBvh& bvh, const PreparedRay& r, WalkCounts* counts)
-      : nodes_(bvh.Nodes<N>()), blocks_(bvh.blocks.data()), r_(r), counts_(counts) {}
+      : nodes_(bvh.Nodes<N>()),
+        blocks_(bvh.blocks.data()),
+        r_(r),
+        octant_(OctantOrderOf(r.near_is_hi[0] | r.near_is_hi[1] << 1 | r.near_is_hi[2] << 2)),
+        counts_(counts) {}
 
   /// Closest hit from `root`, visiting hit children in the node's octant order as the
   /// single-ray kernel does when a node fills one vector (SingleInOctantOrder).
@@ -29,14 +33,12 @@ class Walk {
       if (!IsLeafRef(current)) {
         // Pushed in the node's order for the ray's octant, farthest first.
         const WideNode<N>& node = nodes_[current];
-        const OctantOrder octant =
-            OctantOrderOf(r_.near_is_hi[0] | r_.near_is_hi[1] << 1 | r_.near_is_hi[2] << 2);
-        Pending hit[N];
+        Pending child[N];
         bool is_hit[N];
-        HitChildrenBySlot(current, best.t, hit, is_hit);
+        HitChildren(current, best.t, child, is_hit);
         for (int i = 0; i < N; ++i) {
-          const int slot = node.order[octant.list][octant.backwards ? N - 1 - i : i];
-          if (is_hit[slot]) stack_.push_back(hit[slot]);
+          const int slot = node.order[octant_.list][octant_.backwards ? N - 1 - i : i];
+          if (is_hit[slot]) stack_.push_back(child[slot]);
         }
       } else {
         Leaf(current, [&](float t, float u, float v, uint32_t prim) {
@@ -63,7 +65,12 @@ class Walk {
       const uint32_t current = stack_.back().ref;
       stack_.pop_back();
       if (!IsLeafRef(current)) {
-        HitChildren(current, r_.tfar, [&](Pending child) { stack_.push_back(child); });
+        Pending child[N];
+        bool is_hit[N];
+        HitChildren(current, r_.tfar, child, is_hit);
+        for (int i = 0; i < N; ++i) {
+          if (is_hit[i]) stack_.push_back(child[i]);
+        }
       } else if (Leaf(current, [](float, float, float, uint32_t) { return true; })) {
         return true;
       }
@@ -72,28 +79,16 @@ class Walk {
   }
 
  private:
-  /// Tests the child boxes of node `index` against [tnear, tmax]; calls take(child) for each
-  /// hit child, in slot order.
-  void HitChildrenBySlot(uint32_t index, float tmax, Pending hit[N], bool is_hit[N]) {
+  /// Tests the child boxes of node `index` against [tnear, tmax]: child[i] is slot i's
+  /// reference and entry distance, is_hit[i] whether the ray enters its box.
+  void HitChildren(uint32_t index, float tmax, Pending child[N], bool is_hit[N]) {
     const WideNode<N>& node = nodes_[index];
     ++counts_->nodes;
     for (int i = 0; i < N; ++i) {
       const float lo[3] = {node.bounds[0][i], node.bounds[1][i], node.bounds[2][i]};
       const float hi[3] = {node.bounds[3][i], node.bounds[4][i], node.bounds[5][i]};
-      hit[i].ref = node.child[i];
-      is_hit[i] = IntersectBox(r_, lo, hi, tmax, &hit[i].entry);
-    }
-  }
-
-  template <typename Take>
-  void HitChildren(uint32_t index, float tmax, Take&& take) {
-    const WideNode<N>& node = nodes_[index];
-    ++counts_->nodes;
-    for (int i = 0; i < N; ++i) {
-      const float lo[3] = {node.bounds[0][i], node.bounds[1][i], node.bounds[2][i]};
-      const float hi[3] = {node.bounds[3][i], node.bounds[4][i], node.bounds[5][i]};
-      float entry;
-      if (IntersectBox(r_, lo, hi, tmax, &entry)) take(Pending{node.child[i], entry});
+      child[i].ref = node.child[i];
+      is_hit[i] = IntersectBox(r_, lo, hi, tmax, &child[i].entry);
     }
   }
 
@@ -120,6 +115,7 @@ class Walk {
   const WideNode<N>* nodes_;
   const TriBlock* blocks_;
   const PreparedRay& r_;
+  const OctantOrder octant_;  // which of a node's lists the closest-hit walk follows
   WalkCounts* counts_;
   std::vector<Pending> stack_;
 };
