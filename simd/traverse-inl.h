@@ -282,7 +282,7 @@ HWY_NOINLINE bool SingleInOctantOrder(const WideNode<N>* nodes, const TriBlock* 
   const hn::Rebind<uint8_t, decltype(d)> d8;
   using V = hn::Vec<decltype(d)>;
   const SlabRay<decltype(d)> slabs(d, r);
-  const OctantOrder octant = OctantOrderOf(r.near_is_hi[0] | r.near_is_hi[1] << 1 | r.near_is_hi[2] << 2);
+  const OctantOrder octant = OctantOrderOf(r.near_is_hi);
 
   // A push stores a whole vector at the top; the capacity bound leaves room for it.
   alignas(64) uint32_t stack_ref[StackCapacity(N, kWideMaxDepth)];

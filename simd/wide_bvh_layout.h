@@ -85,6 +85,10 @@ struct OctantOrder {
 inline constexpr OctantOrder OctantOrderOf(int sign_bits) {
   return sign_bits < 4 ? OctantOrder{sign_bits, false} : OctantOrder{7 - sign_bits, true};
 }
+/// The same from per-axis flags, 1 where the direction is negative (PreparedRay::near_is_hi).
+inline constexpr OctantOrder OctantOrderOf(const int negative[3]) {
+  return OctantOrderOf(negative[0] | negative[1] << 1 | negative[2] << 2);
+}
 static_assert(sizeof(WideNode<4>) == 128, "BVH4 node: two cache lines");
 static_assert(sizeof(WideNode<8>) == 256, "BVH8 node: four cache lines");
 static_assert(sizeof(WideNode<16>) == 512, "BVH16 node: eight cache lines");

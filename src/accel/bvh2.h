@@ -19,13 +19,6 @@ namespace lanes {
 /// from it: an ordered descent pushes at most one entry per level.
 inline constexpr int kBvhMaxDepth = 64;
 
-/// One binary node. Interior (count == 0): the left child is the next node in the array,
-/// offset is the index of the right child. Leaf (count > 0): triangles [offset, offset + count)
-/// of the leaf-ordered triangle arrays.
-///
-/// 32 bytes = half a 64-byte cache line: lo/offset and hi/count each fill one 16-byte lane
-/// group, so a later SIMD kernel loads a node with two aligned 128-bit loads, and two nodes
-/// share each line (a parent and its left child, half the time).
 /// Half the surface area of the box [lo, hi] (the SAH's weight), in double so that huge
 /// scenes do not overflow; 0 for an empty or NaN box. The builder evaluates its bins the same way.
 inline double HalfArea(const float lo[3], const float hi[3]) {
@@ -34,6 +27,13 @@ inline double HalfArea(const float lo[3], const float hi[3]) {
   return ex * ey + ey * ez + ez * ex;
 }
 
+/// One binary node. Interior (count == 0): the left child is the next node in the array,
+/// offset is the index of the right child. Leaf (count > 0): triangles [offset, offset + count)
+/// of the leaf-ordered triangle arrays.
+///
+/// 32 bytes = half a 64-byte cache line: lo/offset and hi/count each fill one 16-byte lane
+/// group, so a later SIMD kernel loads a node with two aligned 128-bit loads, and two nodes
+/// share each line (a parent and its left child, half the time).
 struct Bvh2Node {
   float lo[3];
   uint32_t offset;

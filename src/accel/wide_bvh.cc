@@ -37,37 +37,27 @@ void FillNeverHit(TriBlock* first, uint32_t blocks) {
 }
 
 // Fills node.order from the child boxes (the first n slots used): for each octant list p,
-// the slots by the box centre's projection on p's diagonal, largest (farthest) first,
-// unused slots before all of them. Ties keep slot order, so the tree is the same for any
-// thread count.
+// the unused slots, then the used ones by the box centre's projection on p's diagonal,
+// largest (farthest) first. Ties keep slot order, so the tree is the same for any thread
+// count.
 template <int N>
 void FillOctantOrders(WideNode<N>* node, int n) {
+  const int unused = N - n;
   for (int p = 0; p < 4; ++p) {
     const float sign[3] = {(p & 1) ? -1.0f : 1.0f, (p & 2) ? -1.0f : 1.0f, 1.0f};
+    uint8_t* list = node->order[p];
+    for (int k = 0; k < unused; ++k) list[k] = uint8_t(n + k);
     float key[N];
-    uint8_t slots[N];
-    for (int k = 0; k < N; ++k) {
-      slots[k] = uint8_t(k);
+    // A stable insertion sort of the used slots: 16 at most, where std::stable_sort would
+    // allocate a buffer per list.
+    for (int k = 0; k < n; ++k) {
       key[k] = 0.0f;
-      if (k < n) {
-        for (int a = 0; a < 3; ++a) key[k] += sign[a] * (node->bounds[a][k] + node->bounds[3 + a][k]);
-        if (!std::isfinite(key[k])) key[k] = 0.0f;  // overflow: any place will do
-      }
+      for (int a = 0; a < 3; ++a) key[k] += sign[a] * (node->bounds[a][k] + node->bounds[3 + a][k]);
+      if (!std::isfinite(key[k])) key[k] = 0.0f;  // overflow: any place will do
+      int j = unused + k;
+      for (; j > unused && key[k] > key[list[j - 1]]; --j) list[j] = list[j - 1];
+      list[j] = uint8_t(k);
     }
-    // An insertion sort, stable: 16 slots at most, where std::stable_sort would allocate a
-    // buffer per list.
-    const auto before = [&](uint8_t x, uint8_t y) {
-      const bool used_x = x < n, used_y = y < n;
-      if (used_x != used_y) return !used_x;
-      return key[x] > key[y];
-    };
-    for (int i = 1; i < N; ++i) {
-      const uint8_t s = slots[i];
-      int j = i;
-      for (; j > 0 && before(s, slots[j - 1]); --j) slots[j] = slots[j - 1];
-      slots[j] = s;
-    }
-    std::memcpy(node->order[p], slots, N);
   }
 }
 

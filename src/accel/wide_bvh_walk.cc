@@ -20,7 +20,7 @@ class Walk {
       : nodes_(bvh.Nodes<N>()),
         blocks_(bvh.blocks.data()),
         r_(r),
-        octant_(OctantOrderOf(r.near_is_hi[0] | r.near_is_hi[1] << 1 | r.near_is_hi[2] << 2)),
+        octant_(OctantOrderOf(r.near_is_hi)),
         counts_(counts) {}
 
   /// Closest hit from `root`, visiting hit children in the node's octant order as the

@@ -4,8 +4,8 @@
 // trees or ray sets can be compared on a noisy machine. It visits in the single-ray
 // kernel's order (closest hit: hit children in the node's order for the ray's octant,
 // nearest first, as the kernels whose node fills one vector go; pending children the best
-// hit has passed are skipped), with the scalar reference's box and triangle tests, so its hits are the
-// reference's too.
+// hit has passed are skipped), with the scalar reference's box and triangle tests, so its
+// hits are the reference's too.
 
 #include <cstdint>
 
