@@ -41,6 +41,12 @@ HWY_INLINE hn::Vec<hn::RebindToSigned<D>> FloorToInt(D d, V x) {
   return hn::Add(i, hn::VecFromMask(di, hn::RebindMask(di, hn::Gt(hn::ConvertTo(d, i), x))));
 }
 
+// a >= b and a <= b for integer lanes (this Highway compares integers with Lt and Gt only).
+template <class V>
+HWY_INLINE auto AtLeast(V a, V b) { return hn::Not(hn::Lt(a, b)); }
+template <class V>
+HWY_INLINE auto AtMost(V a, V b) { return hn::Not(hn::Gt(a, b)); }
+
 // The filter's knots, ReconstructionFilter::EvalTabulated's table: in registers on targets of
 // 8 lanes or more (2 or 4 vectors per row, a lookup and a blend each), gathered from memory
 // on narrower ones. A sample needs ten weights, and on these Zen 4 machines gathering them
@@ -100,33 +106,104 @@ HWY_INLINE V TabulatedWeight(D d, const FilterKnots<D>& knots, float table_scale
   return hn::IfThenElseZero(inside, weight);
 }
 
+// A kW × kW block of stored pixels, in vectors of whole (r, g, b, w) pixels per row from the
+// block's first pixel on: the last vector of a row may reach past the block.
+template <class D, int kW>
+struct PixelBlockShape {
+  static constexpr int kLanes = int(hn::MaxLanes(D()));
+  static constexpr int kPixelsPerVector = kLanes / 4;
+  static constexpr int kVectors = kPixelsPerVector > 0 ? (kW + kPixelsPerVector - 1) / kPixelsPerVector : 1;
+  /// Whether the block's sums fit the vector registers (32 on AVX-512, else 16). AVX2's 15
+  /// sums at radius 2 leave too few for the weights, which then spill, and still beat the
+  /// per-sample path (57 against 52 M samples/s); SSE4's 25 do not (28 against 33).
+  static constexpr bool kFitsRegisters =
+      kPixelsPerVector > 0 && kW * kVectors < (kLanes >= 16 ? 32 : 16);
+};
+
+// Samples [begin, end) of a group, all inside the kW × kW block at `at`, added to the block
+// with its sums in registers: the renderer passes a pixel's samples next to each other, so a
+// block is read and written once per run instead of once per sample. Each pixel still gets
+// its samples' adds in order. Column weights are records of 4 per sample ([record][sample][4])
+// and row weights [row][sample], both zero off a sample's footprint; lanes past the block get
+// zero weights too.
+template <class D, int kW>
+HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const float* column_weights,
+                                    const float* row_weights, const float* rgb1, size_t begin,
+                                    size_t end, const int32_t (*spread_lanes)[hn::MaxLanes(D())]) {
+  using Shape = PixelBlockShape<D, kW>;
+  constexpr int kLanes = Shape::kLanes;
+  hn::Vec<D> sums[kW][Shape::kVectors];
+#pragma GCC unroll 16
+  for (int k = 0; k < kW; ++k)
+#pragma GCC unroll 16
+    for (int v = 0; v < Shape::kVectors; ++v) sums[k][v] = hn::LoadU(d, at + k * row_floats + v * kLanes);
+  for (size_t s = begin; s < end; ++s) {
+    const auto rgbw = hn::LoadDup128(d, rgb1 + 4 * s);
+    hn::Vec<D> wx[Shape::kVectors];
+#pragma GCC unroll 16
+    for (int v = 0; v < Shape::kVectors; ++v) {
+      const int slot = v * Shape::kPixelsPerVector;
+      wx[v] = hn::TableLookupLanes(hn::LoadDup128(d, column_weights + 4 * kLanes * (slot / 4) + 4 * s),
+                                   hn::SetTableIndices(d, spread_lanes[slot % 4]));
+    }
+#pragma GCC unroll 16
+    for (int k = 0; k < kW; ++k) {
+      const auto wy = hn::Set(d, row_weights[kLanes * k + s]);
+#pragma GCC unroll 16
+      for (int v = 0; v < Shape::kVectors; ++v)
+        sums[k][v] = hn::Add(sums[k][v], hn::Mul(hn::Mul(wx[v], wy), rgbw));
+    }
+  }
+#pragma GCC unroll 16
+  for (int k = 0; k < kW; ++k)
+#pragma GCC unroll 16
+    for (int v = 0; v < Shape::kVectors; ++v) hn::StoreU(sums[k][v], d, at + k * row_floats + v * kLanes);
+}
+
 // Two passes over each group of Lanes(d) samples. The first, with the samples in the lanes,
 // finds their footprints and 1D weights and transposes them to records of 4 weights per
 // sample (the table lookups are per lane: no lane recomputes another's).
-// The second splats sample after sample, each footprint row as whole vectors of (r, g, b, w)
-// pixels from its first pixel on, the weights already in memory: reading a vector just
-// stored a float at a time would wait for those stores to retire.
+// The second splats sample after sample, the weights already in memory.
 //
-// Vectors start at the footprint's first pixel, not at an aligned one: on AVX-512 a radius-2
-// row is then one vector instead of two. The next sample's footprint often overlaps a row
-// just stored without coinciding with it, which costs a store-forwarding stall, but on the
-// dragon's batches (Zen 4) that was the cheaper of the two: 13 against 22 ns a sample.
-void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radiance, size_t count) {
+// With kW > 0 a sample whose footprint fits the kW × kW block around its pixel adds to that
+// block in registers (SplatRunInRegisters), with weights laid out over the block: zero off the
+// footprint, so those pixels add ±0 and keep their bits (no sum is −0, see splat.h). Samples
+// with a non-finite colour (0·∞ is NaN), or whose block leaves the buffer, splat alone.
+//
+// A sample splatting alone writes each footprint row as whole vectors of (r, g, b, w) pixels
+// from its first pixel on. Vectors start at the footprint's first pixel, not at an aligned
+// one: on AVX-512 a radius-2 row is then one vector instead of two. The next sample's
+// footprint often overlaps a row just stored without coinciding with it, which costs a
+// store-forwarding stall; on the dragon's batches (Zen 4) that was still the cheaper of the
+// two: 13 against 22 ns a sample. The block in registers avoids both.
+template <int kW>
+void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radiance, size_t count) {
   static_assert(sizeof(Vec2) == 2 * sizeof(float) && sizeof(Vec3) == 3 * sizeof(float),
                 "samples are read as interleaved floats");
-  const hn::ScalableTag<float> d;
-  const hn::RebindToSigned<decltype(d)> di;
+  using D = hn::ScalableTag<float>;
+  const D d;
+  const hn::RebindToSigned<D> di;
   constexpr int kLanes = int(hn::MaxLanes(d));
+  using Shape = PixelBlockShape<D, kW == 0 ? 1 : kW>;
+  constexpr bool kUseWindow = kW > 0;
+  constexpr int kWindowColumns = Shape::kVectors * Shape::kPixelsPerVector;
+  constexpr int kWindowRecords = kUseWindow ? (kWindowColumns + 3) / 4 : 1;
   // An interval of length 2r holds at most floor(2r) + 1 pixel centres. Rounding in px ± r
   // can let one more in when 2r is a hair below an integer; its weight then comes from the
   // table's last cell, and the footprint is cut there (ImageBlock::Put would keep it).
   const int span = std::min(kMaxSpan, FloorToIntScalar(2.0f * t.radius) + 1);
   // Weight slots per sample from its first pixel, in records of 4.
   const int records = (span + 3) / 4;
+  // A block reaches this many pixels left and above its pixel (centres at or past its lower
+  // edge minus the radius), and kW - 1 - reach right and below.
+  const int reach = FloorToIntScalar(0.5f + t.radius);
   HWY_ALIGN float rgb1[4 * kLanes];
   HWY_ALIGN float wx[kMaxSpan * kLanes];  // [record][sample][4]
   HWY_ALIGN float wy[kMaxSpan * kLanes];  // [row][sample]
+  HWY_ALIGN float window_wx[4 * kWindowRecords * kLanes];  // [record][sample][4]
+  HWY_ALIGN float window_wy[(kUseWindow ? kW : 1) * kLanes];  // [row][sample]
   HWY_ALIGN int32_t xmin[kLanes], xmax[kLanes], ymin[kLanes], ymax[kLanes];
+  HWY_ALIGN int32_t window_x[kLanes], window_y[kLanes];  // -1: the sample splats alone
   HWY_ALIGN float pad_positions[2 * kLanes];
   HWY_ALIGN float pad_radiance[3 * kLanes];
   // spread[o]: lane i takes slot o + i / 4 of a record (vectors of 4 lanes or more).
@@ -137,7 +214,8 @@ void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radianc
   const auto half = hn::Set(d, 0.5f), radius = hn::Set(d, t.radius);
   const auto limit = hn::Set(d, 0x1p30f);
   const auto zero = hn::Zero(di);
-  const FilterKnots<hn::ScalableTag<float>> knots(d, t);
+  const FilterKnots<D> knots(d, t);
+  const size_t row_floats = 4 * size_t(t.pitch);
   for (size_t s0 = 0; s0 < count; s0 += kLanes) {
     const size_t n = std::min(size_t(kLanes), count - s0);
     const float* xy = &positions[s0].x;
@@ -151,7 +229,7 @@ void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radianc
       rgb = pad_radiance;
     }
     // Pass 1, samples in the lanes.
-    hn::Vec<decltype(d)> x, y, r, g, b;
+    hn::Vec<D> x, y, r, g, b;
     hn::LoadInterleaved2(d, xy, x, y);
     hn::LoadInterleaved3(d, rgb, r, g, b);
     hn::StoreInterleaved4(r, g, b, hn::Set(d, 1.0f), d, rgb1);
@@ -166,32 +244,86 @@ void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radianc
     const auto y0 = hn::Max(zero, CeilToInt(d, hn::Sub(py, radius)));
     const auto y1 = hn::Min(hn::Min(hn::Set(di, t.height - 1), FloorToInt(d, hn::Add(py, radius))),
                             hn::Add(y0, hn::Set(di, span - 1)));
-    hn::Store(x0, di, xmin);
-    hn::Store(hn::IfThenElse(finite, x1, hn::Set(di, -1)), di, xmax);  // -1: no footprint
-    hn::Store(y0, di, ymin);
-    hn::Store(y1, di, ymax);
-    const auto x0f = hn::ConvertTo(d, x0);
-    for (int rec = 0; rec < records; ++rec) {
-      hn::Vec<decltype(d)> w[4];
-      for (int j = 0; j < 4; ++j)
-        w[j] = 4 * rec + j >= span ? hn::Zero(d) : TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(x0f, hn::Set(d, float(4 * rec + j))), px));
-      hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, wx + 4 * kLanes * rec);
+    bool all_in_windows = false;
+    if constexpr (kUseWindow) {
+      // The block of the pixel the sample is in, and whether the footprint lies inside it.
+      const auto bx = hn::Sub(FloorToInt(d, hn::Add(px, half)), hn::Set(di, reach));
+      const auto by = hn::Sub(FloorToInt(d, hn::Add(py, half)), hn::Set(di, reach));
+      const auto last = hn::Set(di, kW - 1);
+      const auto inside = hn::And(
+          hn::And(hn::And(AtLeast(x0, bx), AtMost(x1, hn::Add(bx, last))),
+                  hn::And(AtLeast(y0, by), AtMost(y1, hn::Add(by, last)))),
+          hn::And(hn::And(AtLeast(bx, zero), AtMost(bx, hn::Set(di, t.width - kW))),
+                  hn::And(AtLeast(by, zero), AtMost(by, hn::Set(di, t.height - kW)))));
+      const auto colour_finite = hn::RebindMask(
+          di, hn::And(hn::And(hn::IsFinite(r), hn::IsFinite(g)), hn::IsFinite(b)));
+      const auto in_window = hn::And(hn::And(finite, colour_finite),
+                                     hn::And(inside, hn::And(AtMost(x0, x1), AtMost(y0, y1))));
+      all_in_windows = hn::AllTrue(di, in_window);
+      hn::Store(hn::IfThenElse(in_window, bx, hn::Set(di, -1)), di, window_x);
+      hn::Store(by, di, window_y);
+      const auto bxf = hn::ConvertTo(d, bx);
+      for (int rec = 0; rec < kWindowRecords; ++rec) {
+        hn::Vec<D> w[4];
+        for (int j = 0; j < 4; ++j) {
+          if (4 * rec + j >= kW) {
+            w[j] = hn::Zero(d);
+            continue;
+          }
+          const auto column = hn::Add(bx, hn::Set(di, 4 * rec + j));
+          const auto on = hn::RebindMask(d, hn::And(AtLeast(column, x0), AtMost(column, x1)));
+          w[j] = hn::IfThenElseZero(
+              on, TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(bxf, hn::Set(d, float(4 * rec + j))), px)));
+        }
+        hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, window_wx + 4 * kLanes * rec);
+      }
+      const auto byf = hn::ConvertTo(d, by);
+      for (int k = 0; k < kW; ++k) {
+        const auto row = hn::Add(by, hn::Set(di, k));
+        const auto on = hn::RebindMask(d, hn::And(AtLeast(row, y0), AtMost(row, y1)));
+        hn::Store(hn::IfThenElseZero(on, TabulatedWeight(d, knots, t.table_scale,
+                                                         hn::Sub(hn::Add(byf, hn::Set(d, float(k))), py))),
+                  d, window_wy + kLanes * k);
+      }
     }
-    const auto y0f = hn::ConvertTo(d, y0);
-    for (int k = 0; k < span; ++k)
-      hn::Store(TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(y0f, hn::Set(d, float(k))), py)), d, wy + kLanes * k);
+    if (!all_in_windows) {
+      hn::Store(x0, di, xmin);
+      hn::Store(hn::IfThenElse(finite, x1, hn::Set(di, -1)), di, xmax);  // -1: no footprint
+      hn::Store(y0, di, ymin);
+      hn::Store(y1, di, ymax);
+      const auto x0f = hn::ConvertTo(d, x0);
+      for (int rec = 0; rec < records; ++rec) {
+        hn::Vec<D> w[4];
+        for (int j = 0; j < 4; ++j)
+          w[j] = 4 * rec + j >= span ? hn::Zero(d) : TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(x0f, hn::Set(d, float(4 * rec + j))), px));
+        hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, wx + 4 * kLanes * rec);
+      }
+      const auto y0f = hn::ConvertTo(d, y0);
+      for (int k = 0; k < span; ++k)
+        hn::Store(TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(y0f, hn::Set(d, float(k))), py)), d, wy + kLanes * k);
+    }
     // Pass 2, sample by sample.
     for (size_t s = 0; s < n; ++s) {
+      if constexpr (kUseWindow) {
+        if (window_x[s] >= 0) {
+          size_t run_end = s + 1;
+          while (run_end < n && window_x[run_end] == window_x[s] && window_y[run_end] == window_y[s]) ++run_end;
+          float* const at = t.data + row_floats * size_t(window_y[s]) + 4 * size_t(window_x[s]);
+          SplatRunInRegisters<D, kW>(d, at, row_floats, window_wx, window_wy, rgb1, s, run_end, spread_lanes);
+          s = run_end - 1;
+          continue;
+        }
+      }
       if (xmax[s] < xmin[s] || ymax[s] < ymin[s]) continue;
       const int begin = 4 * xmin[s], end = 4 * (xmax[s] + 1);
       const auto rgbw = hn::LoadDup128(d, rgb1 + 4 * s);
-      float* const rows = t.data + 4 * size_t(ymin[s]) * size_t(t.pitch);
+      float* const rows = t.data + row_floats * size_t(ymin[s]);
       const int rows_count = ymax[s] - ymin[s] + 1;
       // Vector by vector, then row by row: each pixel still gets one add per sample, in order.
       for (int f = begin; f < end; f += kLanes) {
         const int slot = (f - begin) / 4;
         const float* record = wx + 4 * kLanes * (slot / 4) + 4 * s;
-        hn::Vec<decltype(d)> wxv, c;
+        hn::Vec<D> wxv, c;
         if constexpr (kLanes >= 4) {
           wxv = hn::TableLookupLanes(hn::LoadDup128(d, record),
                                      hn::SetTableIndices(d, spread_lanes[slot % 4]));
@@ -204,7 +336,7 @@ void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radianc
         const auto in = hn::RebindMask(
             d, hn::And(hn::Gt(index, hn::Set(di, begin - 1)), hn::Lt(index, hn::Set(di, end))));
         float* row = rows + f;
-        for (int k = 0; k < rows_count; ++k, row += 4 * size_t(t.pitch)) {
+        for (int k = 0; k < rows_count; ++k, row += row_floats) {
           const auto old = hn::LoadU(d, row);  // may reach past the row: see splat.h
           const auto sum = hn::Add(old, hn::Mul(hn::Mul(wxv, hn::Set(d, wy[kLanes * k + s])), c));
           hn::StoreU(hn::IfThenElse(in, sum, old), d, row);
@@ -212,6 +344,43 @@ void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radianc
       }
     }
   }
+}
+
+// The block side for radius r: the footprints of a pixel's samples (centres within r of a
+// point in [i − 0.5, i + 0.5)) span floor(0.5 + r) pixels left of i and ceil(0.5 + r) − 1
+// right of it.
+HWY_INLINE int WindowSide(float radius) {
+  const int left = FloorToIntScalar(0.5f + radius);
+  const int right = -FloorToIntScalar(-(0.5f + radius)) - 1;
+  return left + right + 1;
+}
+
+template <int kW>
+bool SplatWithWindow(const SplatTarget& t, const Vec2* positions, const Vec3* radiance, size_t count) {
+  using Shape = PixelBlockShape<hn::ScalableTag<float>, kW>;
+  if constexpr (!Shape::kFitsRegisters) {
+    return false;
+  } else {
+    // Rows of the block, as whole vectors, must not reach the next row's part of the block.
+    if (t.pitch < Shape::kVectors * Shape::kPixelsPerVector) return false;
+    SplatGroups<kW>(t, positions, radiance, count);
+    return true;
+  }
+}
+
+void SplatBatch(const SplatTarget& t, const Vec2* positions, const Vec3* radiance, size_t count) {
+  bool done = false;
+  switch (WindowSide(t.radius)) {
+    case 2: done = SplatWithWindow<2>(t, positions, radiance, count); break;
+    case 3: done = SplatWithWindow<3>(t, positions, radiance, count); break;
+    case 4: done = SplatWithWindow<4>(t, positions, radiance, count); break;
+    case 5: done = SplatWithWindow<5>(t, positions, radiance, count); break;
+    case 6: done = SplatWithWindow<6>(t, positions, radiance, count); break;
+    case 7: done = SplatWithWindow<7>(t, positions, radiance, count); break;
+    case 8: done = SplatWithWindow<8>(t, positions, radiance, count); break;
+    default: break;
+  }
+  if (!done) SplatGroups<0>(t, positions, radiance, count);
 }
 
 }  // namespace HWY_NAMESPACE

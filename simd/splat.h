@@ -42,6 +42,10 @@ struct SplatTarget {
 /// and rows: ImageBlock::Put cuts columns at 16 too, and more rows or columns can only come
 /// from rounding in position ± radius, at offsets of about the radius. A radius below 8
 /// never needs more than 16. Samples beyond ±2^30 land nowhere. One dynamic dispatch per call.
+/// Pixels near a footprint may get ±0 added, which keeps any sum's bits but −0's: the buffer
+/// (pad included) must hold no −0, true of one that started at +0 and only had sums added
+/// (a sum rounds to −0 only if both terms are −0). Samples of one pixel passed next to each
+/// other, as the renderer does, are fastest: they are added in registers.
 void SplatSamples(const SplatTarget& target, std::span<const Vec2> positions,
                   std::span<const Vec3> radiance);
 

@@ -33,7 +33,8 @@ class BatchPerTarget : public ::testing::TestWithParam<std::string> {
 };
 
 /// Samples over the tile, its border and beyond: uniform, on pixel centres and edges (where
-/// footprints are widest and weights hit the table's end), and a few non-finite radiances.
+/// footprints are widest and weights hit the table's end), a few non-finite radiances, then
+/// runs of samples in one pixel.
 void MakeSamples(int x0, int y0, int w, int h, float radius, uint32_t seed, std::vector<Vec2>* pos,
                  std::vector<Vec3>* rad) {
   std::mt19937 gen(seed);
@@ -66,6 +67,21 @@ void MakeSamples(int x0, int y0, int w, int h, float radius, uint32_t seed, std:
   }
   (*rad)[17] = Vec3(std::numeric_limits<float>::infinity(), 0, 1);
   (*rad)[1234] = Vec3(0, std::numeric_limits<float>::quiet_NaN(), -0.0f);
+  // Runs of samples in one pixel, as the renderer passes them (the splat keeps such a run's
+  // pixels in registers): pixels over the tile and its border, some runs with their offsets
+  // on the pixel's edges, one with a non-finite colour in its middle.
+  std::uniform_int_distribution<int> run_length(1, 40);
+  for (int run = 0; run < 120; ++run) {
+    const int px = x0 - 2 + int(u(gen) * float(w + 4)), py = y0 - 2 + int(u(gen) * float(h + 4));
+    const int length = run_length(gen);
+    for (int k = 0; k < length; ++k) {
+      const bool on_edges = run % 3 == 0;
+      const float ox = on_edges ? 0.5f * float(k % 2) : u(gen), oy = on_edges ? 0.5f * float(k / 2 % 2) : u(gen);
+      pos->push_back(Vec2(float(px) + ox, float(py) + oy));
+      rad->push_back(run == 7 && k == length / 2 ? Vec3(1, -std::numeric_limits<float>::infinity(), 0)
+                                                 : Vec3(u(gen) * 4 - 1, u(gen), u(gen) * 1e3f));
+    }
+  }
 }
 
 TEST_P(BatchPerTarget, PutBatchMatchesPutForEveryFilter) {
