@@ -113,6 +113,11 @@ struct PixelBlockShape {
   static constexpr int kLanes = int(hn::MaxLanes(D()));
   static constexpr int kPixelsPerVector = kLanes / 4;
   static constexpr int kVectors = kPixelsPerVector > 0 ? (kW + kPixelsPerVector - 1) / kPixelsPerVector : 1;
+  /// A row's last vector would hold one pixel: it is a 4-lane vector instead, a quarter or
+  /// half the multiplies (radius 2 on AVX-512: 5 pixels, 15 instead of 20 cycles of a
+  /// sample's multiplies on Zen 4, whose 512-bit multiplies take a pipe for two cycles).
+  static constexpr bool kPixelTail = kPixelsPerVector > 1 && kW % kPixelsPerVector == 1;
+  static constexpr int kFullVectors = kPixelTail ? kVectors - 1 : kVectors;
   /// Whether the block's sums fit the vector registers (32 on AVX-512, else 16). AVX2's 15
   /// sums at radius 2 leave too few for the weights, which then spill, and still beat the
   /// per-sample path (57 against 52 M samples/s); SSE4's 25 do not (28 against 33).
@@ -132,32 +137,43 @@ HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const flo
                                     size_t end, const int32_t (*spread_lanes)[hn::MaxLanes(D())]) {
   using Shape = PixelBlockShape<D, kW>;
   constexpr int kLanes = Shape::kLanes;
-  hn::Vec<D> sums[kW][Shape::kVectors];
+  constexpr int kFull = Shape::kFullVectors;
+  constexpr int kTailSlot = kFull * Shape::kPixelsPerVector;  // the tail pixel's column
+  const hn::CappedTag<float, 4> d4;
+  hn::Vec<D> sums[kW][kFull > 0 ? kFull : 1];
+  hn::Vec<decltype(d4)> tail[kW];
 #pragma GCC unroll 16
-  for (int k = 0; k < kW; ++k)
+  for (int k = 0; k < kW; ++k) {
 #pragma GCC unroll 16
-    for (int v = 0; v < Shape::kVectors; ++v) sums[k][v] = hn::LoadU(d, at + k * row_floats + v * kLanes);
+    for (int v = 0; v < kFull; ++v) sums[k][v] = hn::LoadU(d, at + k * row_floats + v * kLanes);
+    if constexpr (Shape::kPixelTail) tail[k] = hn::LoadU(d4, at + k * row_floats + 4 * kTailSlot);
+  }
   for (size_t s = begin; s < end; ++s) {
     const auto rgbw = hn::LoadDup128(d, rgb1 + 4 * s);
-    hn::Vec<D> wx[Shape::kVectors];
+    hn::Vec<D> wx[kFull > 0 ? kFull : 1];
 #pragma GCC unroll 16
-    for (int v = 0; v < Shape::kVectors; ++v) {
+    for (int v = 0; v < kFull; ++v) {
       const int slot = v * Shape::kPixelsPerVector;
       wx[v] = hn::TableLookupLanes(hn::LoadDup128(d, column_weights + 4 * kLanes * (slot / 4) + 4 * s),
                                    hn::SetTableIndices(d, spread_lanes[slot % 4]));
     }
+    const float tail_wx = column_weights[4 * kLanes * (kTailSlot / 4) + 4 * s + kTailSlot % 4];
 #pragma GCC unroll 16
     for (int k = 0; k < kW; ++k) {
-      const auto wy = hn::Set(d, row_weights[kLanes * k + s]);
+      const float row_weight = row_weights[kLanes * k + s];
+      const auto wy = hn::Set(d, row_weight);
 #pragma GCC unroll 16
-      for (int v = 0; v < Shape::kVectors; ++v)
-        sums[k][v] = hn::Add(sums[k][v], hn::Mul(hn::Mul(wx[v], wy), rgbw));
+      for (int v = 0; v < kFull; ++v) sums[k][v] = hn::Add(sums[k][v], hn::Mul(hn::Mul(wx[v], wy), rgbw));
+      if constexpr (Shape::kPixelTail)
+        tail[k] = hn::Add(tail[k], hn::Mul(hn::Set(d4, tail_wx * row_weight), hn::LoadU(d4, rgb1 + 4 * s)));
     }
   }
 #pragma GCC unroll 16
-  for (int k = 0; k < kW; ++k)
+  for (int k = 0; k < kW; ++k) {
 #pragma GCC unroll 16
-    for (int v = 0; v < Shape::kVectors; ++v) hn::StoreU(sums[k][v], d, at + k * row_floats + v * kLanes);
+    for (int v = 0; v < kFull; ++v) hn::StoreU(sums[k][v], d, at + k * row_floats + v * kLanes);
+    if constexpr (Shape::kPixelTail) hn::StoreU(tail[k], d4, at + k * row_floats + 4 * kTailSlot);
+  }
 }
 
 // Two passes over each group of Lanes(d) samples. The first, with the samples in the lanes,
