@@ -128,12 +128,12 @@ struct PixelBlockShape {
 // Samples [begin, end) of a group, all inside the kW × kW block at `at`, added to the block
 // with its sums in registers: the renderer passes a pixel's samples next to each other, so a
 // block is read and written once per run instead of once per sample. Each pixel still gets
-// its samples' adds in order. Column weights are records of 4 per sample ([record][sample][4])
-// and row weights [row][sample], both zero off a sample's footprint; lanes past the block get
-// zero weights too.
+// its samples' adds in order. The full vectors' column weights are records of 4 per sample
+// ([record][sample][4]), a one-pixel tail's [sample], row weights [row][sample], all zero off
+// a sample's footprint; lanes past the block get zero weights too.
 template <class D, int kW>
 HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const float* column_weights,
-                                    const float* row_weights, const float* rgb1, size_t begin,
+                                    const float* tail_weights, const float* row_weights, const float* rgb1, size_t begin,
                                     size_t end, const int32_t (*spread_lanes)[hn::MaxLanes(D())]) {
   using Shape = PixelBlockShape<D, kW>;
   constexpr int kLanes = Shape::kLanes;
@@ -157,7 +157,7 @@ HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const flo
       wx[v] = hn::TableLookupLanes(hn::LoadDup128(d, column_weights + 4 * kLanes * (slot / 4) + 4 * s),
                                    hn::SetTableIndices(d, spread_lanes[slot % 4]));
     }
-    const float tail_wx = column_weights[4 * kLanes * (kTailSlot / 4) + 4 * s + kTailSlot % 4];
+    const float tail_wx = tail_weights[s];
 #pragma GCC unroll 16
     for (int k = 0; k < kW; ++k) {
       const float row_weight = row_weights[kLanes * k + s];
@@ -202,8 +202,10 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
   constexpr int kLanes = int(hn::MaxLanes(d));
   using Shape = PixelBlockShape<D, kW == 0 ? 1 : kW>;
   constexpr bool kUseWindow = kW > 0;
-  constexpr int kWindowColumns = Shape::kVectors * Shape::kPixelsPerVector;
-  constexpr int kWindowRecords = kUseWindow ? (kWindowColumns + 3) / 4 : 1;
+  // Columns of the block's full vectors, whose weights go to records; a one-pixel tail's
+  // weights are a plain row.
+  constexpr int kRecordColumns = std::min(kW, Shape::kFullVectors * Shape::kPixelsPerVector);
+  constexpr int kWindowRecords = kUseWindow ? std::max(1, (kRecordColumns + 3) / 4) : 1;
   // An interval of length 2r holds at most floor(2r) + 1 pixel centres. Rounding in px ± r
   // can let one more in when 2r is a hair below an integer; its weight then comes from the
   // table's last cell, and the footprint is cut there (ImageBlock::Put would keep it).
@@ -217,6 +219,7 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
   HWY_ALIGN float wx[kMaxSpan * kLanes];  // [record][sample][4]
   HWY_ALIGN float wy[kMaxSpan * kLanes];  // [row][sample]
   HWY_ALIGN float window_wx[4 * kWindowRecords * kLanes];  // [record][sample][4]
+  HWY_ALIGN float window_tail_wx[kLanes];
   HWY_ALIGN float window_wy[(kUseWindow ? kW : 1) * kLanes];  // [row][sample]
   HWY_ALIGN int32_t xmin[kLanes], xmax[kLanes], ymin[kLanes], ymax[kLanes];
   HWY_ALIGN int32_t window_x[kLanes], window_y[kLanes];  // -1: the sample splats alone
@@ -279,20 +282,19 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
       hn::Store(hn::IfThenElse(in_window, bx, hn::Set(di, -1)), di, window_x);
       hn::Store(by, di, window_y);
       const auto bxf = hn::ConvertTo(d, bx);
+      // Column j's weight, zero off the footprint.
+      const auto column_weight = [&](int j) {
+        const auto column = hn::Add(bx, hn::Set(di, j));
+        const auto on = hn::RebindMask(d, hn::And(AtLeast(column, x0), AtMost(column, x1)));
+        return hn::IfThenElseZero(
+            on, TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(bxf, hn::Set(d, float(j))), px)));
+      };
       for (int rec = 0; rec < kWindowRecords; ++rec) {
         hn::Vec<D> w[4];
-        for (int j = 0; j < 4; ++j) {
-          if (4 * rec + j >= kW) {
-            w[j] = hn::Zero(d);
-            continue;
-          }
-          const auto column = hn::Add(bx, hn::Set(di, 4 * rec + j));
-          const auto on = hn::RebindMask(d, hn::And(AtLeast(column, x0), AtMost(column, x1)));
-          w[j] = hn::IfThenElseZero(
-              on, TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(bxf, hn::Set(d, float(4 * rec + j))), px)));
-        }
+        for (int j = 0; j < 4; ++j) w[j] = 4 * rec + j < kRecordColumns ? column_weight(4 * rec + j) : hn::Zero(d);
         hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, window_wx + 4 * kLanes * rec);
       }
+      if constexpr (Shape::kPixelTail) hn::Store(column_weight(kW - 1), d, window_tail_wx);
       const auto byf = hn::ConvertTo(d, by);
       for (int k = 0; k < kW; ++k) {
         const auto row = hn::Add(by, hn::Set(di, k));
@@ -325,7 +327,8 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
           size_t run_end = s + 1;
           while (run_end < n && window_x[run_end] == window_x[s] && window_y[run_end] == window_y[s]) ++run_end;
           float* const at = t.data + row_floats * size_t(window_y[s]) + 4 * size_t(window_x[s]);
-          SplatRunInRegisters<D, kW>(d, at, row_floats, window_wx, window_wy, rgb1, s, run_end, spread_lanes);
+          SplatRunInRegisters<D, kW>(d, at, row_floats, window_wx, window_tail_wx, window_wy, rgb1, s, run_end,
+                                     spread_lanes);
           s = run_end - 1;
           continue;
         }
