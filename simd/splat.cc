@@ -71,6 +71,15 @@ class FilterKnots {
   // Knot rows at `cell` (every lane in 0 .. kSplatTableCells - 1).
   template <class VI>
   HWY_INLINE void Lookup(D d, VI cell, hn::Vec<D>* base, hn::Vec<D>* slope) const {
+#if HWY_TARGET == HWY_AVX3
+    // AVX-512 looks up 32 cells in one instruction (vpermt2ps), not two lookups and a blend:
+    // +5% on Splat/gaussian/tile. Debian 12's Highway 1.0.3 has no TwoTablesLookupLanes.
+    if constexpr (kLanes == 16 && kChunks == 2) {
+      *base = hn::Vec<D>{_mm512_permutex2var_ps(base_[0].raw, cell.raw, base_[1].raw)};
+      *slope = hn::Vec<D>{_mm512_permutex2var_ps(slope_[0].raw, cell.raw, slope_[1].raw)};
+      return;
+    }
+#endif
     if constexpr (kInRegisters) {
       const hn::RebindToSigned<D> di;
       const auto index = hn::IndicesFromVec(d, hn::And(cell, hn::Set(di, kLanes - 1)));
