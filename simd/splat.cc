@@ -134,55 +134,114 @@ struct PixelBlockShape {
       kPixelsPerVector > 0 && kW * kVectors < (kLanes >= 16 ? 32 : 16);
 };
 
+// The pixels at `p`, p + stride, ... as the 4-lane blocks of one vector, and back (vectors of
+// 4 lanes or more; the scalar target has no halves and no use for them).
+#if HWY_TARGET != HWY_SCALAR
+template <class D>
+HWY_INLINE hn::Vec<D> LoadPixelColumn(D d, const float* p, size_t stride) {
+  if constexpr (hn::MaxLanes(d) == 4) {
+    return hn::LoadU(d, p);
+  } else {
+    const hn::Half<D> dh;
+    const size_t half = hn::MaxLanes(d) / 8;
+    return hn::Combine(d, LoadPixelColumn(dh, p + half * stride, stride), LoadPixelColumn(dh, p, stride));
+  }
+}
+template <class D>
+HWY_INLINE void StorePixelColumn(D d, hn::Vec<D> v, float* p, size_t stride) {
+  if constexpr (hn::MaxLanes(d) == 4) {
+    hn::StoreU(v, d, p);
+  } else {
+    const hn::Half<D> dh;
+    const size_t half = hn::MaxLanes(d) / 8;
+    StorePixelColumn(dh, hn::LowerHalf(dh, v), p, stride);
+    StorePixelColumn(dh, hn::UpperHalf(dh, v), p + half * stride, stride);
+  }
+}
+#else
+template <class D>
+hn::Vec<D> LoadPixelColumn(D d, const float* p, size_t stride);
+template <class D>
+void StorePixelColumn(D d, hn::Vec<D> v, float* p, size_t stride);
+#endif
+
 // Samples [begin, end) of a group, all inside the kW × kW block at `at`, added to the block
 // with its sums in registers: the renderer passes a pixel's samples next to each other, so a
 // block is read and written once per run instead of once per sample. Each pixel still gets
-// its samples' adds in order. The full vectors' column weights are records of 4 per sample
-// ([record][sample][4]), a one-pixel tail's [sample], row weights [row][sample], all zero off
-// a sample's footprint; lanes past the block get zero weights too.
+// its samples' adds in order. Weights are zero off a sample's footprint, and past the block:
+// the full vectors' column weights are records of 4 per sample ([record][sample][4]), a
+// one-pixel tail's [sample]; row weights are [row][sample], and records of 4 rows too.
+//
+// A one-pixel tail column goes in vectors of whole rows' tail pixels (rows 0-3 on AVX-512),
+// the rows left over in 4-lane vectors: radius 2 on AVX-512 then takes 7 multiplies of 512
+// bits and 2 of 128 a sample, against 10 and 10 with a 4-lane tail on every row.
 template <class D, int kW>
 HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const float* column_weights,
-                                    const float* tail_weights, const float* row_weights, const float* rgb1, size_t begin,
-                                    size_t end, const int32_t (*spread_lanes)[hn::MaxLanes(D())]) {
+                                    const float* tail_weights, const float* row_weights,
+                                    const float* row_records, const float* rgb1, size_t begin, size_t end,
+                                    const int32_t (*spread_lanes)[hn::MaxLanes(D())]) {
   using Shape = PixelBlockShape<D, kW>;
   constexpr int kLanes = Shape::kLanes;
+  constexpr int kPixels = Shape::kPixelsPerVector;
   constexpr int kFull = Shape::kFullVectors;
-  constexpr int kTailSlot = kFull * Shape::kPixelsPerVector;  // the tail pixel's column
+  constexpr int kTailSlot = kFull * kPixels;  // the tail pixel's column
+  constexpr int kTailGroups = Shape::kPixelTail ? kW / kPixels : 0;
+  constexpr int kFirstLoneTail = kTailGroups * kPixels;
   const hn::CappedTag<float, 4> d4;
   hn::Vec<D> sums[kW][kFull > 0 ? kFull : 1];
+  hn::Vec<D> tail_column[kTailGroups > 0 ? kTailGroups : 1];
   hn::Vec<decltype(d4)> tail[kW];
+  float* const tail_at = at + 4 * kTailSlot;
 #pragma GCC unroll 16
   for (int k = 0; k < kW; ++k) {
 #pragma GCC unroll 16
     for (int v = 0; v < kFull; ++v) sums[k][v] = hn::LoadU(d, at + k * row_floats + v * kLanes);
-    if constexpr (Shape::kPixelTail) tail[k] = hn::LoadU(d4, at + k * row_floats + 4 * kTailSlot);
+    if constexpr (Shape::kPixelTail) {
+      if (k >= kFirstLoneTail) tail[k] = hn::LoadU(d4, tail_at + k * row_floats);
+    }
   }
+#pragma GCC unroll 16
+  for (int g = 0; g < kTailGroups; ++g) tail_column[g] = LoadPixelColumn(d, tail_at + g * kPixels * row_floats, row_floats);
   for (size_t s = begin; s < end; ++s) {
     const auto rgbw = hn::LoadDup128(d, rgb1 + 4 * s);
     hn::Vec<D> wx[kFull > 0 ? kFull : 1];
 #pragma GCC unroll 16
     for (int v = 0; v < kFull; ++v) {
-      const int slot = v * Shape::kPixelsPerVector;
+      const int slot = v * kPixels;
       wx[v] = hn::TableLookupLanes(hn::LoadDup128(d, column_weights + 4 * kLanes * (slot / 4) + 4 * s),
                                    hn::SetTableIndices(d, spread_lanes[slot % 4]));
     }
-    const float tail_wx = tail_weights[s];
 #pragma GCC unroll 16
     for (int k = 0; k < kW; ++k) {
-      const float row_weight = row_weights[kLanes * k + s];
-      const auto wy = hn::Set(d, row_weight);
+      const auto wy = hn::Set(d, row_weights[kLanes * k + s]);
 #pragma GCC unroll 16
       for (int v = 0; v < kFull; ++v) sums[k][v] = hn::Add(sums[k][v], hn::Mul(hn::Mul(wx[v], wy), rgbw));
-      if constexpr (Shape::kPixelTail)
-        tail[k] = hn::Add(tail[k], hn::Mul(hn::Set(d4, tail_wx * row_weight), hn::LoadU(d4, rgb1 + 4 * s)));
+    }
+    if constexpr (Shape::kPixelTail) {
+      const float tail_wx = tail_weights[s];
+#pragma GCC unroll 16
+      for (int g = 0; g < kTailGroups; ++g) {
+        const int row = g * kPixels;
+        const auto wy = hn::TableLookupLanes(hn::LoadDup128(d, row_records + 4 * kLanes * (row / 4) + 4 * s),
+                                             hn::SetTableIndices(d, spread_lanes[row % 4]));
+        tail_column[g] = hn::Add(tail_column[g], hn::Mul(hn::Mul(hn::Set(d, tail_wx), wy), rgbw));
+      }
+#pragma GCC unroll 16
+      for (int k = kFirstLoneTail; k < kW; ++k)
+        tail[k] = hn::Add(tail[k], hn::Mul(hn::Set(d4, tail_wx * row_weights[kLanes * k + s]),
+                                           hn::LoadU(d4, rgb1 + 4 * s)));
     }
   }
 #pragma GCC unroll 16
   for (int k = 0; k < kW; ++k) {
 #pragma GCC unroll 16
     for (int v = 0; v < kFull; ++v) hn::StoreU(sums[k][v], d, at + k * row_floats + v * kLanes);
-    if constexpr (Shape::kPixelTail) hn::StoreU(tail[k], d4, at + k * row_floats + 4 * kTailSlot);
+    if constexpr (Shape::kPixelTail) {
+      if (k >= kFirstLoneTail) hn::StoreU(tail[k], d4, tail_at + k * row_floats);
+    }
   }
+#pragma GCC unroll 16
+  for (int g = 0; g < kTailGroups; ++g) StorePixelColumn(d, tail_column[g], tail_at + g * kPixels * row_floats, row_floats);
 }
 
 // Two passes over each group of Lanes(d) samples. The first, with the samples in the lanes,
@@ -215,6 +274,10 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
   // weights are a plain row.
   constexpr int kRecordColumns = std::min(kW, Shape::kFullVectors * Shape::kPixelsPerVector);
   constexpr int kWindowRecords = kUseWindow ? std::max(1, (kRecordColumns + 3) / 4) : 1;
+  // Rows whose weights SplatRunInRegisters also reads as records: those of whole vectors of
+  // tail pixels.
+  constexpr int kRecordRows = Shape::kPixelTail ? kW / Shape::kPixelsPerVector * Shape::kPixelsPerVector : 0;
+  constexpr int kRowRecords = (kRecordRows + 3) / 4;
   // An interval of length 2r holds at most floor(2r) + 1 pixel centres. Rounding in px ± r
   // can let one more in when 2r is a hair below an integer; its weight then comes from the
   // table's last cell, and the footprint is cut there (ImageBlock::Put would keep it).
@@ -230,6 +293,7 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
   HWY_ALIGN float window_wx[4 * kWindowRecords * kLanes];  // [record][sample][4]
   HWY_ALIGN float window_tail_wx[kLanes];
   HWY_ALIGN float window_wy[(kUseWindow ? kW : 1) * kLanes];  // [row][sample]
+  HWY_ALIGN float window_wy_records[4 * std::max(1, kRowRecords) * kLanes];  // [record][sample][4]
   HWY_ALIGN int32_t xmin[kLanes], xmax[kLanes], ymin[kLanes], ymax[kLanes];
   HWY_ALIGN int32_t window_x[kLanes], window_y[kLanes];  // -1: the sample splats alone
   HWY_ALIGN float pad_positions[2 * kLanes];
@@ -305,12 +369,18 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
       }
       if constexpr (Shape::kPixelTail) hn::Store(column_weight(kW - 1), d, window_tail_wx);
       const auto byf = hn::ConvertTo(d, by);
+      hn::Vec<D> row_weight[kUseWindow ? kW : 1];
       for (int k = 0; k < kW; ++k) {
         const auto row = hn::Add(by, hn::Set(di, k));
         const auto on = hn::RebindMask(d, hn::And(AtLeast(row, y0), AtMost(row, y1)));
-        hn::Store(hn::IfThenElseZero(on, TabulatedWeight(d, knots, t.table_scale,
-                                                         hn::Sub(hn::Add(byf, hn::Set(d, float(k))), py))),
-                  d, window_wy + kLanes * k);
+        row_weight[k] = hn::IfThenElseZero(
+            on, TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(byf, hn::Set(d, float(k))), py)));
+        hn::Store(row_weight[k], d, window_wy + kLanes * k);
+      }
+      for (int rec = 0; rec < kRowRecords; ++rec) {
+        hn::Vec<D> w[4];
+        for (int j = 0; j < 4; ++j) w[j] = 4 * rec + j < kW ? row_weight[4 * rec + j] : hn::Zero(d);
+        hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, window_wy_records + 4 * kLanes * rec);
       }
     }
     if (!all_in_windows) {
@@ -336,8 +406,8 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
           size_t run_end = s + 1;
           while (run_end < n && window_x[run_end] == window_x[s] && window_y[run_end] == window_y[s]) ++run_end;
           float* const at = t.data + row_floats * size_t(window_y[s]) + 4 * size_t(window_x[s]);
-          SplatRunInRegisters<D, kW>(d, at, row_floats, window_wx, window_tail_wx, window_wy, rgb1, s, run_end,
-                                     spread_lanes);
+          SplatRunInRegisters<D, kW>(d, at, row_floats, window_wx, window_tail_wx, window_wy, window_wy_records,
+                                     rgb1, s, run_end, spread_lanes);
           s = run_end - 1;
           continue;
         }
