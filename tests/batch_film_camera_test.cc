@@ -89,7 +89,10 @@ TEST_P(BatchPerTarget, PutBatchMatchesPutForEveryFilter) {
       ReconstructionFilter::Gaussian(), ReconstructionFilter::Gaussian(7.0f, 2.0f),
       ReconstructionFilter::Gaussian(0.7f, 0.3f), ReconstructionFilter::Gaussian(3.3f, 1.0f),
       ReconstructionFilter::Box(), ReconstructionFilter::Tent(), ReconstructionFilter::Mitchell(),
-      ReconstructionFilter::Mitchell(5.0f), ReconstructionFilter::Gaussian(9.5f, 3.0f)};
+      ReconstructionFilter::Mitchell(5.0f), ReconstructionFilter::Gaussian(9.5f, 3.0f),
+      // Every side of the block a run of samples adds to in registers (2 to 8 pixels).
+      ReconstructionFilter::Gaussian(1.5f, 0.4f), ReconstructionFilter::Gaussian(2.5f, 0.7f),
+      ReconstructionFilter::Mitchell(3.5f)};
   struct Tile { int x0, y0, w, h; };
   // A full tile, a ragged edge tile (stored width not a multiple of 4) and a 1-pixel tile.
   const Tile tiles[] = {{64, 32, 32, 32}, {736, 96, 31, 13}, {5, 7, 1, 1}};
