@@ -26,19 +26,14 @@ HWY_INLINE int FloorToIntScalar(float x) {
 // The most columns and rows a footprint covers (splat.h).
 constexpr int kMaxSpan = 16;
 
-// Footprint bounds the way ImageBlock::Put computes them: integer truncation corrected by one
-// where it went the wrong way, so footprints agree to the pixel. Exact for |x| < 2^30.
+// The int32 value of integral lanes with |x| < 2^22: x + 1.5·2^23 is exact and holds x in its
+// low mantissa bits. Highway's ConvertTo also saturates out-of-range lanes, four more
+// operations a conversion that these never need (the splat converts 16 vectors a group).
 template <class D, class V = hn::Vec<D>>
-HWY_INLINE hn::Vec<hn::RebindToSigned<D>> CeilToInt(D d, V x) {
+HWY_INLINE hn::Vec<hn::RebindToSigned<D>> ExactIntOf(D d, V integral) {
   const hn::RebindToSigned<D> di;
-  const auto i = hn::ConvertTo(di, x);
-  return hn::Sub(i, hn::VecFromMask(di, hn::RebindMask(di, hn::Lt(hn::ConvertTo(d, i), x))));
-}
-template <class D, class V = hn::Vec<D>>
-HWY_INLINE hn::Vec<hn::RebindToSigned<D>> FloorToInt(D d, V x) {
-  const hn::RebindToSigned<D> di;
-  const auto i = hn::ConvertTo(di, x);
-  return hn::Add(i, hn::VecFromMask(di, hn::RebindMask(di, hn::Gt(hn::ConvertTo(d, i), x))));
+  const V magic = hn::Set(d, 0x1.8p23f);
+  return hn::Sub(hn::BitCast(di, hn::Add(integral, magic)), hn::BitCast(di, magic));
 }
 
 // a >= b and a <= b for integer lanes (this Highway compares integers with Lt and Gt only).
@@ -108,10 +103,10 @@ HWY_INLINE V TabulatedWeight(D d, const FilterKnots<D>& knots, float table_scale
   const hn::RebindToSigned<D> di;
   const V u = hn::Mul(hn::Abs(offset), hn::Set(d, table_scale));
   const auto inside = hn::Lt(u, hn::Set(d, float(kSplatTableCells)));  // false for NaN
-  const auto cell = hn::ConvertTo(di, hn::IfThenElseZero(inside, u));
+  const V cell_start = hn::Floor(hn::IfThenElseZero(inside, u));  // int(u): u is not negative
   V base, slope;
-  knots.Lookup(d, cell, &base, &slope);
-  const V weight = hn::Add(base, hn::Mul(hn::Sub(u, hn::ConvertTo(d, cell)), slope));
+  knots.Lookup(d, ExactIntOf(d, cell_start), &base, &slope);
+  const V weight = hn::Add(base, hn::Mul(hn::Sub(u, cell_start), slope));
   return hn::IfThenElseZero(inside, weight);
 }
 
@@ -304,7 +299,7 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
     for (int i = 0; i < kLanes; ++i) spread_lanes[o][i] = std::min(kLanes - 1, o + i / 4);
   const auto lane = hn::Iota(di, 0);
   const auto half = hn::Set(d, 0.5f), radius = hn::Set(d, t.radius);
-  const auto limit = hn::Set(d, 0x1p30f);
+  const auto limit = hn::Set(d, 0x1p21f);
   const auto zero = hn::Zero(di);
   const FilterKnots<D> knots(d, t);
   const size_t row_floats = 4 * size_t(t.pitch);
@@ -327,20 +322,23 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
     hn::StoreInterleaved4(r, g, b, hn::Set(d, 1.0f), d, rgb1);
     const auto px = hn::Sub(hn::Sub(x, half), hn::Set(d, t.origin_x));
     const auto py = hn::Sub(hn::Sub(y, half), hn::Set(d, t.origin_y));
-    // Beyond 2^30 (or NaN) a sample lands nowhere in a block, and the integer conversions
-    // below would no longer be exact.
+    // Beyond 2^21 (or NaN) a sample lands nowhere in a block (splat.h), and the integer
+    // conversions below would no longer be exact. Footprint bounds are ImageBlock::Put's,
+    // exactly: the ceiling and floor of px -+ r, then the cuts.
     const auto finite = hn::RebindMask(di, hn::And(hn::Lt(hn::Abs(px), limit), hn::Lt(hn::Abs(py), limit)));
-    const auto x0 = hn::Max(zero, CeilToInt(d, hn::Sub(px, radius)));
-    const auto x1 = hn::Min(hn::Min(hn::Set(di, t.width - 1), FloorToInt(d, hn::Add(px, radius))),
+    const auto x0f = hn::Max(hn::Zero(d), hn::Ceil(hn::Sub(px, radius)));
+    const auto y0f = hn::Max(hn::Zero(d), hn::Ceil(hn::Sub(py, radius)));
+    const auto x0 = ExactIntOf(d, x0f), y0 = ExactIntOf(d, y0f);
+    const auto x1 = hn::Min(hn::Min(hn::Set(di, t.width - 1), ExactIntOf(d, hn::Floor(hn::Add(px, radius)))),
                             hn::Add(x0, hn::Set(di, span - 1)));
-    const auto y0 = hn::Max(zero, CeilToInt(d, hn::Sub(py, radius)));
-    const auto y1 = hn::Min(hn::Min(hn::Set(di, t.height - 1), FloorToInt(d, hn::Add(py, radius))),
+    const auto y1 = hn::Min(hn::Min(hn::Set(di, t.height - 1), ExactIntOf(d, hn::Floor(hn::Add(py, radius)))),
                             hn::Add(y0, hn::Set(di, span - 1)));
     bool all_in_windows = false;
     if constexpr (kUseWindow) {
       // The block of the pixel the sample is in, and whether the footprint lies inside it.
-      const auto bx = hn::Sub(FloorToInt(d, hn::Add(px, half)), hn::Set(di, reach));
-      const auto by = hn::Sub(FloorToInt(d, hn::Add(py, half)), hn::Set(di, reach));
+      const auto bxf = hn::Sub(hn::Floor(hn::Add(px, half)), hn::Set(d, float(reach)));
+      const auto byf = hn::Sub(hn::Floor(hn::Add(py, half)), hn::Set(d, float(reach)));
+      const auto bx = ExactIntOf(d, bxf), by = ExactIntOf(d, byf);
       const auto last = hn::Set(di, kW - 1);
       const auto inside = hn::And(
           hn::And(hn::And(AtLeast(x0, bx), AtMost(x1, hn::Add(bx, last))),
@@ -354,7 +352,6 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
       all_in_windows = hn::AllTrue(di, in_window);
       hn::Store(hn::IfThenElse(in_window, bx, hn::Set(di, -1)), di, window_x);
       hn::Store(by, di, window_y);
-      const auto bxf = hn::ConvertTo(d, bx);
       // Column j's weight, zero off the footprint.
       const auto column_weight = [&](int j) {
         const auto column = hn::Add(bx, hn::Set(di, j));
@@ -368,7 +365,6 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
         hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, window_wx + 4 * kLanes * rec);
       }
       if constexpr (Shape::kPixelTail) hn::Store(column_weight(kW - 1), d, window_tail_wx);
-      const auto byf = hn::ConvertTo(d, by);
       hn::Vec<D> row_weight[kUseWindow ? kW : 1];
       for (int k = 0; k < kW; ++k) {
         const auto row = hn::Add(by, hn::Set(di, k));
@@ -388,14 +384,12 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
       hn::Store(hn::IfThenElse(finite, x1, hn::Set(di, -1)), di, xmax);  // -1: no footprint
       hn::Store(y0, di, ymin);
       hn::Store(y1, di, ymax);
-      const auto x0f = hn::ConvertTo(d, x0);
       for (int rec = 0; rec < records; ++rec) {
         hn::Vec<D> w[4];
         for (int j = 0; j < 4; ++j)
           w[j] = 4 * rec + j >= span ? hn::Zero(d) : TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(x0f, hn::Set(d, float(4 * rec + j))), px));
         hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, wx + 4 * kLanes * rec);
       }
-      const auto y0f = hn::ConvertTo(d, y0);
       for (int k = 0; k < span; ++k)
         hn::Store(TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(y0f, hn::Set(d, float(k))), py)), d, wy + kLanes * k);
     }

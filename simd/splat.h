@@ -41,7 +41,8 @@ struct SplatTarget {
 /// a-time loop in the same order. Footprints are cut to min(16, floor(2·radius) + 1) columns
 /// and rows: ImageBlock::Put cuts columns at 16 too, and more rows or columns can only come
 /// from rounding in position ± radius, at offsets of about the radius. A radius below 8
-/// never needs more than 16. Samples beyond ±2^30 land nowhere. One dynamic dispatch per call.
+/// never needs more than 16. Widths and heights are below 2^20, and samples beyond ±2^21 land
+/// nowhere (as none of their footprints reaches the buffer). One dynamic dispatch per call.
 /// Pixels near a footprint may get ±0 added, which keeps any sum's bits but −0's: the buffer
 /// (pad included) must hold no −0, true of one that started at +0 and only had sums added
 /// (a sum rounds to −0 only if both terms are −0). Samples of one pixel passed next to each

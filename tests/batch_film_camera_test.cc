@@ -67,6 +67,12 @@ void MakeSamples(int x0, int y0, int w, int h, float radius, uint32_t seed, std:
   }
   (*rad)[17] = Vec3(std::numeric_limits<float>::infinity(), 0, 1);
   (*rad)[1234] = Vec3(0, std::numeric_limits<float>::quiet_NaN(), -0.0f);
+  // Far off, where the kernel's integer conversions stop being exact: they land nowhere.
+  for (const Vec2 far : {Vec2(1e7f, float(y0)), Vec2(float(x0), -3e6f), Vec2(0x1p21f + 0.5f, 0x1p22f),
+                         Vec2(-0x1p21f, float(y0)), Vec2(std::numeric_limits<float>::infinity(), 1.0f)}) {
+    pos->push_back(far);
+    rad->push_back(Vec3(1, 2, 3));
+  }
   // Runs of samples in one pixel, as the renderer passes them (the splat keeps such a run's
   // pixels in registers): pixels over the tile and its border, some runs with their offsets
   // on the pixel's edges, one with a non-finite colour in its middle.
