@@ -8,8 +8,9 @@
 // fused multiply-add: GCC would otherwise contract Highway's Mul + Sub into FMAs on the AVX2
 // and AVX-512 targets (-ffp-contract=fast is its default even with -std=c++20), and FMA
 // both changes t in the last bit and breaks the antisymmetry of the edge functions that
-// watertightness rests on. Box tests only have to be conservative; they keep the reference's
-// (plane - origin) * (1 / d) form and widen the exit distance by 2 gamma(3) (Ize 2013).
+// watertightness rests on. Box tests only have to be conservative: they widen the exit
+// distance by 2 gamma(3) (Ize 2013); the packet kernels keep the reference's
+// (plane - origin) * (1 / d) form, the single-ray ones a multiply-add form (SlabRay).
 
 #if defined(LANES_SIMD_TRAVERSE_INL_H_) == defined(HWY_TARGET_TOGGLE)
 #ifdef LANES_SIMD_TRAVERSE_INL_H_
@@ -236,31 +237,73 @@ HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedR
   }
 }
 
-/// One ray as the single-ray node tests take it: origin, reciprocals and tnear in every lane,
-/// and the rows of WideNode::bounds that hold each axis's entry and exit planes for it.
-template <class D>
+/// One ray as the single-ray node tests take it: reciprocals, the origin terms and tnear in
+/// every lane, and the rows of WideNode::bounds that hold each axis's entry and exit planes
+/// for it. kFused: slab distances as one multiply-add a plane (see OriginTerm), for rays
+/// with FusedIsTight(); else the reference's (plane - origin) * (1 / d).
+template <class D, bool kFused>
 struct SlabRay {
   using V = hn::Vec<D>;
-  V ox, oy, oz, ix, iy, iz, tnear;
+  V ix, iy, iz;
+  V enter_x, enter_y, enter_z;  // kFused: -(o * (1 / d)) moved later; else the origin
+  V exit_x, exit_y, exit_z;     // kFused: -(o * (1 / d)) moved earlier; unused otherwise
+  V tnear;
   int near_x, near_y, near_z, far_x, far_y, far_z;
 
   SlabRay(D d, const PreparedRay& r)
-      : ox(hn::Set(d, r.org[0])), oy(hn::Set(d, r.org[1])), oz(hn::Set(d, r.org[2])),
-        ix(hn::Set(d, r.inv_dir[0])), iy(hn::Set(d, r.inv_dir[1])), iz(hn::Set(d, r.inv_dir[2])),
+      : ix(hn::Set(d, r.inv_dir[0])), iy(hn::Set(d, r.inv_dir[1])), iz(hn::Set(d, r.inv_dir[2])),
+        enter_x(hn::Set(d, kFused ? -OriginTerm(r, 0, +1) : r.org[0])),
+        enter_y(hn::Set(d, kFused ? -OriginTerm(r, 1, +1) : r.org[1])),
+        enter_z(hn::Set(d, kFused ? -OriginTerm(r, 2, +1) : r.org[2])),
+        exit_x(hn::Set(d, kFused ? -OriginTerm(r, 0, -1) : 0.0f)),
+        exit_y(hn::Set(d, kFused ? -OriginTerm(r, 1, -1) : 0.0f)),
+        exit_z(hn::Set(d, kFused ? -OriginTerm(r, 2, -1) : 0.0f)),
         tnear(hn::Set(d, r.tnear)),
         near_x(r.near_is_hi[0] ? 3 : 0), near_y(r.near_is_hi[1] ? 4 : 1), near_z(r.near_is_hi[2] ? 5 : 2),
         far_x(3 - near_x), far_y(5 - near_y), far_z(7 - near_z) {}
+
+  // plane * (1 / d) - o * (1 / d) with o * (1 / d) moved away from the slab by 4 ulps (+ the
+  // smallest normal, for denormal products): its rounding, and that of plane * (1 / d) where
+  // the multiply-add is two operations (SSE4), then leave entry distances no later and exit
+  // distances no earlier than (plane - o) * (1 / d) exactly, and the rounding left is
+  // relative, as in the reference's form, which Widen() covers. One dependent operation
+  // fewer per plane: +3% on diffuse rays (1M blob, AVX-512).
+  static float OriginTerm(const PreparedRay& r, int axis, int side) {
+    const float p = r.org[axis] * r.inv_dir[axis];
+    return p + float(side) * (std::fabs(p) * 0x1.0p-22f + std::numeric_limits<float>::min());
+  }
+
+  /// Whether the fused form culls as the reference's does. Not for a zero direction
+  /// component: 1 / d is infinite, plane * inf - o * inf is inf - inf, NaN, and that axis
+  /// then constrains nothing (conservative, but an axis-parallel ray would visit every node
+  /// the other axes allow), where (plane - o) * inf tells which side of the plane the origin
+  /// is. Nor where o * (1 / d) overflows, for the same reason.
+  static bool FusedIsTight(const PreparedRay& r) {
+    for (int a = 0; a < 3; ++a)
+      if (!(std::fabs(r.inv_dir[a]) < kInf) || !(std::fabs(r.org[a] * r.inv_dir[a]) < 0x1.0p126f)) return false;
+    return true;
+  }
 
   /// Entry (t0) and exit (t1, capped at tmax, not yet widened) distances of the ray into the
   /// boxes of children [i, i + Lanes(d)) of `node`.
   template <int N>
   HWY_INLINE void Interval(D d, const WideNode<N>& node, size_t i, V tmax, V* t0, V* t1) const {
-    const V t0x = (hn::Load(d, node.bounds[near_x] + i) - ox) * ix;
-    const V t0y = (hn::Load(d, node.bounds[near_y] + i) - oy) * iy;
-    const V t0z = (hn::Load(d, node.bounds[near_z] + i) - oz) * iz;
-    const V t1x = (hn::Load(d, node.bounds[far_x] + i) - ox) * ix;
-    const V t1y = (hn::Load(d, node.bounds[far_y] + i) - oy) * iy;
-    const V t1z = (hn::Load(d, node.bounds[far_z] + i) - oz) * iz;
+    V t0x, t0y, t0z, t1x, t1y, t1z;
+    if constexpr (kFused) {
+      t0x = hn::MulAdd(hn::Load(d, node.bounds[near_x] + i), ix, enter_x);
+      t0y = hn::MulAdd(hn::Load(d, node.bounds[near_y] + i), iy, enter_y);
+      t0z = hn::MulAdd(hn::Load(d, node.bounds[near_z] + i), iz, enter_z);
+      t1x = hn::MulAdd(hn::Load(d, node.bounds[far_x] + i), ix, exit_x);
+      t1y = hn::MulAdd(hn::Load(d, node.bounds[far_y] + i), iy, exit_y);
+      t1z = hn::MulAdd(hn::Load(d, node.bounds[far_z] + i), iz, exit_z);
+    } else {
+      t0x = (hn::Load(d, node.bounds[near_x] + i) - enter_x) * ix;
+      t0y = (hn::Load(d, node.bounds[near_y] + i) - enter_y) * iy;
+      t0z = (hn::Load(d, node.bounds[near_z] + i) - enter_z) * iz;
+      t1x = (hn::Load(d, node.bounds[far_x] + i) - enter_x) * ix;
+      t1y = (hn::Load(d, node.bounds[far_y] + i) - enter_y) * iy;
+      t1z = (hn::Load(d, node.bounds[far_z] + i) - enter_z) * iz;
+    }
     // Max/Min(slab, acc) return acc when the slab is NaN (0 * inf: origin on the plane,
     // direction parallel to it) on every target, so such a slab constrains nothing.
     *t0 = hn::Max(t0z, hn::Max(t0y, hn::Max(t0x, tnear)));
@@ -274,14 +317,14 @@ struct SlabRay {
 /// entry distances, and the top is popped. No branch depends on how many children were
 /// hit, nor on their distances. Closest hit: updates `hit`, returns false; any hit: returns
 /// whether something is hit.
-template <int N, bool kAny>
+template <int N, bool kAny, bool kFused>
 HWY_NOINLINE bool SingleInOctantOrder(const WideNode<N>* nodes, const TriBlock* blocks,
                                       uint32_t start, const PreparedRay& r, SingleHit* hit) {
   const hn::CappedTag<float, N> d;
   const hn::RebindToUnsigned<decltype(d)> du;
   const hn::Rebind<uint8_t, decltype(d)> d8;
   using V = hn::Vec<decltype(d)>;
-  const SlabRay<decltype(d)> slabs(d, r);
+  const SlabRay<decltype(d), kFused> slabs(d, r);
   const OctantOrder octant = OctantOrderOf(r.near_is_hi);
 
   // A push stores a whole vector at the top; the capacity bound leaves room for it.
@@ -341,10 +384,12 @@ HWY_NOINLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* block
                                  const PreparedRay& r, SingleHit* hit) {
   const hn::CappedTag<float, N> d;
   if constexpr (hn::MaxLanes(d) >= size_t(N)) {
-    return SingleInOctantOrder<N, kAny>(nodes, blocks, start, r, hit);
+    return SlabRay<decltype(d), true>::FusedIsTight(r)
+               ? SingleInOctantOrder<N, kAny, true>(nodes, blocks, start, r, hit)
+               : SingleInOctantOrder<N, kAny, false>(nodes, blocks, start, r, hit);
   }
   using V = hn::Vec<decltype(d)>;
-  const SlabRay<decltype(d)> slabs(d, r);
+  const SlabRay<decltype(d), false> slabs(d, r);
 
   struct Entry {
     uint32_t ref;
