@@ -100,7 +100,6 @@ class FilterKnots {
 // ReconstructionFilter::EvalTabulated of every lane of offset, with its float operations.
 template <class D, class V = hn::Vec<D>>
 HWY_INLINE V TabulatedWeight(D d, const FilterKnots<D>& knots, float table_scale, V offset) {
-  const hn::RebindToSigned<D> di;
   const V u = hn::Mul(hn::Abs(offset), hn::Set(d, table_scale));
   const auto inside = hn::Lt(u, hn::Set(d, float(kSplatTableCells)));  // false for NaN
   const V cell_start = hn::Floor(hn::IfThenElseZero(inside, u));  // int(u): u is not negative
