@@ -116,9 +116,8 @@ struct PixelBlockShape {
   static constexpr int kLanes = int(hn::MaxLanes(D()));
   static constexpr int kPixelsPerVector = kLanes / 4;
   static constexpr int kVectors = kPixelsPerVector > 0 ? (kW + kPixelsPerVector - 1) / kPixelsPerVector : 1;
-  /// A row's last vector would hold one pixel: it is a 4-lane vector instead, a quarter or
-  /// half the multiplies (radius 2 on AVX-512: 5 pixels, 15 instead of 20 cycles of a
-  /// sample's multiplies on Zen 4, whose 512-bit multiplies take a pipe for two cycles).
+  /// A row's last vector would hold one pixel (radius 2 on AVX-512: 5 pixels a row): that
+  /// column goes in vectors of several rows' pixels instead (SplatRunInRegisters).
   static constexpr bool kPixelTail = kPixelsPerVector > 1 && kW % kPixelsPerVector == 1;
   static constexpr int kFullVectors = kPixelTail ? kVectors - 1 : kVectors;
   /// Whether the block's sums fit the vector registers (32 on AVX-512, else 16). AVX2's 15
@@ -167,8 +166,9 @@ void StorePixelColumn(D d, hn::Vec<D> v, float* p, size_t stride);
 // one-pixel tail's [sample]; row weights are [row][sample], and records of 4 rows too.
 //
 // A one-pixel tail column goes in vectors of whole rows' tail pixels (rows 0-3 on AVX-512),
-// the rows left over in 4-lane vectors: radius 2 on AVX-512 then takes 7 multiplies of 512
-// bits and 2 of 128 a sample, against 10 and 10 with a 4-lane tail on every row.
+// the rows left over in 4-lane vectors: radius 2 on AVX-512 then takes 33 instructions a
+// sample, against 47 with a 4-lane tail on every row and 52 with whole vectors there
+// (Splat/gaussian/tile: 141 against 130 and 125 M samples/s).
 template <class D, int kW>
 HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const float* column_weights,
                                     const float* tail_weights, const float* row_weights,
