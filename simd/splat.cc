@@ -166,9 +166,9 @@ void StorePixelColumn(D d, hn::Vec<D> v, float* p, size_t stride);
 // one-pixel tail's [sample]; row weights are [row][sample], and records of 4 rows too.
 //
 // A one-pixel tail column goes in vectors of whole rows' tail pixels (rows 0-3 on AVX-512),
-// the rows left over in 4-lane vectors: radius 2 on AVX-512 then takes 33 instructions a
-// sample, against 47 with a 4-lane tail on every row and 52 with whole vectors there
-// (Splat/gaussian/tile: 141 against 130 and 125 M samples/s).
+// the rows left over in 4-lane vectors: radius 2 on AVX-512 then takes 32 instructions and
+// 13 multiplies a sample, against 44 and 15 with a 4-lane tail on every row (Splat/gaussian/
+// tile: 141 against 130 M samples/s) and 44 and 20 with whole vectors there.
 template <class D, int kW>
 HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const float* column_weights,
                                     const float* tail_weights, const float* row_weights,
