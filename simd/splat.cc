@@ -109,6 +109,17 @@ HWY_INLINE V TabulatedWeight(D d, const FilterKnots<D>& knots, float table_scale
   return hn::IfThenElseZero(inside, weight);
 }
 
+// Weights of slots [0, count), slot_weight(j) for every lane, zero past count, stored as
+// records of 4 a sample ([record][sample][4]) from `out`.
+template <class D, class SlotWeight>
+HWY_INLINE void StoreWeightRecords(D d, int count, int records, const SlotWeight& slot_weight, float* out) {
+  for (int rec = 0; rec < records; ++rec) {
+    hn::Vec<D> w[4];
+    for (int j = 0; j < 4; ++j) w[j] = 4 * rec + j < count ? slot_weight(4 * rec + j) : hn::Zero(d);
+    hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, out + 4 * hn::MaxLanes(d) * rec);
+  }
+}
+
 // A kW × kW block of stored pixels, in vectors of whole (r, g, b, w) pixels per row from the
 // block's first pixel on: the last vector of a row may reach past the block.
 template <class D, int kW>
@@ -358,11 +369,7 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
         return hn::IfThenElseZero(
             on, TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(bxf, hn::Set(d, float(j))), px)));
       };
-      for (int rec = 0; rec < kWindowRecords; ++rec) {
-        hn::Vec<D> w[4];
-        for (int j = 0; j < 4; ++j) w[j] = 4 * rec + j < kRecordColumns ? column_weight(4 * rec + j) : hn::Zero(d);
-        hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, window_wx + 4 * kLanes * rec);
-      }
+      StoreWeightRecords(d, kRecordColumns, kWindowRecords, column_weight, window_wx);
       if constexpr (Shape::kPixelTail) hn::Store(column_weight(kW - 1), d, window_tail_wx);
       hn::Vec<D> row_weight[kUseWindow ? kW : 1];
       for (int k = 0; k < kW; ++k) {
@@ -372,23 +379,17 @@ void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radian
             on, TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(byf, hn::Set(d, float(k))), py)));
         hn::Store(row_weight[k], d, window_wy + kLanes * k);
       }
-      for (int rec = 0; rec < kRowRecords; ++rec) {
-        hn::Vec<D> w[4];
-        for (int j = 0; j < 4; ++j) w[j] = 4 * rec + j < kW ? row_weight[4 * rec + j] : hn::Zero(d);
-        hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, window_wy_records + 4 * kLanes * rec);
-      }
+      StoreWeightRecords(d, kW, kRowRecords, [&](int k) { return row_weight[k]; }, window_wy_records);
     }
     if (!all_in_windows) {
       hn::Store(x0, di, xmin);
       hn::Store(hn::IfThenElse(finite, x1, hn::Set(di, -1)), di, xmax);  // -1: no footprint
       hn::Store(y0, di, ymin);
       hn::Store(y1, di, ymax);
-      for (int rec = 0; rec < records; ++rec) {
-        hn::Vec<D> w[4];
-        for (int j = 0; j < 4; ++j)
-          w[j] = 4 * rec + j >= span ? hn::Zero(d) : TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(x0f, hn::Set(d, float(4 * rec + j))), px));
-        hn::StoreInterleaved4(w[0], w[1], w[2], w[3], d, wx + 4 * kLanes * rec);
-      }
+      StoreWeightRecords(
+          d, span, records,
+          [&](int j) { return TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(x0f, hn::Set(d, float(j))), px)); },
+          wx);
       for (int k = 0; k < span; ++k)
         hn::Store(TabulatedWeight(d, knots, t.table_scale, hn::Sub(hn::Add(y0f, hn::Set(d, float(k))), py)), d, wy + kLanes * k);
     }
