@@ -116,10 +116,11 @@ HWY_NOINLINE void RedoEdgeFunctionsInDouble(D d, hn::Mask<D> redo, V sax, V say,
 /// Woop, Benthin, Wald 2013, "Watertight Ray/Triangle Intersection" (JCGT 2(1)), two-sided,
 /// one triangle/ray pair per lane, with the float operations of IntersectTriangle() in
 /// bvh_traversal.h in the same order. p{0,1,2}{x,y,z} are the corners' kx, ky, kz components,
-/// o{x,y,z} the origin's, s{x,y,z} the shear. Returns the lanes that hit in [tnear, tmax]
-/// at a finite t; t, u, v are filled only when some lane passes the edge test.
+/// o{x,y,z} the origin's, s{x,y,z} the shear. Returns the lanes of `lanes` (those that hold
+/// a triangle) that hit in [tnear, tmax] at a finite t; t, u, v are filled only when one of
+/// them passes the edge test.
 template <class D, class V = hn::Vec<D>>
-HWY_INLINE hn::Mask<D> Watertight(D d, V p0x, V p0y, V p0z, V p1x, V p1y, V p1z, V p2x, V p2y,
+HWY_INLINE hn::Mask<D> Watertight(D d, hn::Mask<D> lanes, V p0x, V p0y, V p0z, V p1x, V p1y, V p1z, V p2x, V p2y,
                                   V p2z, V ox, V oy, V oz, V sx, V sy, V sz, V tnear, V tmax, V* t,
                                   V* u, V* v) {
   const V ax = p0x - ox, ay = p0y - oy, az = p0z - oz;
@@ -132,7 +133,8 @@ HWY_INLINE hn::Mask<D> Watertight(D d, V p0x, V p0y, V p0z, V p1x, V p1y, V p1z,
   V ev = sax * scy - say * scx;
   V ew = sbx * say - sby * sax;
   const V zero = hn::Zero(d);
-  const auto redo = hn::Or(hn::Or(hn::Eq(eu, zero), hn::Eq(ev, zero)), hn::Eq(ew, zero));
+  const auto redo =
+      hn::And(lanes, hn::Or(hn::Or(hn::Eq(eu, zero), hn::Eq(ev, zero)), hn::Eq(ew, zero)));
   if (HWY_UNLIKELY(!hn::AllFalse(d, redo))) {
     RedoEdgeFunctionsInDouble(d, redo, sax, say, sbx, sby, scx, scy, &eu, &ev, &ew);
   }
@@ -144,7 +146,7 @@ HWY_INLINE hn::Mask<D> Watertight(D d, V p0x, V p0y, V p0z, V p1x, V p1y, V p1z,
   const V inf = hn::Set(d, kInf);
   const V abs_det = hn::Abs(det);
   const auto inside = hn::AndNot(hn::And(any_negative, any_positive),
-                                 hn::And(hn::Gt(abs_det, zero), hn::Lt(abs_det, inf)));
+                                 hn::And(lanes, hn::And(hn::Gt(abs_det, zero), hn::Lt(abs_det, inf))));
   // Most triangles a ray meets are misses: skip the division for them.
   if (hn::AllFalse(d, inside)) return inside;
   const V tz = eu * (sz * az) + ev * (sz * bz) + ew * (sz * cz);
@@ -164,13 +166,19 @@ struct SingleHit {
   uint32_t prim;
 };
 
-/// One ray against a leaf's triangles, up to kCap lanes at a time (so a 4-triangle leaf is
-/// one 128-bit test even on AVX-512). Closest hit: updates `hit` with the reference's
-/// tie-break; any hit: returns true at the first hit.
-template <int kCap, bool kAny>
-HWY_INLINE bool SingleLeafLanes(const TriBlock* blocks, uint32_t ref, const PreparedRay& r,
-                                SingleHit* hit) {
-  const hn::CappedTag<float, kCap> d;
+/// Vector of the single-ray leaf test: a whole leaf of up to 16 triangles where the target
+/// has 16 lanes. Narrower leaves take the same vector, their rows read on into the next
+/// ones (the block array ends in a spare block for the last leaf's): on Zen 5, whose
+/// AVX-512 units are full width, one 16-lane test costs what a 4- or 8-lane one does, and
+/// the branch on the leaf's width went (diffuse rays on the 1M blob about 2% faster).
+using SingleLeafTag = hn::CappedTag<float, kMaxLeafTriangles>;
+
+/// One ray against a leaf's triangles, a SingleLeafTag vector at a time. Closest hit:
+/// updates `hit` with the reference's tie-break; any hit: returns true at the first hit.
+template <bool kAny>
+HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedRay& r,
+                           SingleHit* hit) {
+  const SingleLeafTag d;
   using V = hn::Vec<decltype(d)>;
   const V ox = hn::Set(d, r.org[r.kx]), oy = hn::Set(d, r.org[r.ky]), oz = hn::Set(d, r.org[r.kz]);
   const V sx = hn::Set(d, r.sx), sy = hn::Set(d, r.sy), sz = hn::Set(d, r.sz);
@@ -188,12 +196,14 @@ HWY_INLINE bool SingleLeafLanes(const TriBlock* blocks, uint32_t ref, const Prep
   const float* p2z = p1z + 3 * width;
   for (uint32_t j = 0; j < count; j += uint32_t(hn::Lanes(d))) {
     V t, u, v;
-    auto ok = Watertight(d, hn::LoadU(d, p0x + j), hn::LoadU(d, p0y + j), hn::LoadU(d, p0z + j),
-                         hn::LoadU(d, p1x + j), hn::LoadU(d, p1y + j), hn::LoadU(d, p1z + j),
-                         hn::LoadU(d, p2x + j), hn::LoadU(d, p2y + j), hn::LoadU(d, p2z + j), ox,
-                         oy, oz, sx, sy, sz, tnear, hn::Set(d, hit->t), &t, &u, &v);
-    // A 12-lane row read 16 wide runs into the next row: those lanes are not triangles.
-    if (width - j < hn::Lanes(d)) ok = hn::And(ok, hn::FirstN(d, width - j));
+    // Lanes past the leaf's triangles hold padding or, where a row is narrower than the
+    // vector, the next rows: not triangles.
+    const auto ok =
+        Watertight(d, hn::FirstN(d, count - j), hn::LoadU(d, p0x + j), hn::LoadU(d, p0y + j),
+                   hn::LoadU(d, p0z + j), hn::LoadU(d, p1x + j), hn::LoadU(d, p1y + j),
+                   hn::LoadU(d, p1z + j), hn::LoadU(d, p2x + j), hn::LoadU(d, p2y + j),
+                   hn::LoadU(d, p2z + j), ox, oy, oz, sx, sy, sz, tnear, hn::Set(d, hit->t), &t,
+                   &u, &v);
     if (hn::AllFalse(d, ok)) continue;
     if constexpr (kAny) {
       return true;
@@ -205,7 +215,6 @@ HWY_INLINE bool SingleLeafLanes(const TriBlock* blocks, uint32_t ref, const Prep
       for (uint32_t bits = MaskBits(d, ok); bits != 0; bits &= bits - 1) {
         const int i = __builtin_ctz(bits);
         const uint32_t prim = LeafPrim(blocks, ref, j + uint32_t(i));
-        // Padding lanes cannot get here: their NaN corners never hit.
         if (ts[i] < hit->t || (ts[i] == hit->t && prim < hit->prim)) {
           *hit = {ts[i], us[i], vs[i], prim};
         }
@@ -217,24 +226,8 @@ HWY_INLINE bool SingleLeafLanes(const TriBlock* blocks, uint32_t ref, const Prep
 
 /// Vector tests SingleLeaf() makes for leaf `ref` on this target.
 HWY_INLINE uint32_t SingleLeafSteps(uint32_t ref) {
-  const uint32_t width = LeafLanes(ref);
-  const uint32_t lanes = uint32_t(width == 4   ? hn::Lanes(hn::CappedTag<float, 4>())
-                                  : width == 8 ? hn::Lanes(hn::CappedTag<float, 8>())
-                                               : hn::Lanes(hn::CappedTag<float, 16>()));
+  const uint32_t lanes = uint32_t(hn::Lanes(SingleLeafTag()));
   return (LeafTriangleCount(ref) + lanes - 1) / lanes;
-}
-
-template <bool kAny>
-HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedRay& r,
-                           SingleHit* hit) {
-  switch (LeafLanes(ref)) {
-    case 4:
-      return SingleLeafLanes<4, kAny>(blocks, ref, r, hit);
-    case 8:
-      return SingleLeafLanes<8, kAny>(blocks, ref, r, hit);
-    default:
-      return SingleLeafLanes<16, kAny>(blocks, ref, r, hit);
-  }
 }
 
 /// One ray as the single-ray node tests take it: reciprocals, the origin terms and tnear in
@@ -714,11 +707,11 @@ HWY_INLINE void PacketLeaf(const TriBlock* blocks, uint32_t ref, uint32_t triang
         }
         if (hn::AllFalse(d, active)) continue;
         V t, u, v;
-        auto ok = Watertight(d, p0x, p0y, p0z, p1x, p1y, p1z, p2x, p2y, p2z, hn::Load(d, p->px + c),
-                             hn::Load(d, p->py + c), hn::Load(d, p->pz + c), hn::Load(d, p->sx + c),
-                             hn::Load(d, p->sy + c), hn::Load(d, p->sz + c),
-                             hn::Load(d, p->tnear + c), best, &t, &u, &v);
-        ok = hn::And(ok, active);
+        const auto ok = Watertight(d, active, p0x, p0y, p0z, p1x, p1y, p1z, p2x, p2y, p2z,
+                                   hn::Load(d, p->px + c), hn::Load(d, p->py + c),
+                                   hn::Load(d, p->pz + c), hn::Load(d, p->sx + c),
+                                   hn::Load(d, p->sy + c), hn::Load(d, p->sz + c),
+                                   hn::Load(d, p->tnear + c), best, &t, &u, &v);
         if (hn::AllFalse(d, ok)) continue;
         if constexpr (kAny) {
           hn::Store(hn::IfThenElse(ok, hn::Set(d, kNaN), best), d, p->t + c);

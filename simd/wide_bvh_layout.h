@@ -108,6 +108,11 @@ struct alignas(32) TriBlock {
 };
 static_assert(sizeof(TriBlock) == 160, "TriBlock: 9 coordinate rows + ids of 16 bytes");
 
+/// Units after the last leaf's: the single-ray kernels read a leaf's rows a whole vector
+/// (up to 16 lanes) at a time, so a 4-lane leaf's last coordinate row reads 8 lanes past
+/// the leaf; the spare unit keeps those reads inside the array.
+inline constexpr uint32_t kSpareTriBlocks = 1;
+
 /// Lanes per row of a leaf (its triangle count rounded up to a multiple of kTriBlockSize).
 inline constexpr uint32_t LeafLanes(uint32_t ref) {
   return (LeafTriangleCount(ref) + kTriBlockSize - 1) / kTriBlockSize * kTriBlockSize;

@@ -66,7 +66,10 @@ struct Walk {
       deepest = std::max(deepest, depth);
       const uint32_t first = LeafFirstBlock(ref), count = LeafTriangleCount(ref);
       ASSERT_GE(first, 1u) << "block 0 is the never-hit block";
-      ASSERT_LE(first + LeafBlocks(ref), wide.blocks.size());
+      // Every leaf's rows, read a whole 16-lane vector at a time, stay inside the array.
+      ASSERT_LE(first + LeafBlocks(ref) + kSpareTriBlocks, wide.blocks.size());
+      ASSERT_LE(LeafRow(wide.blocks.data(), ref, 8) + kMaxLeafTriangles,
+                wide.blocks.back().data + 10 * kTriBlockSize);
       ASSERT_EQ(LeafLanes(ref) % kTriBlockSize, 0u);
       leaf_sizes.push_back(count);
       for (uint32_t k = 0; k < LeafLanes(ref); ++k) {
@@ -356,7 +359,7 @@ TEST(WideBvhTest, TinyAndEmptyTrees) {
     const WideBvh empty = CollapseBvh(Bvh2{}, LeafTriangles{}, CollapseOptions{width});
     EXPECT_EQ(empty.root, kEmptyChild);
     EXPECT_EQ(empty.node_count, 0u);
-    EXPECT_EQ(empty.blocks.size(), 1u);
+    EXPECT_EQ(empty.blocks.size(), 1u + kSpareTriBlocks);
   }
 }
 

@@ -421,10 +421,12 @@ class Collapser {
                       });
   }
 
-  // Copies every leaf's triangles into its units, rows of 4 ceil(count / 4) lanes.
+  // Copies every leaf's triangles into its units, rows of 4 ceil(count / 4) lanes, and ends
+  // the array in a spare never-hit unit (kSpareTriBlocks).
   void FillBlocks(TreeVector<TriBlock>* blocks) const {
-    blocks->resize(block_count_);
+    blocks->resize(block_count_ + kSpareTriBlocks);
     FillNeverHit(blocks->data(), 1);
+    FillNeverHit(blocks->data() + block_count_, kSpareTriBlocks);
     tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves_.size(), 1024),
                       [&](const tbb::blocked_range<size_t>& range) {
                         for (size_t i = range.begin(); i < range.end(); ++i) {

@@ -41,7 +41,7 @@ struct WideBvh {
   TreeVector<NodeLine> node_storage;  ///< WideNode<width>[node_count]
   size_t node_count = 0;
   /// Block 0 is the never-hit block empty child slots refer to; leaves follow in the
-  /// order the collapse meets them.
+  /// order the collapse meets them, then kSpareTriBlocks never-hit blocks.
   TreeVector<TriBlock> blocks;
   uint32_t root = kEmptyChild;  ///< node 0, a leaf (tiny scenes), or kEmptyChild (empty ones)
 
