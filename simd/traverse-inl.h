@@ -166,19 +166,21 @@ struct SingleHit {
   uint32_t prim;
 };
 
-/// Vector of the single-ray leaf test: a whole leaf of up to 16 triangles where the target
-/// has 16 lanes. Narrower leaves take the same vector, their rows read on into the next
-/// ones (the block array ends in a spare block for the last leaf's): on Zen 5, whose
-/// AVX-512 units are full width, one 16-lane test costs what a 4- or 8-lane one does, and
-/// the branch on the leaf's width went (diffuse rays on the 1M blob about 2% faster).
-using SingleLeafTag = hn::CappedTag<float, kMaxLeafTriangles>;
+/// Vector of the leaf tests that take a leaf's triangles in the lanes: a whole leaf of up to
+/// 16 triangles where the target has 16 lanes. Narrower leaves take the same vector, their
+/// rows read on into the next ones (the block array ends in a spare block for the last
+/// leaf's) and the lanes past the triangles masked: on Zen 5, whose AVX-512 units are full
+/// width, a 16-lane test costs what a 4- or 8-lane one does, and the branch on the leaf's
+/// width went. Single rays traced 1.3% (blob) and 3.4% (dragon) faster on diffuse rays, 4.6%
+/// on the blob's shadow rays.
+using LeafRowTag = hn::CappedTag<float, kMaxLeafTriangles>;
 
-/// One ray against a leaf's triangles, a SingleLeafTag vector at a time. Closest hit:
+/// One ray against a leaf's triangles, a LeafRowTag vector at a time. Closest hit:
 /// updates `hit` with the reference's tie-break; any hit: returns true at the first hit.
 template <bool kAny>
 HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedRay& r,
                            SingleHit* hit) {
-  const SingleLeafTag d;
+  const LeafRowTag d;
   using V = hn::Vec<decltype(d)>;
   const V ox = hn::Set(d, r.org[r.kx]), oy = hn::Set(d, r.org[r.ky]), oz = hn::Set(d, r.org[r.kz]);
   const V sx = hn::Set(d, r.sx), sy = hn::Set(d, r.sy), sz = hn::Set(d, r.sz);
@@ -226,7 +228,7 @@ HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedR
 
 /// Vector tests SingleLeaf() makes for leaf `ref` on this target.
 HWY_INLINE uint32_t SingleLeafSteps(uint32_t ref) {
-  const uint32_t lanes = uint32_t(hn::Lanes(SingleLeafTag()));
+  const uint32_t lanes = uint32_t(hn::Lanes(LeafRowTag()));
   return (LeafTriangleCount(ref) + lanes - 1) / lanes;
 }
 
@@ -786,14 +788,14 @@ HWY_INLINE uint32_t FrustumChildren(const WideNode<N>& node, int near_x, int nea
 }
 
 /// Bits of the triangles of leaf `ref` whose bounding boxes the packet's frustum may enter,
-/// kCap lanes at a time: FrustumChildren's interval test on each triangle's box, so a
+/// a LeafRowTag vector at a time: FrustumChildren's interval test on each triangle's box, so a
 /// coherent packet (a pixel's camera rays) runs the per-ray test on the one or two
 /// triangles it can hit instead of the whole leaf. As conservative as the node test: a box
 /// holds its triangle, and the node boxes above hold the box.
-template <int kCap, int K>
-HWY_INLINE uint32_t FrustumTrianglesLanes(const TriBlock* blocks, uint32_t ref, uint32_t octant,
-                                          const Packet<K>& p) {
-  const hn::CappedTag<float, kCap> d;
+template <int K>
+HWY_INLINE uint32_t FrustumTriangles(const TriBlock* blocks, uint32_t ref, uint32_t octant,
+                                     const Packet<K>& p) {
+  const LeafRowTag d;
   using V = hn::Vec<decltype(d)>;
   const uint32_t count = LeafTriangleCount(ref), width = LeafLanes(ref);
   const float* rows = LeafRow(blocks, ref, 0);
@@ -803,7 +805,6 @@ HWY_INLINE uint32_t FrustumTrianglesLanes(const TriBlock* blocks, uint32_t ref, 
   for (uint32_t j = 0; j < count; j += uint32_t(hn::Lanes(d))) {
     V t0 = tnear, t1 = tfar;
     for (int a = 0; a < 3; ++a) {
-      // A 12-lane row read 16 wide runs into the next row; those lanes are masked below.
       const V c0 = hn::LoadU(d, rows + size_t(a) * width + j);
       const V c1 = hn::LoadU(d, rows + size_t(3 + a) * width + j);
       const V c2 = hn::LoadU(d, rows + size_t(6 + a) * width + j);
@@ -815,25 +816,13 @@ HWY_INLINE uint32_t FrustumTrianglesLanes(const TriBlock* blocks, uint32_t ref, 
       t0 = hn::Max(hn::Min(hn::Mul(n, ia), hn::Mul(n, ib)), t0);
       t1 = hn::Min(hn::Max(hn::Mul(f, ia), hn::Mul(f, ib)), t1);
     }
-    auto enter = hn::Le(t0, hn::MulAdd(hn::Abs(t1), widen, t1));
-    if (width - j < hn::Lanes(d)) enter = hn::And(enter, hn::FirstN(d, width - j));
+    // Lanes past the triangles hold padding (NaN corners, whose boxes fail anyway) or the
+    // next rows.
+    const auto enter =
+        hn::And(hn::FirstN(d, count - j), hn::Le(t0, hn::MulAdd(hn::Abs(t1), widen, t1)));
     bits |= MaskBits(d, enter) << j;
   }
-  // Padding lanes have NaN corners: their boxes fail the test, but mask them anyway.
-  return bits & (count >= 32 ? ~0u : (1u << count) - 1);
-}
-
-template <int K>
-HWY_INLINE uint32_t FrustumTriangles(const TriBlock* blocks, uint32_t ref, uint32_t octant,
-                                     const Packet<K>& p) {
-  switch (LeafLanes(ref)) {
-    case 4:
-      return FrustumTrianglesLanes<4>(blocks, ref, octant, p);
-    case 8:
-      return FrustumTrianglesLanes<8>(blocks, ref, octant, p);
-    default:
-      return FrustumTrianglesLanes<16>(blocks, ref, octant, p);
-  }
+  return bits;
 }
 
 /// The leaf for each of the `active` rays alone, its triangles in the lanes (SingleLeaf):
