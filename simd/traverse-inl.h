@@ -85,6 +85,22 @@ HWY_INLINE void PrefetchChild(const WideNode<N>* nodes, const TriBlock* blocks, 
   for (size_t offset = 0; offset < bytes; offset += 64) hwy::Prefetch(p + offset);
 }
 
+/// Starts fetching the first line of every leaf among `node`'s children in `hit` (slot
+/// order) as soon as the node is tested: on large meshes a leaf's rows are rarely cached, and
+/// the first load of them was the single-ray walk's longest stall (perf annotate). Diffuse
+/// rays: +2.8% on the 1M blob, +4% on the dragon. Prefetching hit nodes' first line as well
+/// made them 8% slower, a branch-free prefetch of the first two leaves 4% slower, and two
+/// lines a leaf gained nothing.
+template <int N, class DU>
+HWY_INLINE void PrefetchLeafChildren(DU du, const WideNode<N>& node, hn::Mask<DU> hit,
+                                     const TriBlock* blocks) {
+  const auto leaves = hn::And(hit, hn::Ne(hn::And(hn::Load(du, node.child), hn::Set(du, kLeafBit)),
+                                          hn::Zero(du)));
+  for (uint32_t bits = MaskBits(du, leaves); bits != 0; bits &= bits - 1) {
+    hwy::Prefetch(blocks + LeafFirstBlock(node.child[__builtin_ctz(bits)]));
+  }
+}
+
 // ---- Watertight ray/triangle test -----------------------------------------------------------
 
 /// The reference's double-precision retry, for the lanes in `redo` (those with an edge
@@ -338,6 +354,7 @@ HWY_NOINLINE bool SingleInOctantOrder(const WideNode<N>* nodes, const TriBlock* 
         const auto hits = hn::Le(t0, Widen(d, t1));
         const auto refs = hn::Load(du, node.child);
         hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
+        PrefetchLeafChildren(du, node, hn::RebindMask(du, hits), blocks);
         size += hn::CountTrue(d, hits);
       } else {
         auto slots = hn::PromoteTo(du, hn::LoadU(d8, node.order[octant.list]));
@@ -347,6 +364,7 @@ HWY_NOINLINE bool SingleInOctantOrder(const WideNode<N>* nodes, const TriBlock* 
         const auto hits = hn::Le(entry, hn::TableLookupLanes(Widen(d, t1), by_order));
         const auto refs = hn::TableLookupLanes(hn::Load(du, node.child), hn::IndicesFromVec(du, slots));
         hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
+        PrefetchLeafChildren(du, node, hn::RebindMask(du, hn::Le(t0, Widen(d, t1))), blocks);
         hn::StoreU(hn::Compress(entry, hits), d, stack_dist + size);
         size += hn::CountTrue(d, hits);
       }
