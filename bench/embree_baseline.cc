@@ -132,17 +132,26 @@ std::string EmbreeCallName(int packet, bool occlusion) {
   return std::string(occlusion ? "rtcOccluded" : "rtcIntersect") + std::to_string(packet);
 }
 
-double EmbreePeer(TraceKernel kernel, const double mrays[4]) {
+int EmbreePeerIndex(TraceKernel kernel, const double mrays[4]) {
+  // The best of kEmbreeWidths[first..3] (the first on ties).
+  auto best_from = [&](int first) {
+    int best = first;
+    for (int i = first + 1; i < 4; ++i)
+      if (mrays[i] > mrays[best]) best = i;
+    return best;
+  };
   switch (kernel) {
-    case TraceKernel::kSingle: return mrays[0];
-    case TraceKernel::kPacket4: return mrays[1];
-    case TraceKernel::kPacket8: return mrays[2];
-    case TraceKernel::kPacket16: return mrays[3];
-    case TraceKernel::kHybrid: return std::max({mrays[1], mrays[2], mrays[3]});
-    case TraceKernel::kAuto: return std::max({mrays[0], mrays[1], mrays[2], mrays[3]});
+    case TraceKernel::kSingle: return 0;
+    case TraceKernel::kPacket4: return 1;
+    case TraceKernel::kPacket8: return 2;
+    case TraceKernel::kPacket16: return 3;
+    case TraceKernel::kHybrid: return best_from(1);
+    case TraceKernel::kAuto: return best_from(0);
   }
-  return mrays[0];
+  return 0;
 }
+
+double EmbreePeer(TraceKernel kernel, const double mrays[4]) { return mrays[EmbreePeerIndex(kernel, mrays)]; }
 
 std::string EmbreePeerRule() {
   return "Embree peers: single = rtcIntersect1/rtcOccluded1, packetK = rtcIntersectK/rtcOccludedK, "

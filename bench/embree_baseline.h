@@ -27,6 +27,8 @@ std::string EmbreeCallName(int packet, bool occlusion);
 /// rtcIntersectK, hybrid -> Embree's best packet width (its packet kernels are hybrid ones),
 /// auto -> Embree's best of all. `mrays[i]` is Embree's figure for kEmbreeWidths[i].
 double EmbreePeer(TraceKernel kernel, const double mrays[4]);
+/// The index into kEmbreeWidths of the call EmbreePeer picks.
+int EmbreePeerIndex(TraceKernel kernel, const double mrays[4]);
 /// What EmbreePeer compares with, for table notes.
 std::string EmbreePeerRule();
 

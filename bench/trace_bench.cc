@@ -1,13 +1,18 @@
 // Trace benchmarks: primary, shadow and diffuse rays of each mesh, for every lanes kernel,
 // BVH width and SIMD target, and for Embree's single-ray and packet calls. One iteration is
 // one pass over all of the kind's valid rays (batches traced in parallel); Mrays/s is from the
-// median iteration, and vs_embree is that over Embree's figure for the matching call. Before
+// median iteration, and vs_embree is that over Embree's figure for the matching call, timed
+// in the same loop: each lanes pass is followed by an (untimed) Embree pass over the same
+// rays, so both figures come from the same stretch of a shared, noisy machine. Before
 // timing, every benchmark checks its answers against the brute-force reference.
 #include <benchmark/benchmark.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include <chrono>
 #include <exception>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include "bench/bench_modes.h"
 #include "simd/simd_targets.h"
@@ -17,14 +22,22 @@ namespace {
 
 constexpr RayKind kKinds[] = {RayKind::kPrimary, RayKind::kShadow, RayKind::kDiffuse};
 
-/// Times `pass` once per iteration and sets the counters both families report.
-template <typename Pass>
-double TimeIterations(benchmark::State& state, size_t rays, Pass&& pass) {
+double SecondsOf(const std::function<void()>& pass) {
+  const auto start = std::chrono::steady_clock::now();
+  pass();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// Times `pass` once per iteration, runs `between` after each with the benchmark's clock
+/// paused, and sets the counters both families report.
+template <typename Pass, typename Between>
+double TimeIterations(benchmark::State& state, size_t rays, Pass&& pass, Between&& between) {
   std::vector<double> seconds;
   for (auto _ : state) {
-    const auto start = std::chrono::steady_clock::now();
-    pass();
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    seconds.push_back(SecondsOf(pass));
+    state.PauseTiming();
+    between();
+    state.ResumeTiming();
   }
   const double median = Median(seconds);
   const double mrays = median > 0 ? double(rays) / median * 1e-6 : 0.0;
@@ -59,18 +72,32 @@ void TraceLanes(benchmark::State& state, const MeshSpec& spec, RayKind kind, Tra
       state.SkipWithError(check.message.c_str());
       return;
     }
-    const double mrays = TimeIterations(state, work.rays, [&] { TracePass(accel, work, kernel, &results); });
+    // The peer call is picked by Embree's figures measured before; its passes here are the
+    // ones compared with.
+    std::vector<double> peer_seconds;
+    std::function<void()> peer_pass = [] {};
+#if defined(LANES_HAVE_EMBREE)
+    const int peer_width = kEmbreeWidths[EmbreePeerIndex(kernel, embree)];
+    const EmbreeScene& scene = in.embree();
+    TraceResults peer_results;
+    peer_pass = [&] { peer_seconds.push_back(SecondsOf([&] { EmbreeTracePass(scene, work, peer_width, &peer_results); })); };
+#endif
+    const double mrays =
+        TimeIterations(state, work.rays, [&] { TracePass(accel, work, kernel, &results); }, peer_pass);
     ForceSimdTarget("auto");
     state.counters["lanes"] = active.float_lanes;
     state.counters["bvh_width"] = accel.stats().bvh_width;
+    std::string label = active.name;
 #if defined(LANES_HAVE_EMBREE)
-    const double peer = EmbreePeer(kernel, embree);
+    const double peer_median = Median(peer_seconds);
+    const double peer = peer_median > 0 ? double(work.rays) / peer_median * 1e-6 : 0.0;
     state.counters["embree_Mrays/s"] = peer;
     state.counters["vs_embree"] = peer > 0 ? mrays / peer : 0.0;
+    label += " vs " + EmbreeCallName(peer_width, work.occlusion());
 #else
     (void)mrays;
 #endif
-    state.SetLabel(active.name);
+    state.SetLabel(label);
   } catch (const std::exception& e) {
     ForceSimdTarget("auto");
     state.SkipWithError(e.what());
@@ -92,7 +119,8 @@ void TraceEmbree(benchmark::State& state, const MeshSpec& spec, RayKind kind, in
       state.SkipWithError(check.message.c_str());
       return;
     }
-    const double mrays = TimeIterations(state, work.rays, [&] { EmbreeTracePass(scene, work, packet, &results); });
+    const double mrays =
+        TimeIterations(state, work.rays, [&] { EmbreeTracePass(scene, work, packet, &results); }, [] {});
     state.counters["mismatches"] = double(check.mismatches);
     in.RecordEmbreeMrays(kind, packet, mrays);
   } catch (const std::exception& e) {

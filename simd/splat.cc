@@ -44,7 +44,7 @@ HWY_INLINE auto AtMost(V a, V b) { return hn::Not(hn::Gt(a, b)); }
 
 // The filter's knots, ReconstructionFilter::EvalTabulated's table: in registers on targets of
 // 8 lanes or more (2 or 4 vectors per row, a lookup and a blend each), gathered from memory
-// on narrower ones. A sample needs ten weights, and on these Zen 4 machines gathering them
+// on narrower ones. A sample needs ten weights, and on these AMD EPYC machines gathering them
 // from the former 1024-cell table took about 40% of the splat's time (measured by putting
 // constants in their place).
 template <class D>
@@ -263,7 +263,7 @@ HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const flo
 // from its first pixel on. Vectors start at the footprint's first pixel, not at an aligned
 // one: on AVX-512 a radius-2 row is then one vector instead of two. The next sample's
 // footprint often overlaps a row just stored without coinciding with it, which costs a
-// store-forwarding stall; on the dragon's batches (Zen 4) that was still the cheaper of the
+// store-forwarding stall; on the dragon's batches that was still the cheaper of the
 // two: 13 against 22 ns a sample. The block in registers avoids both.
 template <int kW>
 void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radiance, size_t count) {
