@@ -1,6 +1,5 @@
 #include "bench/bench_inputs.h"
 
-#include <oneapi/tbb/global_control.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -122,18 +121,6 @@ double MeshInputs::EmbreeMrays(RayKind kind, int packet) {
   const TraceTiming timing =
       TimePasses([&] { EmbreeTracePass(scene, w, packet, &results); }, w.rays, Settings().baseline_timing);
   return embree_mrays_[key] = timing.mrays_per_s;
-}
-
-double MeshInputs::EmbreeBuildMs(int threads) {
-  if (auto it = embree_build_ms_.find(threads); it != embree_build_ms_.end()) return it->second;
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
-  EmbreeDevice device(threads);
-  std::vector<double> ms;
-  for (int i = 0; i < 3; ++i) {
-    EmbreeScene scene(device, mesh());
-    ms.push_back(scene.Commit());
-  }
-  return embree_build_ms_[threads] = Median(ms);
 }
 
 #endif  // LANES_HAVE_EMBREE

@@ -52,9 +52,6 @@ class MeshInputs {
   /// TimePasses once; a benchmark that measured it already may Record() its own figure.
   double EmbreeMrays(RayKind kind, int packet);
   void RecordEmbreeMrays(RayKind kind, int packet, double mrays) { embree_mrays_[{int(kind), packet}] = mrays; }
-  /// Embree's commit time on `threads` threads (median of three), cached.
-  double EmbreeBuildMs(int threads);
-  void RecordEmbreeBuildMs(int threads, double ms) { embree_build_ms_[threads] = ms; }
 #endif
 
  private:
@@ -71,7 +68,6 @@ class MeshInputs {
   std::unique_ptr<EmbreeDevice> embree_device_;
   std::unique_ptr<EmbreeScene> embree_scene_;
   std::map<std::pair<int, int>, double> embree_mrays_;
-  std::map<int, double> embree_build_ms_;
 #endif
 };
 

@@ -1,6 +1,7 @@
 // BVH build benchmarks: lanes at every width and Embree (rtcCommitScene, medium quality) on
 // the same meshes, at 1 and 2 threads. Each benchmark first checks that a tree built this way
-// answers the mesh's primary reference rays, then times the build call alone.
+// answers the mesh's primary reference rays, then times the build call alone; lanes's
+// vs_embree is over Embree builds interleaved with its own.
 #include <benchmark/benchmark.h>
 #include <oneapi/tbb/global_control.h>
 
@@ -42,21 +43,33 @@ void BuildLanes(benchmark::State& state, const MeshSpec& spec, int bvh_width, in
         return;
       }
     }
+#if defined(LANES_HAVE_EMBREE)
+    // Embree's build of the same mesh after each of ours, outside the timed span, so the
+    // ratio compares builds from the same stretch of a shared, noisy machine.
+    EmbreeDevice device(threads);
+    std::vector<double> embree_ms;
+#endif
     std::vector<double> ms;
     for (auto _ : state) {
-      const auto start = std::chrono::steady_clock::now();
-      const Accel accel = Accel::Build(list, AccelOptions{bvh_width});
-      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      state.SetIterationTime(seconds);  // the tree's destruction is not part of the build
-      ms.push_back(seconds * 1e3);
-      benchmark::DoNotOptimize(accel.stats().triangles);
+      {
+        const auto start = std::chrono::steady_clock::now();
+        const Accel accel = Accel::Build(list, AccelOptions{bvh_width});
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        state.SetIterationTime(seconds);  // the tree's destruction is not part of the build
+        ms.push_back(seconds * 1e3);
+        benchmark::DoNotOptimize(accel.stats().triangles);
+      }
+#if defined(LANES_HAVE_EMBREE)
+      EmbreeScene scene(device, mesh);
+      embree_ms.push_back(scene.Commit());
+#endif
     }
     SetBuildCounters(state, mesh, ms, threads);
     state.counters["bvh_width"] = built_width;
 #if defined(LANES_HAVE_EMBREE)
-    const double embree_ms = in.EmbreeBuildMs(threads);
-    state.counters["embree_ms"] = embree_ms;
-    state.counters["vs_embree"] = Median(ms) > 0 ? embree_ms / Median(ms) : 0.0;
+    const double peer_ms = Median(embree_ms);
+    state.counters["embree_ms"] = peer_ms;
+    state.counters["vs_embree"] = Median(ms) > 0 ? peer_ms / Median(ms) : 0.0;
 #endif
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
@@ -94,7 +107,6 @@ void BuildEmbree(benchmark::State& state, const MeshSpec& spec, int threads) {
       ms.push_back(commit_ms);
     }
     SetBuildCounters(state, mesh, ms, threads);
-    in.RecordEmbreeBuildMs(threads, Median(ms));
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
   }
