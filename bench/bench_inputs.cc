@@ -1,6 +1,5 @@
 #include "bench/bench_inputs.h"
 
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
