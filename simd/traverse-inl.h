@@ -91,11 +91,12 @@ HWY_INLINE void PrefetchChild(const WideNode<N>* nodes, const TriBlock* blocks, 
 /// rays: +2.8% on the 1M blob, +4% on the dragon. Prefetching hit nodes' first line as well
 /// made them 8% slower, a branch-free prefetch of the first two leaves 4% slower, and two
 /// lines a leaf gained nothing.
+/// `children` is the node's child row as loaded.
 template <int N, class DU>
-HWY_INLINE void PrefetchLeafChildren(DU du, const WideNode<N>& node, hn::Mask<DU> hit,
-                                     const TriBlock* blocks) {
-  const auto leaves = hn::And(hit, hn::Ne(hn::And(hn::Load(du, node.child), hn::Set(du, kLeafBit)),
-                                          hn::Zero(du)));
+HWY_INLINE void PrefetchLeafChildren(DU du, const WideNode<N>& node, hn::Vec<DU> children,
+                                     hn::Mask<DU> hit, const TriBlock* blocks) {
+  const auto leaves =
+      hn::And(hit, hn::Ne(hn::And(children, hn::Set(du, kLeafBit)), hn::Zero(du)));
   for (uint32_t bits = MaskBits(du, leaves); bits != 0; bits &= bits - 1) {
     hwy::Prefetch(blocks + LeafFirstBlock(node.child[__builtin_ctz(bits)]));
   }
@@ -136,9 +137,9 @@ HWY_NOINLINE void RedoEdgeFunctionsInDouble(D d, hn::Mask<D> redo, V sax, V say,
 /// a triangle) that hit in [tnear, tmax] at a finite t; t, u, v are filled only when one of
 /// them passes the edge test.
 template <class D, class V = hn::Vec<D>>
-HWY_INLINE hn::Mask<D> Watertight(D d, hn::Mask<D> lanes, V p0x, V p0y, V p0z, V p1x, V p1y, V p1z, V p2x, V p2y,
-                                  V p2z, V ox, V oy, V oz, V sx, V sy, V sz, V tnear, V tmax, V* t,
-                                  V* u, V* v) {
+HWY_INLINE hn::Mask<D> Watertight(D d, hn::Mask<D> lanes, V p0x, V p0y, V p0z, V p1x, V p1y,
+                                  V p1z, V p2x, V p2y, V p2z, V ox, V oy, V oz, V sx, V sy, V sz,
+                                  V tnear, V tmax, V* t, V* u, V* v) {
   const V ax = p0x - ox, ay = p0y - oy, az = p0z - oz;
   const V bx = p1x - ox, by = p1y - oy, bz = p1z - oz;
   const V cx = p2x - ox, cy = p2y - oy, cz = p2z - oz;
@@ -161,8 +162,9 @@ HWY_INLINE hn::Mask<D> Watertight(D d, hn::Mask<D> lanes, V p0x, V p0y, V p0z, V
   // functions) never hits, and neither does a non-finite t.
   const V inf = hn::Set(d, kInf);
   const V abs_det = hn::Abs(det);
-  const auto inside = hn::AndNot(hn::And(any_negative, any_positive),
-                                 hn::And(lanes, hn::And(hn::Gt(abs_det, zero), hn::Lt(abs_det, inf))));
+  const auto inside =
+      hn::AndNot(hn::And(any_negative, any_positive),
+                 hn::And(lanes, hn::And(hn::Gt(abs_det, zero), hn::Lt(abs_det, inf))));
   // Most triangles a ray meets are misses: skip the division for them.
   if (hn::AllFalse(d, inside)) return inside;
   const V tz = eu * (sz * az) + ev * (sz * bz) + ew * (sz * cz);
@@ -354,17 +356,20 @@ HWY_NOINLINE bool SingleInOctantOrder(const WideNode<N>* nodes, const TriBlock* 
         const auto hits = hn::Le(t0, Widen(d, t1));
         const auto refs = hn::Load(du, node.child);
         hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
-        PrefetchLeafChildren(du, node, hn::RebindMask(du, hits), blocks);
+        PrefetchLeafChildren(du, node, refs, hn::RebindMask(du, hits), blocks);
         size += hn::CountTrue(d, hits);
       } else {
         auto slots = hn::PromoteTo(du, hn::LoadU(d8, node.order[octant.list]));
         if (octant.backwards) slots = hn::Reverse(du, slots);
         const auto by_order = hn::IndicesFromVec(d, slots);
         const V entry = hn::TableLookupLanes(t0, by_order);
-        const auto hits = hn::Le(entry, hn::TableLookupLanes(Widen(d, t1), by_order));
-        const auto refs = hn::TableLookupLanes(hn::Load(du, node.child), hn::IndicesFromVec(du, slots));
+        const V exit = Widen(d, t1);
+        const auto hits = hn::Le(entry, hn::TableLookupLanes(exit, by_order));
+        const auto children = hn::Load(du, node.child);
+        const auto refs = hn::TableLookupLanes(children, hn::IndicesFromVec(du, slots));
         hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
-        PrefetchLeafChildren(du, node, hn::RebindMask(du, hn::Le(t0, Widen(d, t1))), blocks);
+        // The prefetch takes the hits in slot order, as the node stores its children.
+        PrefetchLeafChildren(du, node, children, hn::RebindMask(du, hn::Le(t0, exit)), blocks);
         hn::StoreU(hn::Compress(entry, hits), d, stack_dist + size);
         size += hn::CountTrue(d, hits);
       }
@@ -806,8 +811,8 @@ HWY_INLINE uint32_t FrustumChildren(const WideNode<N>& node, int near_x, int nea
 }
 
 /// Bits of the triangles of leaf `ref` whose bounding boxes the packet's frustum may enter,
-/// a LeafRowTag vector at a time: FrustumChildren's interval test on each triangle's box, so a
-/// coherent packet (a pixel's camera rays) runs the per-ray test on the one or two
+/// a LeafRowTag vector at a time: FrustumChildren's interval test on each triangle's box,
+/// so a coherent packet (a pixel's camera rays) runs the per-ray test on the one or two
 /// triangles it can hit instead of the whole leaf. As conservative as the node test: a box
 /// holds its triangle, and the node boxes above hold the box.
 template <int K>
