@@ -28,19 +28,26 @@ double SecondsOf(const std::function<void()>& pass) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-/// Times `pass` once per iteration, runs `between` after each with the benchmark's clock
-/// paused, and sets the counters both families report.
-template <typename Pass, typename Between>
-double TimeIterations(benchmark::State& state, size_t rays, Pass&& pass, Between&& between) {
+/// Mrays/s of `rays` rays traced in the median of `seconds`.
+double MraysPerSecond(size_t rays, const std::vector<double>& seconds) {
+  const double median = Median(seconds);
+  return median > 0 ? double(rays) / median * 1e-6 : 0.0;
+}
+
+/// Times `pass` once per iteration, runs `between` (if set) after each with the benchmark's
+/// clock paused, and sets the counters both families report.
+double TimeIterations(benchmark::State& state, size_t rays, const std::function<void()>& pass,
+                      const std::function<void()>& between = {}) {
   std::vector<double> seconds;
   for (auto _ : state) {
     seconds.push_back(SecondsOf(pass));
-    state.PauseTiming();
-    between();
-    state.ResumeTiming();
+    if (between) {
+      state.PauseTiming();
+      between();
+      state.ResumeTiming();
+    }
   }
-  const double median = Median(seconds);
-  const double mrays = median > 0 ? double(rays) / median * 1e-6 : 0.0;
+  const double mrays = MraysPerSecond(rays, seconds);
   state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(rays));
   state.counters["Mrays/s"] = mrays;
   state.counters["rays"] = double(rays);
@@ -75,12 +82,14 @@ void TraceLanes(benchmark::State& state, const MeshSpec& spec, RayKind kind, Tra
     // The peer call is picked by Embree's figures measured before; its passes here are the
     // ones compared with.
     std::vector<double> peer_seconds;
-    std::function<void()> peer_pass = [] {};
+    std::function<void()> peer_pass;  // none without Embree
 #if defined(LANES_HAVE_EMBREE)
     const int peer_width = kEmbreeWidths[EmbreePeerIndex(kernel, embree)];
     const EmbreeScene& scene = in.embree();
     TraceResults peer_results;
-    peer_pass = [&] { peer_seconds.push_back(SecondsOf([&] { EmbreeTracePass(scene, work, peer_width, &peer_results); })); };
+    peer_pass = [&] {
+      peer_seconds.push_back(SecondsOf([&] { EmbreeTracePass(scene, work, peer_width, &peer_results); }));
+    };
 #endif
     const double mrays =
         TimeIterations(state, work.rays, [&] { TracePass(accel, work, kernel, &results); }, peer_pass);
@@ -89,8 +98,7 @@ void TraceLanes(benchmark::State& state, const MeshSpec& spec, RayKind kind, Tra
     state.counters["bvh_width"] = accel.stats().bvh_width;
     std::string label = active.name;
 #if defined(LANES_HAVE_EMBREE)
-    const double peer_median = Median(peer_seconds);
-    const double peer = peer_median > 0 ? double(work.rays) / peer_median * 1e-6 : 0.0;
+    const double peer = MraysPerSecond(work.rays, peer_seconds);
     state.counters["embree_Mrays/s"] = peer;
     state.counters["vs_embree"] = peer > 0 ? mrays / peer : 0.0;
     label += " vs " + EmbreeCallName(peer_width, work.occlusion());
@@ -120,7 +128,7 @@ void TraceEmbree(benchmark::State& state, const MeshSpec& spec, RayKind kind, in
       return;
     }
     const double mrays =
-        TimeIterations(state, work.rays, [&] { EmbreeTracePass(scene, work, packet, &results); }, [] {});
+        TimeIterations(state, work.rays, [&] { EmbreeTracePass(scene, work, packet, &results); });
     state.counters["mismatches"] = double(check.mismatches);
     in.RecordEmbreeMrays(kind, packet, mrays);
   } catch (const std::exception& e) {
