@@ -49,9 +49,10 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(embree 3 QUIET)  # benchmarks' yardstick only, never linked into the renderer
 
-# One static library per layer (see DESIGN.md); sources are every .cc in the layer's folder.
+# One static library per layer (see docs/architecture.md); sources are every .cc in the layer's
+# folder and its family subfolders.
 function(lanes_layer name dir)
-  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cc)
+  file(GLOB_RECURSE srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${dir}/*.cc)
   list(FILTER srcs EXCLUDE REGEX "_test\\.cc$")
   add_library(${name} STATIC ${srcs})
   target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
@@ -68,12 +69,15 @@ lanes_layer(lanes_accel src/accel lanes_geometry lanes_simd TBB::tbb)
 lanes_layer(lanes_io src/io lanes_core OpenEXR::OpenEXR PNG::PNG)
 lanes_layer(lanes_scene src/scene lanes_core pugixml::pugixml)
 lanes_layer(lanes_render src/render lanes_scene lanes_geometry lanes_accel lanes_io TBB::tbb)
-lanes_layer(lanes_app src/app lanes_render)
+# Measuring and checking: benchmarks' support, ray sets, brute-force references, the
+# statistical test runners. Above render, below app, bench, tests and fuzz.
+lanes_layer(lanes_harness src/harness lanes_render)
+lanes_layer(lanes_app src/app lanes_harness)
 if(LANES_FUZZ)
   # Coverage feedback for libFuzzer on the parsers and everything they feed. Not on simd/:
   # comparison tracing in the hot kernels slows the sanitizer test suite for little gain
   # (the kernels' inputs are checked against brute force instead).
-  foreach(layer lanes_core lanes_geometry lanes_accel lanes_io lanes_scene lanes_render lanes_app)
+  foreach(layer lanes_core lanes_geometry lanes_accel lanes_io lanes_scene lanes_render lanes_harness lanes_app)
     target_compile_options(${layer} PRIVATE -fsanitize=fuzzer-no-link)
   endforeach()
 endif()
@@ -83,7 +87,7 @@ endif()
 file(GLOB fuzz_target_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/fuzz/*.cc)
 list(FILTER fuzz_target_srcs EXCLUDE REGEX "_fuzzer\\.cc$")
 add_library(lanes_fuzz_targets STATIC ${fuzz_target_srcs})
-target_link_libraries(lanes_fuzz_targets PUBLIC lanes_render)
+target_link_libraries(lanes_fuzz_targets PUBLIC lanes_harness)
 target_compile_definitions(lanes_fuzz_targets PRIVATE LANES_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 if(LANES_FUZZ)
   target_compile_options(lanes_fuzz_targets PRIVATE -fsanitize=fuzzer-no-link)
@@ -121,7 +125,7 @@ file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cc)
 # test suite as BenchChecks anyway).
 if(bench_srcs AND NOT LANES_SANITIZE)
   add_executable(lanes_bench ${bench_srcs})
-  target_link_libraries(lanes_bench PRIVATE lanes_render benchmark::benchmark)
+  target_link_libraries(lanes_bench PRIVATE lanes_harness benchmark::benchmark)
   if(embree_FOUND)
     target_link_libraries(lanes_bench PRIVATE embree)
     target_compile_definitions(lanes_bench PRIVATE LANES_HAVE_EMBREE=1)
@@ -129,7 +133,7 @@ if(bench_srcs AND NOT LANES_SANITIZE)
 endif()
 
 if(LANES_SANITIZE)
-  foreach(target lanes_core lanes_geometry lanes_accel lanes_io lanes_scene lanes_render lanes_app
+  foreach(target lanes_core lanes_geometry lanes_accel lanes_io lanes_scene lanes_render lanes_harness lanes_app
                  lanes_fuzz_targets lanes lanes_make_default_scene lanes_tests ${lanes_fuzzers})
     target_compile_options(${target} PRIVATE ${lanes_ubsan})
   endforeach()

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "bench/embree_baseline.h"
-#include "render/bench_support.h"
+#include "harness/bench_support.h"
 
 namespace lanes::bench {
 

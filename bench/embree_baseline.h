@@ -13,7 +13,7 @@
 #include <string>
 
 #include "geometry/mesh_soa.h"
-#include "render/bench_support.h"
+#include "harness/bench_support.h"
 
 namespace lanes::bench {
 

@@ -14,9 +14,9 @@
 #include "bench/bench_modes.h"
 #include "core/error.h"
 #include "core/timer.h"
-#include "render/integrator.h"
+#include "render/integrators/integrator.h"
 #include "render/renderer.h"
-#include "render/scene_loader.h"
+#include "render/assembly/scene_loader.h"
 #include "simd/simd_targets.h"
 
 namespace lanes::bench {

@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "core/rng.h"
-#include "render/filter.h"
-#include "render/image_block.h"
+#include "render/camera/filter.h"
+#include "render/camera/image_block.h"
 #include "render/renderer.h"
 #include "simd/simd_targets.h"
 

@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "accel/brute_force.h"
+#include "harness/brute_force.h"
 #include "core/error.h"
 #include "simd/traverse.h"
 

@@ -6,7 +6,7 @@
 
 #include "accel/accel.h"
 
-#include "accel/ray_batch.h"
+#include "core/ray_batch.h"
 #include "geometry/mesh_soa.h"
 
 namespace lanes::fuzz {

@@ -9,8 +9,8 @@
 #include "core/log.h"
 #include "fuzz/fuzz_targets.h"
 #include "render/renderer.h"
-#include "render/scene.h"
-#include "render/scene_loader.h"
+#include "render/assembly/scene.h"
+#include "render/assembly/scene_loader.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 

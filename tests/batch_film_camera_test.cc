@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "render/camera.h"
-#include "render/image_block.h"
+#include "render/camera/camera.h"
+#include "render/camera/image_block.h"
 #include "simd/camera_samples.h"
 #include "simd/simd_targets.h"
 

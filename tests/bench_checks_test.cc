@@ -2,7 +2,7 @@
 // the check every benchmark does before timing (every kernel x BVH width x SIMD target x ray
 // kind against brute force), the median timer, the SIMD table with its CSV and chart, and
 // `lanes bench-simd` end to end.
-#include "render/bench_support.h"
+#include "harness/bench_support.h"
 
 #include <gtest/gtest.h>
 
@@ -15,7 +15,7 @@
 #include <thread>
 
 #include "core/error.h"
-#include "io/plot_png.h"
+#include "harness/plot_png.h"
 #include "simd/simd_targets.h"
 #include "test_util.h"
 

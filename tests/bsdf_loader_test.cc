@@ -3,7 +3,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
-#include "render/bsdf.h"
+#include "render/materials/bsdf.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 

@@ -1,4 +1,4 @@
-// The BSDFs of render/bsdf.h: sampling against the pdf (χ², fixed seeds), the pdf's mass, the
+// The BSDFs of render/materials/bsdf.h: sampling against the pdf (χ², fixed seeds), the pdf's mass, the
 // sampling weight against Eval·cos/Pdf, reciprocity, and the Fresnel behaviour of the smooth
 // and conductor interfaces against independent formulas.
 #include <gtest/gtest.h>
@@ -6,13 +6,13 @@
 #include <cmath>
 #include <complex>
 
-#include "core/chi2.h"
+#include "harness/chi2.h"
 #include "core/rng.h"
-#include "core/statistics.h"
+#include "harness/statistics.h"
 #include "core/warp.h"
-#include "render/bsdf.h"
-#include "render/fresnel.h"
-#include "render/sampling_chi2.h"
+#include "render/materials/bsdf.h"
+#include "render/materials/fresnel.h"
+#include "harness/sampling_chi2.h"
 
 namespace lanes {
 namespace {

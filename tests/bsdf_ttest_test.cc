@@ -6,11 +6,11 @@
 #include <cmath>
 #include <complex>
 
-#include "core/chi2.h"
+#include "harness/chi2.h"
 #include "core/error.h"
-#include "render/bsdf.h"
-#include "render/chi2_runner.h"
-#include "render/ttest_runner.h"
+#include "render/materials/bsdf.h"
+#include "harness/chi2_runner.h"
+#include "harness/ttest_runner.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 #include "test_util.h"

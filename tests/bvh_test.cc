@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "accel/accel.h"
-#include "accel/brute_force.h"
+#include "harness/brute_force.h"
 #include "accel/bvh_traversal.h"
 #include "accel/leaf_triangles.h"
 #include "core/rng.h"

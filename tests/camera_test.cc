@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "render/camera.h"
+#include "render/camera/camera.h"
 
 namespace lanes {
 namespace {

@@ -1,13 +1,13 @@
-// The χ² machinery (core/chi2.h) and the distribution functions behind it: published table
+// The χ² machinery (harness/chi2.h) and the distribution functions behind it: published table
 // values, quadrature of known integrals, and histograms that must pass or fail.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "core/chi2.h"
+#include "harness/chi2.h"
 #include "core/rng.h"
-#include "core/statistics.h"
+#include "harness/statistics.h"
 
 namespace lanes {
 namespace {

@@ -1,5 +1,5 @@
 // LoadEmitter: each type's properties and defaults, and errors that name file:line:column.
-#include "render/emitter.h"
+#include "render/lights/emitter.h"
 
 #include <gtest/gtest.h>
 

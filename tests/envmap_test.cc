@@ -10,8 +10,8 @@
 #include "core/transform.h"
 #include "io/image_io.h"
 #include "light_test_util.h"
-#include "render/emitter.h"
-#include "render/lat_long.h"
+#include "render/lights/emitter.h"
+#include "render/lights/lat_long.h"
 #include "test_util.h"
 
 namespace lanes {

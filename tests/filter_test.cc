@@ -3,9 +3,9 @@
 
 #include <cmath>
 
-#include "render/film.h"
-#include "render/filter.h"
-#include "render/image_block.h"
+#include "render/camera/film.h"
+#include "render/camera/filter.h"
+#include "render/camera/image_block.h"
 
 namespace lanes {
 namespace {

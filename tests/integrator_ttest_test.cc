@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "core/vec.h"
-#include "render/ttest_runner.h"
+#include "harness/ttest_runner.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 #include "analytic_scenes.h"

@@ -11,7 +11,7 @@
 #include "core/transform.h"
 #include "geometry/mesh_soa.h"
 #include "light_test_util.h"
-#include "render/emitter.h"
+#include "render/lights/emitter.h"
 
 namespace lanes {
 namespace {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "core/bbox.h"
-#include "core/statistics.h"
+#include "harness/statistics.h"
 #include "core/vec.h"
 #include "geometry/mesh_soa.h"
 

@@ -12,8 +12,8 @@
 
 #include "accel/accel.h"
 #include "geometry/obj_loader.h"
-#include "render/film.h"
-#include "render/scene_loader.h"
+#include "render/camera/film.h"
+#include "render/assembly/scene_loader.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 

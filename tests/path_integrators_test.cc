@@ -9,10 +9,10 @@
 #include <cstring>
 
 #include "analytic_scenes.h"
-#include "core/statistics.h"
+#include "harness/statistics.h"
 #include "render/renderer.h"
-#include "render/scene_loader.h"
-#include "render/ttest_runner.h"
+#include "render/assembly/scene_loader.h"
+#include "harness/ttest_runner.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 #include "test_util.h"

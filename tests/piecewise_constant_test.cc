@@ -6,8 +6,8 @@
 #include <vector>
 
 #include "core/rng.h"
-#include "render/piecewise_constant_1d.h"
-#include "render/piecewise_constant_2d.h"
+#include "core/piecewise_constant_1d.h"
+#include "core/piecewise_constant_2d.h"
 
 namespace lanes {
 namespace {

@@ -1,7 +1,7 @@
 // `lanes rays` and `lanes trace` end to end: ray sets written, traced by every kernel, BVH
 // width and available SIMD target, and the hits files agree with brute force; the JSON
 // report; exit status 2 for bad arguments and 1 (naming the file) for bad files. Also the
-// ray sets themselves (render/ray_sets.h).
+// ray sets themselves (harness/ray_sets.h).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,11 +10,11 @@
 #include <fstream>
 #include <sstream>
 
-#include "accel/brute_force.h"
+#include "harness/brute_force.h"
 #include "geometry/obj_loader.h"
 #include "io/ray_file.h"
-#include "render/bench_support.h"
-#include "render/ray_sets.h"
+#include "harness/bench_support.h"
+#include "harness/ray_sets.h"
 #include "simd/simd_targets.h"
 #include "test_util.h"
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "accel/accel.h"
-#include "accel/brute_force.h"
+#include "harness/brute_force.h"
 #include "core/rng.h"
 #include "geometry/obj_loader.h"
 

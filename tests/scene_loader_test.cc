@@ -2,8 +2,8 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "render/integrator.h"
-#include "render/scene_loader.h"
+#include "render/integrators/integrator.h"
+#include "render/assembly/scene_loader.h"
 #include "test_util.h"
 
 namespace lanes {

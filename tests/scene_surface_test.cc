@@ -6,7 +6,7 @@
 #include <cstring>
 #include <random>
 
-#include "render/scene.h"
+#include "render/assembly/scene.h"
 
 namespace lanes {
 namespace {

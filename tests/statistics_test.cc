@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "core/statistics.h"
+#include "harness/statistics.h"
 
 namespace lanes {
 namespace {

@@ -7,8 +7,8 @@
 
 #include "core/error.h"
 #include "io/image_io.h"
-#include "render/bsdf.h"
-#include "render/texture.h"
+#include "render/materials/bsdf.h"
+#include "render/materials/texture.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 #include "test_util.h"

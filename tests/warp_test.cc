@@ -5,11 +5,11 @@
 
 #include <cmath>
 
-#include "core/chi2.h"
+#include "harness/chi2.h"
 #include "core/rng.h"
-#include "core/statistics.h"
+#include "harness/statistics.h"
 #include "core/warp.h"
-#include "render/sampling_chi2.h"
+#include "harness/sampling_chi2.h"
 
 namespace lanes {
 namespace {

@@ -17,10 +17,10 @@
 
 #include "accel/accel.h"
 #include "accel/binned_sah_builder.h"
-#include "accel/brute_force.h"
+#include "harness/brute_force.h"
 #include "accel/leaf_triangles.h"
 #include "accel/primitive_bounds.h"
-#include "accel/ray_batch.h"
+#include "core/ray_batch.h"
 #include "core/rng.h"
 #include "geometry/mesh_soa.h"
 #include "simd/simd_targets.h"

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "accel/ray_batch.h"
+#include "core/ray_batch.h"
 #include "geometry/mesh_soa.h"
 
 namespace lanes {

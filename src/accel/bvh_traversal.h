@@ -9,7 +9,7 @@
 
 #include "accel/bvh2.h"
 #include "accel/leaf_triangles.h"
-#include "accel/ray_batch.h"
+#include "core/ray_batch.h"
 #include "simd/prepared_ray.h"
 
 namespace lanes {

@@ -11,7 +11,7 @@
 
 #include "accel/accel.h"
 #include "accel/bvh_traversal.h"
-#include "accel/ray_batch.h"
+#include "core/ray_batch.h"
 #include "accel/wide_bvh.h"
 
 namespace lanes {

@@ -10,7 +10,7 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "geometry/obj_loader.h"
-#include "render/bench_support.h"
+#include "harness/bench_support.h"
 
 namespace lanes {
 namespace {

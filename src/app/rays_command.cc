@@ -1,4 +1,4 @@
-// `lanes rays`: writes one of a mesh's benchmark ray sets (render/ray_sets.h) as a .rays file.
+// `lanes rays`: writes one of a mesh's benchmark ray sets (harness/ray_sets.h) as a .rays file.
 #include <cstdio>
 
 #include "app/commands.h"
@@ -6,7 +6,7 @@
 #include "core/timer.h"
 #include "geometry/obj_loader.h"
 #include "io/ray_file.h"
-#include "render/ray_sets.h"
+#include "harness/ray_sets.h"
 
 namespace lanes {
 namespace {

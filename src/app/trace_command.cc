@@ -9,7 +9,7 @@
 #include "core/timer.h"
 #include "geometry/obj_loader.h"
 #include "io/ray_file.h"
-#include "render/bench_support.h"
+#include "harness/bench_support.h"
 
 namespace lanes {
 namespace {

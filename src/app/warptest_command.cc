@@ -7,7 +7,7 @@
 
 #include "app/commands.h"
 #include "app/json_writer.h"
-#include "render/sampling_chi2.h"
+#include "harness/sampling_chi2.h"
 
 namespace lanes {
 namespace {

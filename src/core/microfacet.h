@@ -1,6 +1,6 @@
 #pragma once
 // Microfacet normal distributions and their masking functions, in the local shading frame
-// (z = macro-surface normal). The BSDFs (render/bsdf.cc) and the normal-sampling warps
+// (z = macro-surface normal). The BSDFs (render/materials/bsdf.cc) and the normal-sampling warps
 // (core/warp.h) share them, so they live below both.
 
 #include <algorithm>

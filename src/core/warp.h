@@ -1,7 +1,7 @@
 #pragma once
 // Warps from the unit square to points and directions, each with the density it produces
 // (per unit area for planar warps, per unit solid angle for directions). Every sampling
-// function has its density next to it; the χ² tests (core/chi2.h, `lanes warptest`) check
+// function has its density next to it; the χ² tests (harness/chi2.h, `lanes warptest`) check
 // each pair against the other.
 
 #include <algorithm>

@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include "accel/ray_batch.h"
+#include "core/ray_batch.h"
 
 namespace lanes {
 

@@ -9,9 +9,9 @@
 
 #include "core/rng.h"
 #include "core/timer.h"
-#include "render/film.h"
-#include "render/integrator.h"
-#include "render/scene.h"
+#include "render/camera/film.h"
+#include "render/integrators/integrator.h"
+#include "render/assembly/scene.h"
 #include "simd/camera_samples.h"
 
 namespace lanes {

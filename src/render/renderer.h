@@ -6,7 +6,7 @@
 #include <functional>
 #include <vector>
 
-#include "render/aov.h"
+#include "render/integrators/aov.h"
 
 namespace lanes {
 

@@ -1,0 +1,97 @@
+#include "render/assembly/scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "render/integrators/integrator.h"
+
+namespace lanes {
+
+Scene::Scene() = default;
+Scene::~Scene() = default;
+Scene::Scene(Scene&&) noexcept = default;
+Scene& Scene::operator=(Scene&&) noexcept = default;
+
+void Scene::BuildAccel() {
+  std::vector<const MeshSoA*> list;
+  BBox bounds;
+  for (const MeshSoA& m : meshes) {
+    list.push_back(&m);
+    bounds.Extend(m.Bounds());
+  }
+  scale_ = bounds.Empty() ? 1.0f : std::max(Length(bounds.Extent()), 1e-30f);
+  accel.emplace(Accel::Build(list));
+  lights = LightSet::Build(emitters, meshes, bounds);
+  if (integrator) integrator->Preprocess(*this);
+}
+
+namespace {
+
+/// The mesh whose triangle range contains global prim, and prim's index within it.
+struct MeshTriangle {
+  uint32_t mesh, triangle;
+};
+MeshTriangle FindTriangle(const std::vector<uint32_t>& triangle_offsets, uint32_t prim) {
+  // One mesh is the common case and needs no search.
+  const uint32_t mesh =
+      triangle_offsets.size() <= 2
+          ? 0
+          : uint32_t(std::upper_bound(triangle_offsets.begin(), triangle_offsets.end(), prim) -
+                     triangle_offsets.begin()) - 1;
+  return {mesh, prim - triangle_offsets[mesh]};
+}
+
+Vec3 GeometricNormal(Vec3 p0, Vec3 p1, Vec3 p2) { return Normalize(Cross(p1 - p0, p2 - p0)); }
+
+/// The interpolated vertex normal, or ng (computed only then) where there is none.
+template <typename GeometricNormalFn>
+Vec3 InterpolatedNormal(const MeshSoA& m, uint32_t a, uint32_t b, uint32_t c, float u, float v,
+                        GeometricNormalFn&& ng) {
+  if (!m.HasNormals()) return ng();
+  const float w = 1.0f - u - v;
+  const Vec3 n = m.Normal(a) * w + m.Normal(b) * u + m.Normal(c) * v;
+  const float len = Length(n);
+  return len > 0 ? n / len : ng();
+}
+
+}  // namespace
+
+SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
+  const MeshTriangle found = FindTriangle(triangle_offsets, prim);
+  const MeshSoA& m = meshes[found.mesh];
+  const uint32_t t = found.triangle;
+  const uint32_t a = m.i0[t], b = m.i1[t], c = m.i2[t];
+  const float w = 1.0f - u - v;
+  const Vec3 p0 = m.Position(a), p1 = m.Position(b), p2 = m.Position(c);
+  SurfacePoint s;
+  s.mesh = found.mesh;
+  s.p = p0 * w + p1 * u + p2 * v;
+  s.ng = GeometricNormal(p0, p1, p2);
+  s.ns = InterpolatedNormal(m, a, b, c, u, v, [&s] { return s.ng; });
+  if (m.HasUvs()) s.uv = Vec2(m.u[a] * w + m.u[b] * u + m.u[c] * v, m.v[a] * w + m.v[b] * u + m.v[c] * v);
+  return s;
+}
+
+Vec3 Scene::ShadingNormal(uint32_t prim, float u, float v) const {
+  const MeshTriangle found = FindTriangle(triangle_offsets, prim);
+  const MeshSoA& m = meshes[found.mesh];
+  const uint32_t t = found.triangle;
+  const uint32_t a = m.i0[t], b = m.i1[t], c = m.i2[t];
+  return InterpolatedNormal(m, a, b, c, u, v,
+                            [&] { return GeometricNormal(m.Position(a), m.Position(b), m.Position(c)); });
+}
+
+float SecondaryRayEpsilon(Vec3 p, float scene_scale) {
+  // The |p| term covers the rounding of p itself; the small scene-size term covers large
+  // triangles near the origin (p rounds like their vertices, not like p). A bigger scene term
+  // biased direct light measurably in scenes with a huge ground plane: the offset origin sees
+  // a light above it from closer than the shading point does.
+  return 1e-5f * MaxComponent(Abs(p)) + 1e-6f * scene_scale;
+}
+
+Vec3 OffsetRayOrigin(const SurfacePoint& s, Vec3 direction, float scene_scale) {
+  const float offset = SecondaryRayEpsilon(s.p, scene_scale);
+  return s.p + s.ng * (Dot(direction, s.ng) >= 0 ? offset : -offset);
+}
+
+}  // namespace lanes

@@ -1,0 +1,71 @@
+#pragma once
+// A loaded scene: camera, film settings, integrator, meshes and their acceleration structure.
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "accel/accel.h"
+#include "geometry/mesh_soa.h"
+#include "render/camera/camera.h"
+#include "render/camera/filter.h"
+#include "render/materials/bsdf.h"
+#include "render/lights/emitter.h"
+
+namespace lanes {
+
+class Integrator;
+
+/// Where a ray hit a surface, with the normals Nori's integrators use.
+struct SurfacePoint {
+  Vec3 p;           ///< hit position, from the barycentrics
+  Vec3 ng;          ///< unit geometric normal, cross(p1 − p0, p2 − p0) (winding decides its side)
+  Vec3 ns;          ///< unit shading normal: interpolated vertex normals, else ng
+  Vec2 uv;          ///< interpolated texture coordinates (0 when the mesh has none)
+  uint32_t mesh = 0;
+};
+
+/// Everything a render needs. Meshes are in world space.
+struct Scene {
+  std::string path;  ///< the scene file
+  PerspectiveCamera camera;
+  ReconstructionFilter filter = ReconstructionFilter::Gaussian();
+  int sample_count = 1;
+  std::unique_ptr<Integrator> integrator;
+  std::vector<MeshSoA> meshes;
+  std::vector<Bsdf> bsdfs;                 ///< one per mesh
+  std::vector<EmitterDesc> emitters;       ///< as read; BuildAccel() prepares `lights` from them
+  LightSet lights;
+  std::vector<uint32_t> triangle_offsets;  ///< first global prim of each mesh, plus the total
+  std::optional<Accel> accel;              ///< set by BuildAccel()
+
+  Scene();
+  ~Scene();
+  Scene(Scene&&) noexcept;
+  Scene& operator=(Scene&&) noexcept;
+
+  uint64_t TriangleCount() const { return triangle_offsets.empty() ? 0 : triangle_offsets.back(); }
+  /// Builds the BVH over all meshes and the light sampling tables (in the current oneTBB arena).
+  void BuildAccel();
+  /// The surface at barycentrics (u, v) of global triangle prim.
+  SurfacePoint Surface(uint32_t prim, float u, float v) const;
+  /// Surface(prim, u, v).ns alone, bit for bit, without the rest (the normals integrator's
+  /// whole need).
+  Vec3 ShadingNormal(uint32_t prim, float u, float v) const;
+  /// A length scale for offsetting secondary rays: the scene's bounding-box diagonal.
+  float scale() const { return scale_; }
+
+ private:
+  float scale_ = 1.0f;
+};
+
+/// How far a secondary ray must start from a surface point p (in a scene of the given size) so
+/// that float error in p cannot put it back behind the surface.
+float SecondaryRayEpsilon(Vec3 p, float scene_scale);
+
+/// A ray origin moved off the surface along ng, to the side `direction` leaves on, far enough
+/// that float error in p cannot put it back behind the surface (relative to |p| and scene scale).
+Vec3 OffsetRayOrigin(const SurfacePoint& s, Vec3 direction, float scene_scale);
+
+}  // namespace lanes

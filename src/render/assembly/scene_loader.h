@@ -1,0 +1,24 @@
+#pragma once
+// Turns a Nori scene file into a Scene: checks which objects may appear where, applies
+// Nori's defaults, loads meshes. (The XML syntax itself is src/scene's business.)
+
+#include <string>
+
+#include "render/assembly/scene.h"
+
+namespace lanes {
+
+struct SceneNode;
+
+/// Reads and assembles the scene at path (meshes loaded, accel not yet built).
+/// Throws Error naming file, line and column for anything wrong.
+Scene LoadScene(const std::string& path);
+/// Assembles an already parsed tree (its root must be a <scene>).
+Scene AssembleScene(const SceneNode& root, const std::string& path);
+
+// Limits that keep a typo from asking for an image or a run that cannot complete.
+inline constexpr int kMaxImageSide = 32768;
+inline constexpr uint64_t kMaxImagePixels = uint64_t(1) << 28;
+inline constexpr int kMaxSampleCount = 1 << 20;
+
+}  // namespace lanes

@@ -1,0 +1,62 @@
+#include "render/camera/film.h"
+
+#include <algorithm>
+
+#include "core/huge_pages.h"
+
+namespace lanes {
+
+uint64_t RenderImageBytes(int width, int height) {
+  const uint64_t pixels = uint64_t(std::max(width, 0)) * uint64_t(std::max(height, 0));
+  // Blocks store 4 floats per pixel over the tile plus a border of up to 7 pixels (the
+  // loader's largest filter radius, 7): (32 + 14)^2 / 32^2 of the tile's own pixels.
+  constexpr uint64_t kBlockBytesPer1024Pixels = 16 * 46 * 46;
+  const uint64_t film = 16 * pixels, blocks = pixels * kBlockBytesPer1024Pixels / 1024;
+  const uint64_t resolved = 12 * pixels, png = 3 * pixels;
+  return film + blocks + resolved + png;
+}
+
+Film::Film(int width, int height, int block_count)
+    : width_(width), height_(height), pending_(block_count) {
+  const size_t floats = 4 * size_t(width) * height;
+  ReserveHugePages(sums_, floats);
+  sums_.assign(floats, 0.0f);
+}
+
+void Film::MergeInOrder(int index, std::unique_ptr<ImageBlock> block) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  pending_[index] = std::move(block);
+  while (next_ < int(pending_.size()) && pending_[next_]) {
+    Accumulate(*pending_[next_]);
+    pending_[next_].reset();
+    ++next_;
+  }
+}
+
+void Film::Accumulate(const ImageBlock& block) {
+  for (int y = 0; y < block.stored_height(); ++y) {
+    const int iy = block.y0() + y;
+    if (iy < 0 || iy >= height_) continue;
+    for (int x = 0; x < block.stored_width(); ++x) {
+      const int ix = block.x0() + x;
+      if (ix < 0 || ix >= width_) continue;
+      const float* src = block.Pixel(x, y);
+      float* dst = &sums_[4 * (size_t(iy) * width_ + ix)];
+      for (int c = 0; c < 4; ++c) dst[c] += src[c];
+    }
+  }
+}
+
+std::vector<float> Film::Resolve() const {
+  std::vector<float> rgb;
+  ReserveHugePages(rgb, 3 * size_t(width_) * height_);
+  rgb.assign(3 * size_t(width_) * height_, 0.0f);
+  for (size_t i = 0; i < size_t(width_) * height_; ++i) {
+    const float w = sums_[4 * i + 3];
+    if (w != 0)
+      for (int c = 0; c < 3; ++c) rgb[3 * i + c] = sums_[4 * i + c] / w;
+  }
+  return rgb;
+}
+
+}  // namespace lanes

@@ -1,0 +1,44 @@
+#pragma once
+// The whole image: tile blocks are merged into it in a fixed order for determinism.
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "render/camera/image_block.h"
+
+namespace lanes {
+
+/// Upper bound on the bytes a render of a width x height image holds for the image itself:
+/// the film's sums, the tile blocks waiting to merge in order (at worst all of them, with the
+/// widest filter border), the resolved RGB, and the PNG encoder's 8-bit copy.
+uint64_t RenderImageBytes(int width, int height);
+
+/// Float RGB film. Blocks may finish in any order on any thread; MergeInOrder adds them in
+/// their index order, so floating-point sums (and the image) do not depend on scheduling.
+class Film {
+ public:
+  Film(int width, int height, int block_count);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  /// Hands over block `index`; it and any later blocks already handed over are merged once
+  /// every block before them has been.
+  void MergeInOrder(int index, std::unique_ptr<ImageBlock> block);
+
+  /// The normalised image, RGB interleaved, row-major, top row first (Σ w·L / Σ w; 0 where Σ w = 0).
+  std::vector<float> Resolve() const;
+
+ private:
+  void Accumulate(const ImageBlock& block);
+
+  int width_, height_;
+  std::vector<float> sums_;  // r, g, b, weight per pixel
+  std::mutex mutex_;
+  std::vector<std::unique_ptr<ImageBlock>> pending_;
+  int next_ = 0;
+};
+
+}  // namespace lanes

@@ -1,0 +1,30 @@
+#pragma once
+// Render passes for denoisers (--aov albedo,normal,depth): what the camera ray first hits,
+// filtered through the same reconstruction filter as the image so they line up with it.
+//  albedo: the BSDF's albedo colour (Bsdf::Albedo), 0 where the ray escapes;
+//  normal: the world-space unit shading normal, 0 where the ray escapes;
+//  depth:  the distance along the camera ray, 0 where the ray escapes.
+
+#include <span>
+#include <string>
+
+#include "core/ray_batch.h"
+#include "core/vec.h"
+
+namespace lanes {
+
+struct Scene;
+
+struct AovRequest {
+  bool albedo = false, normal = false, depth = false;
+  bool any() const { return albedo || normal || depth; }
+};
+
+/// Parses a comma list of albedo, normal, depth. False (and *error says why) otherwise.
+bool ParseAovList(const std::string& text, AovRequest* out, std::string* error);
+
+/// The passes of each camera ray; `hits` is scratch space for a closest-hit trace of them.
+void ComputeAovs(const Scene& scene, const RayBatch& camera_rays, HitBatch* hits, std::span<Vec3> albedo,
+                 std::span<Vec3> normal, std::span<Vec3> depth);
+
+}  // namespace lanes

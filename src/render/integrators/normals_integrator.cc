@@ -1,0 +1,25 @@
+// `normals`: the absolute shading normal as a colour, black on a miss.
+#include "render/integrators/integrator.h"
+#include "render/assembly/scene.h"
+
+namespace lanes {
+namespace {
+
+class NormalsIntegrator final : public Integrator {
+ public:
+  const char* name() const override { return "normals"; }
+  uint64_t Li(const Scene& scene, const RayBatch& rays, std::span<Pcg32>, TraceScratch& scratch,
+              std::span<Vec3> radiance) const override {
+    scene.accel->Intersect(rays, &scratch.hits);
+    const HitBatch& h = scratch.hits;
+    for (size_t i = 0; i < rays.size(); ++i)
+      radiance[i] = h.prim[i] == kInvalidPrim ? Vec3(0.0f) : Abs(scene.ShadingNormal(h.prim[i], h.u[i], h.v[i]));
+    return rays.size();
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> MakeNormalsIntegrator() { return std::make_unique<NormalsIntegrator>(); }
+
+}  // namespace lanes

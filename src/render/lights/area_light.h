@@ -1,0 +1,48 @@
+#pragma once
+// An emissive triangle mesh (Nori's AreaLight): constant radiance leaving the side its shading
+// normal faces, sampled uniformly by area.
+
+#include <vector>
+
+#include "core/vec.h"
+#include "render/lights/emitter.h"
+#include "core/piecewise_constant_1d.h"
+
+namespace lanes {
+
+/// One area emitter with its own copy of the mesh's triangles. Densities here are for this
+/// light alone; LightSet folds in the selection probability.
+class AreaLight {
+ public:
+  /// Copies mesh's triangles (and vertex normals when it has them). Throws Error at
+  /// desc.location when the mesh has no area to emit from.
+  AreaLight(const EmitterDesc& desc, const MeshSoA& mesh);
+
+  /// A point chosen uniformly by area, seen from ref_p: value = radiance toward ref_p / pdf,
+  /// pdf in solid angle at ref_p. A zero sample when the point is seen edge-on or is ref_p.
+  LightSample Sample(Vec3 ref_p, Vec2 u) const;
+  /// The solid-angle density Sample gives p_light (unit shading normal n_light) from ref_p.
+  float Pdf(Vec3 ref_p, Vec3 p_light, Vec3 n_light) const;
+  /// Radiance toward to_viewer from a point with unit shading normal n: zero from the back.
+  Vec3 Radiance(Vec3 n, Vec3 to_viewer) const { return Dot(n, to_viewer) > 0.0f ? radiance_ : Vec3(0.0f); }
+  /// A photon: a uniform point and a cosine-weighted direction about its normal, carrying
+  /// L·π·A (the light's whole flux, since each photon stands for all of it).
+  PhotonSample SamplePhoton(Vec2 u_position, Vec2 u_direction) const;
+
+  /// Total surface area of the mesh.
+  double area() const { return area_; }
+
+ private:
+  struct SurfacePoint {
+    Vec3 p, n;  // position and unit shading normal
+  };
+  SurfacePoint SamplePoint(Vec2 u) const;
+
+  Vec3 radiance_;
+  std::vector<Vec3> p0_, p1_, p2_;  // triangle corners
+  std::vector<Vec3> n0_, n1_, n2_;  // corner normals; empty when the mesh has none
+  PiecewiseConstant1D by_area_;     // triangle selection proportional to area
+  double area_ = 0.0;
+};
+
+}  // namespace lanes
