@@ -3,6 +3,7 @@
 #   make test       same set-up, then runs every test
 #   make test-asan  every test again, built with clang, ASan + UBSan, into build-asan/
 #   make fuzz       each libFuzzer target for FUZZ_SECONDS (60) from the seed corpus in fuzz/
+#   make perf-report  measures on this machine and writes docs/performance.md (quiet machine!)
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 PACKAGES := cmake g++ make pkg-config libtbb-dev libhwy-dev libopenexr-dev \
@@ -21,6 +22,10 @@ FUZZ_TARGETS := scene_xml obj ray_files
 SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1:allocator_may_return_null=1 \
                  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 
+# Debian's interpreter, which has python3-matplotlib; a pyenv or venv python3 on PATH may not.
+PYTHON ?= /usr/bin/python3
+
+.PHONY: perf-report
 .PHONY: all deps deps-fuzz install-packages configure build render test bench clean configure-asan build-asan test-asan fuzz
 
 all: build
@@ -56,6 +61,9 @@ test: build
 
 bench: build
 	./$(BUILD_DIR)/lanes_bench
+
+perf-report: build
+	$(PYTHON) tools/perf_report.py --build $(BUILD_DIR)
 
 # One clang build serves both: the test suite under ASan + UBSan and the fuzz targets.
 # -O1 with line tables: a fraction of -O2's compile time, readable sanitizer stacks.

@@ -44,9 +44,8 @@ HWY_INLINE auto AtMost(V a, V b) { return hn::Not(hn::Gt(a, b)); }
 
 // The filter's knots, ReconstructionFilter::EvalTabulated's table: in registers on targets of
 // 8 lanes or more (2 or 4 vectors per row, a lookup and a blend each), gathered from memory
-// on narrower ones. A sample needs ten weights, and on these AMD EPYC machines gathering them
-// from the former 1024-cell table took about 40% of the splat's time (measured by putting
-// constants in their place).
+// on narrower ones. A sample needs ten weights, and gathering them from a large table in
+// memory was a large share of the splat's time (seen by putting constants in their place).
 template <class D>
 class FilterKnots {
  public:
@@ -67,8 +66,8 @@ class FilterKnots {
   template <class VI>
   HWY_INLINE void Lookup(D d, VI cell, hn::Vec<D>* base, hn::Vec<D>* slope) const {
 #if HWY_TARGET == HWY_AVX3
-    // AVX-512 looks up 32 cells in one instruction (vpermt2ps), not two lookups and a blend:
-    // +5% on Splat/gaussian/tile. Debian 12's Highway 1.0.3 has no TwoTablesLookupLanes.
+    // AVX-512 looks up 32 cells in one instruction (vpermt2ps), not two lookups and a blend
+    // (Splat/gaussian/tile measures it). Debian 12's Highway 1.0.3 has no TwoTablesLookupLanes.
     if constexpr (kLanes == 16 && kChunks == 2) {
       *base = hn::Vec<D>{_mm512_permutex2var_ps(base_[0].raw, cell.raw, base_[1].raw)};
       *slope = hn::Vec<D>{_mm512_permutex2var_ps(slope_[0].raw, cell.raw, slope_[1].raw)};
@@ -133,7 +132,7 @@ struct PixelBlockShape {
   static constexpr int kFullVectors = kPixelTail ? kVectors - 1 : kVectors;
   /// Whether the block's sums fit the vector registers (32 on AVX-512, else 16). AVX2's 15
   /// sums at radius 2 leave too few for the weights, which then spill, and still beat the
-  /// per-sample path (57 against 52 M samples/s); SSE4's 25 do not (28 against 33).
+  /// per-sample path; SSE4's 25 do not (Splat/gaussian/tile per target).
   static constexpr bool kFitsRegisters =
       kPixelsPerVector > 0 && kW * kVectors < (kLanes >= 16 ? 32 : 16);
 };
@@ -177,9 +176,8 @@ void StorePixelColumn(D d, hn::Vec<D> v, float* p, size_t stride);
 // one-pixel tail's [sample]; row weights are [row][sample], and records of 4 rows too.
 //
 // A one-pixel tail column goes in vectors of whole rows' tail pixels (rows 0-3 on AVX-512),
-// the rows left over in 4-lane vectors: radius 2 on AVX-512 then takes 32 instructions and
-// 13 multiplies a sample, against 44 and 15 with a 4-lane tail on every row (Splat/gaussian/
-// tile: 141 against 130 M samples/s) and 44 and 20 with whole vectors there.
+// the rows left over in 4-lane vectors: fewer instructions and multiplies a sample than a
+// 4-lane tail on every row, or whole vectors there.
 template <class D, int kW>
 HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const float* column_weights,
                                     const float* tail_weights, const float* row_weights,
@@ -263,8 +261,8 @@ HWY_INLINE void SplatRunInRegisters(D d, float* at, size_t row_floats, const flo
 // from its first pixel on. Vectors start at the footprint's first pixel, not at an aligned
 // one: on AVX-512 a radius-2 row is then one vector instead of two. The next sample's
 // footprint often overlaps a row just stored without coinciding with it, which costs a
-// store-forwarding stall; on the dragon's batches that was still the cheaper of the
-// two: 13 against 22 ns a sample. The block in registers avoids both.
+// store-forwarding stall; on the renderer's batches that was still the cheaper of the
+// two. The block in registers avoids both.
 template <int kW>
 void SplatGroups(const SplatTarget& t, const Vec2* positions, const Vec3* radiance, size_t count) {
   static_assert(sizeof(Vec2) == 2 * sizeof(float) && sizeof(Vec3) == 3 * sizeof(float),

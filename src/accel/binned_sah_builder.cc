@@ -28,7 +28,7 @@ constexpr uint32_t kParallelGrain = 16 * 1024;
 // How far ahead the loops that reach boxes and centroids through the index array prefetch
 // them: enough primitives to cover a cache miss. Binning prefetches only for nodes above
 // kPrefetchFrom primitives: smaller ones are mostly in cache from their parent's binning,
-// and the extra index load and prefetches cost more than they save (3% of the build).
+// and the extra index load and prefetches cost more than they save.
 constexpr uint32_t kPrefetchAhead = 16;
 constexpr uint32_t kPrefetchFrom = 16 * 1024;
 // Independent bin arrays the binning loop spreads primitives over, and the node size from

@@ -56,8 +56,8 @@ static_assert(sizeof(Bvh2Node) == 32, "Bvh2Node must stay half a cache line");
 
 /// Allocator for the large arrays of a tree and of its build. Two things make builds slow that
 /// have nothing to do with the SAH: zero-filling arrays that a parallel loop overwrites anyway,
-/// and 4 KiB page faults on first touch (about 10 us each on the virtual machines this is
-/// measured on, i.e. 160 ms per 64 MiB). So elements are default-initialised (no zero fill for
+/// and 4 KiB page faults on first touch (expensive on virtual machines, where each fault
+/// exits to the hypervisor). So elements are default-initialised (no zero fill for
 /// trivial types) and blocks of 1 MiB and more are 2 MiB-aligned and advised for transparent
 /// huge pages, as Embree's os_malloc does.
 template <typename T>
