@@ -17,10 +17,14 @@
 #include <type_traits>
 #include <utility>
 
+#include "accel/bvh2_pool_internal.h"
+#include "accel/sah_bins_internal.h"
 #include "core/error.h"
 
 namespace lanes {
 namespace {
+
+using namespace sah_detail;
 
 // Chunk size for the flat parallel loops (setup, binning): big enough that a chunk's
 // work dwarfs the task overhead, small enough to balance two to sixteen threads.
@@ -35,13 +39,6 @@ constexpr uint32_t kPrefetchFrom = 16 * 1024;
 // which that pays for clearing and merging the extra arrays.
 constexpr int kBinCopies = 4;
 constexpr uint32_t kBinCopiesFrom = 128;
-// Subtrees with more nodes than this are compacted as parallel tasks.
-constexpr uint32_t kCompactTaskNodes = 8 * 1024;
-// While building, an interior node above the task threshold has this flag as its count and
-// the index of its TaskLink as its offset. The serial blocks below are dense and depth-first
-// (interior nodes: count 0, offset the right child's pool slot; leaves: their primitive
-// count), and Compact() only shifts their offsets.
-constexpr uint32_t kInteriorFlag = 0x80000000u;
 
 // Levels a subtree of n primitives needs at least before leaves fit max_leaf: the depth
 // guard below keeps this many levels in reserve.
@@ -61,173 +58,6 @@ decltype(auto) WithAxis(int axis, F&& f) {
       return f(std::integral_constant<int, 1>{});
     default:
       return f(std::integral_constant<int, 2>{});
-  }
-}
-
-// Four float lanes as a GCC/Clang vector extension: one SSE (or NEON) register, without
-// intrinsics or per-target code. Lanes 0-2 hold x, y, z; lane 3 holds whatever the load put
-// there and is never read. Box arithmetic in the hot loops is one min and one max per box.
-typedef float F4 __attribute__((vector_size(16)));
-typedef double D2 __attribute__((vector_size(16)));
-
-// Same NaN behaviour as minps/maxps, which is what GCC and Clang turn these into.
-inline F4 Min4(F4 a, F4 b) { return a < b ? a : b; }
-inline F4 Max4(F4 a, F4 b) { return a > b ? a : b; }
-
-static_assert(BinnedSahConfig::kMaxBins <= 256, "bins are noted in a byte");
-static_assert(sizeof(BBox) == 24 && offsetof(BBox, max) == 12, "BBox must be 6 packed floats");
-static_assert(sizeof(Vec3) == 12, "Vec3 must be 3 packed floats");
-
-// (min.x, min.y, min.z, max.x): the first 16 of the box's 24 bytes.
-inline F4 LoadLo(const BBox& b) {
-  F4 r;
-  std::memcpy(&r, &b, 16);
-  return r;
-}
-// (max.x, max.y, max.z, min.z): the last 16 bytes, rotated.
-inline F4 LoadHi(const BBox& b) {
-  F4 r;
-  std::memcpy(&r, reinterpret_cast<const char*>(&b) + 8, 16);
-  return __builtin_shufflevector(r, r, 1, 2, 3, 0);
-}
-// (x, y, z, 0) without reading past the 12 bytes (the last centroid ends its array).
-inline F4 LoadVec3(const Vec3& v) {
-  double xy;
-  std::memcpy(&xy, &v, 8);
-  F4 r = reinterpret_cast<F4>(D2{xy, 0.0});
-  r[2] = v.z;
-  return r;
-}
-
-constexpr float kInf = std::numeric_limits<float>::infinity();
-
-// An axis-aligned box in two registers; empty when lo > hi.
-struct Box4 {
-  F4 lo, hi;
-
-  static Box4 Empty() { return {F4{kInf, kInf, kInf, kInf}, F4{-kInf, -kInf, -kInf, -kInf}}; }
-  void Extend(const Box4& o) {
-    lo = Min4(lo, o.lo);
-    hi = Max4(hi, o.hi);
-  }
-  void Extend(F4 p) {
-    lo = Min4(lo, p);
-    hi = Max4(hi, p);
-  }
-  BBox ToBBox() const { return {{lo[0], lo[1], lo[2]}, {hi[0], hi[1], hi[2]}}; }
-  int LongestAxis() const {
-    const F4 e = hi - lo;
-    return (e[0] >= e[1] && e[0] >= e[2]) ? 0 : (e[1] >= e[2] ? 1 : 2);
-  }
-  // In double: the SAH multiplies areas by primitive counts, which overflows float for
-  // coordinates near 1e30 long before the areas themselves do.
-  double HalfArea() const {
-    if (lo[0] > hi[0] || lo[1] > hi[1] || lo[2] > hi[2]) return 0.0;
-    const double ex = double(hi[0]) - lo[0], ey = double(hi[1]) - lo[1], ez = double(hi[2]) - lo[2];
-    return ex * ey + ey * ez + ez * ex;
-  }
-};
-
-// Maps a centroid coordinate to its bin. Binning and partitioning both go through here, so a
-// primitive is counted in the same bin that later decides its side.
-struct BinMapping {
-  int axis = 0;
-  float origin = 0.0f;
-  float scale = 0.0f;
-  int last = 0;  // bin_count - 1
-
-  int operator()(float c) const {
-    // c >= origin, so the product is in [0, bin_count * (1 + eps)] and never NaN.
-    const int b = static_cast<int>((c - origin) * scale);
-    return b < last ? b : last;
-  }
-};
-
-// One bin: the union of its primitives' boxes, the bounds of their centroids (which become
-// the children's centroid bounds, so partitioning only moves indices) and a count.
-// Trivially constructible, so a node's bin array costs nothing until the bins in use are
-// cleared: clearing all kMaxBins per node was a large share of the build for the many small
-// nodes near the leaves.
-struct Bin {
-  Box4 box;
-  Box4 centroid;
-  uint32_t count;
-
-  void Clear() {
-    box = Box4::Empty();
-    centroid = Box4::Empty();
-    count = 0;
-  }
-  void Add(const BBox& b, F4 c) {
-    box.lo = Min4(box.lo, LoadLo(b));
-    box.hi = Max4(box.hi, LoadHi(b));
-    centroid.Extend(c);
-    ++count;
-  }
-  void Merge(const Bin& o) {
-    box.Extend(o.box);
-    centroid.Extend(o.centroid);
-    count += o.count;
-  }
-};
-
-struct BinSet {
-  int size;
-  Bin bins[BinnedSahConfig::kMaxBins];
-
-  explicit BinSet(int n) : size(n) {
-    for (int i = 0; i < n; ++i) bins[i].Clear();
-  }
-};
-
-struct SahSplit {
-  int bin = -1;                                           // primitives in bins [0, bin] go left
-  double cost = std::numeric_limits<double>::infinity();  // sum of area * count, both sides
-  Bin left, right;
-};
-
-struct SubtreeInfo {
-  uint32_t nodes = 0;
-  int depth = 0;
-};
-
-// A finished subtree of the task levels: where its root landed in the pool.
-struct PlacedSubtree {
-  uint32_t slot = 0;
-  SubtreeInfo info;
-};
-
-// The children of an interior node of the task levels, which land in the pool wherever their
-// builds asked for slots.
-struct TaskLink {
-  uint32_t left_slot, right_slot;
-  uint32_t left_nodes;
-};
-
-// What a node's build needs to know about its primitives.
-struct Bounds2 {
-  Box4 box;       // union of the primitive boxes
-  Box4 centroid;  // bounds of the centroids
-
-  static Bounds2 Empty() { return {Box4::Empty(), Box4::Empty()}; }
-  void Add(const BBox& b, const Vec3& c) {
-    box.lo = Min4(box.lo, LoadLo(b));
-    box.hi = Max4(box.hi, LoadHi(b));
-    centroid.Extend(LoadVec3(c));
-  }
-  void Merge(const Bounds2& o) {
-    box.Extend(o.box);
-    centroid.Extend(o.centroid);
-  }
-};
-
-// Copies a dense depth-first block of `count` nodes from `src` to `dst`, whose first node
-// lies `shift` slots after `src`'s: interior nodes' right-child offsets move with it.
-void MoveBlock(const Bvh2Node* src, uint32_t count, uint32_t shift, Bvh2Node* dst) {
-  for (uint32_t k = 0; k < count; ++k) {
-    Bvh2Node d = src[k];
-    if (d.count == 0) d.offset += shift;  // modulo 2^32, like the sums it is added to
-    dst[k] = d;
   }
 }
 
@@ -537,37 +367,6 @@ class Builder {
   tbb::concurrent_vector<TaskLink> links_;
   tbb::enumerable_thread_specific<TreeVector<Bvh2Node>> scratch_;
 };
-
-// Copies the pool into a dense depth-first array: task-level nodes are followed through
-// their links, and each serial block (already depth-first) is copied whole with its offsets
-// renumbered.
-void Compact(const Bvh2Node* pool, const tbb::concurrent_vector<TaskLink>& links, Bvh2Node* dense,
-             uint32_t slot, uint32_t dst, uint32_t subtree_nodes) {
-  while (true) {
-    Bvh2Node node = pool[slot];
-    if (node.count != kInteriorFlag) {
-      MoveBlock(pool + slot, subtree_nodes, dst - slot, dense + dst);
-      return;
-    }
-    const TaskLink link = links[node.offset];
-    const uint32_t right_dst = dst + 1 + link.left_nodes;
-    const uint32_t right_nodes = subtree_nodes - 1 - link.left_nodes;
-    node.offset = right_dst;
-    node.count = 0;
-    dense[dst] = node;
-    if (subtree_nodes > kCompactTaskNodes) {
-      tbb::task_group group;
-      group.run([=, &links] { Compact(pool, links, dense, link.left_slot, dst + 1, link.left_nodes); });
-      Compact(pool, links, dense, link.right_slot, right_dst, right_nodes);
-      group.wait();
-      return;
-    }
-    Compact(pool, links, dense, link.left_slot, dst + 1, link.left_nodes);
-    slot = link.right_slot;
-    dst = right_dst;
-    subtree_nodes = right_nodes;
-  }
-}
 
 }  // namespace
 
