@@ -40,8 +40,8 @@ RunningStats SampleScene(const Scene& scene, uint64_t sample_count, uint64_t see
       rngs.push_back(rng);
     }
     std::vector<Vec3> radiance(n);
-    TraceScratch scratch;
-    scene.integrator->Li(scene, rays, rngs, scratch, radiance);
+    const std::unique_ptr<IntegratorScratch> scratch = scene.integrator->NewScratch();
+    scene.integrator->Li(scene, rays, rngs, *scratch, radiance);
     for (const Vec3& l : radiance) per_chunk[c].Add(Luminance(l));
   });
   RunningStats total;

@@ -38,7 +38,7 @@ struct TileWorkspace {
   std::vector<uint64_t> pixel_state, pixel_index;  ///< per pixel of a batch
   std::vector<float> pixel_x, pixel_y;
   HitBatch aov_hits;
-  TraceScratch scratch;
+  std::unique_ptr<IntegratorScratch> scratch;  ///< the integrator's own buffers, made on first use
 };
 
 /// A pass gives every pixel of a tile up to this many more samples.
@@ -47,8 +47,8 @@ constexpr int kSamplesPerPass = 32;
 /// Renders one tile's samples in batches of about batch_samples and splats them into its
 /// blocks. Pass by pass, each pass giving every pixel up to kSamplesPerPass more samples; in
 /// a batch each pixel's samples are consecutive, so a packet's camera rays come from one
-/// pixel and its frustum is narrow (primary rays: 1.2 s -> 0.8 s of CPU on the dragon, against
-/// batches of four samples of many pixels). After the first pass a cancel stops
+/// pixel and its frustum is narrow (primary rays trace markedly faster than in batches of a
+/// few samples of many pixels). After the first pass a cancel stops
 /// it between batches (a high-spp tile can take long), setting *complete to false; the
 /// blocks then hold fewer samples for some pixels, which the film's weight normalisation
 /// turns into a noisier but unbiased estimate, and no pixel is left without samples.
@@ -66,7 +66,8 @@ uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, i
   std::vector<Vec3>&albedo = workspace.albedo, &normal = workspace.normal, &depth = workspace.depth;
   std::vector<uint64_t>& sample_mix = workspace.sample_mix;
   HitBatch& aov_hits = workspace.aov_hits;
-  TraceScratch& scratch = workspace.scratch;
+  if (!workspace.scratch) workspace.scratch = scene.integrator->NewScratch();
+  IntegratorScratch& scratch = *workspace.scratch;
   uint64_t traced = 0;
   *complete = true;
   // Passes cover samples [s0, s1) of every pixel, batches pixel ranges [p0, p1) of a pass.

@@ -2,7 +2,6 @@
 // Integrators compute radiance for a batch of camera rays at once (a small wavefront):
 // they trace the whole batch, shade it in SoA, and send shadow rays as one batch.
 
-#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -12,22 +11,17 @@
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/vec.h"
-#include "render/integrators/path_state.h"
 
 namespace lanes {
 
 struct Scene;
 class PropertyList;
 
-/// Reusable per-thread buffers, so batches do not allocate.
-struct TraceScratch {
-  HitBatch hits;
-  RayBatch shadow_rays;
-  std::vector<uint8_t> occluded;
-  std::vector<uint32_t> shadow_owner;  ///< which camera ray each shadow ray belongs to
-  std::vector<Vec3> pending;           ///< per camera ray: radiance if its shadow ray is clear
-  std::vector<Vec3> shadow_value;      ///< per shadow ray: what it adds if clear (path tracers)
-  PathState paths, next_paths;         ///< the wavefront of the path tracers
+/// A thread's reusable buffers for one integrator, so its batches do not allocate. Each
+/// integrator has its own kind (IntegratorWith), made by its NewScratch.
+class IntegratorScratch {
+ public:
+  virtual ~IntegratorScratch() = default;
 };
 
 class Integrator {
@@ -37,10 +31,37 @@ class Integrator {
   virtual const char* name() const = 0;
   /// Work that needs the built scene (the photon map); Scene::BuildAccel calls it last.
   virtual void Preprocess(const Scene& scene) { (void)scene; }
-  /// radiance[i] = Li for camera ray i; rngs[i] is that sample's own generator.
-  /// Returns the number of rays traced (camera rays included).
+  /// Empty buffers of the kind Li needs; one per thread, kept from batch to batch.
+  virtual std::unique_ptr<IntegratorScratch> NewScratch() const = 0;
+  /// radiance[i] = Li for camera ray i; rngs[i] is that sample's own generator. scratch
+  /// comes from this integrator's NewScratch. Returns the number of rays traced (camera
+  /// rays included).
   virtual uint64_t Li(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs,
-                      TraceScratch& scratch, std::span<Vec3> radiance) const = 0;
+                      IntegratorScratch& scratch, std::span<Vec3> radiance) const = 0;
+};
+
+/// An integrator whose buffers are a Buffers (default-constructible): it implements
+/// Radiance with them, and NewScratch and Li follow.
+template <typename Buffers>
+class IntegratorWith : public Integrator {
+ public:
+  std::unique_ptr<IntegratorScratch> NewScratch() const final { return std::make_unique<Holder>(); }
+  uint64_t Li(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs, IntegratorScratch& scratch,
+              std::span<Vec3> radiance) const final {
+    Holder* holder = dynamic_cast<Holder*>(&scratch);
+    LANES_CHECK(holder && "scratch from another kind of integrator");
+    return Radiance(scene, rays, rngs, holder->buffers, radiance);
+  }
+
+ protected:
+  /// Li with this integrator's own buffers.
+  virtual uint64_t Radiance(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs, Buffers& buffers,
+                            std::span<Vec3> radiance) const = 0;
+
+ private:
+  struct Holder final : IntegratorScratch {
+    Buffers buffers;
+  };
 };
 
 /// The integrator of Nori type `type`, configured from props; throws Error for an unknown

@@ -5,13 +5,20 @@
 namespace lanes {
 namespace {
 
-class NormalsIntegrator final : public Integrator {
+/// Its one buffer: the camera rays' hits.
+struct NormalsBuffers {
+  HitBatch hits;
+};
+
+class NormalsIntegrator final : public IntegratorWith<NormalsBuffers> {
  public:
   const char* name() const override { return "normals"; }
-  uint64_t Li(const Scene& scene, const RayBatch& rays, std::span<Pcg32>, TraceScratch& scratch,
-              std::span<Vec3> radiance) const override {
-    scene.accel->Intersect(rays, &scratch.hits);
-    const HitBatch& h = scratch.hits;
+
+ protected:
+  uint64_t Radiance(const Scene& scene, const RayBatch& rays, std::span<Pcg32>, NormalsBuffers& buffers,
+                    std::span<Vec3> radiance) const override {
+    scene.accel->Intersect(rays, &buffers.hits);
+    const HitBatch& h = buffers.hits;
     for (size_t i = 0; i < rays.size(); ++i)
       radiance[i] = h.prim[i] == kInvalidPrim ? Vec3(0.0f) : Abs(scene.ShadingNormal(h.prim[i], h.u[i], h.v[i]));
     return rays.size();

@@ -13,9 +13,11 @@
 #include "core/frame.h"
 #include "core/log.h"
 #include "core/rng.h"
+#include "render/assembly/scene.h"
 #include "render/integrators/integrator.h"
 #include "render/integrators/photon_map.h"
-#include "render/assembly/scene.h"
+#include "render/integrators/spawn_ray.h"
+#include "render/integrators/work_queues.h"
 #include "scene/property_list.h"
 
 namespace lanes {
@@ -76,7 +78,7 @@ std::vector<Photon> TraceChunk(const Scene& scene, uint64_t chunk) {
       if (IsBlack(next_power) || !IsFinite(next_power)) continue;
       power[j] = next_power;
       const Vec3 wo = frame.ToWorld(bs.wo);
-      next_rays.Set(live++, Ray{OffsetRayOrigin(sp, wo, scene.scale()), wo, 0.0f, kInfinity});
+      next_rays.Set(live++, SpawnRay(sp, wo, scene.scale()));
       next_slot.push_back(j);
     }
     next_rays.Resize(live);
@@ -86,7 +88,13 @@ std::vector<Photon> TraceChunk(const Scene& scene, uint64_t chunk) {
   return stored;
 }
 
-class PhotonMapper final : public Integrator {
+/// A thread's buffers for the camera paths: they follow delta lobes to a photon lookup.
+struct PhotonMapperBuffers {
+  HitBatch hits;                ///< closest hits of `paths`
+  PathQueue paths, next_paths;  ///< this bounce's paths, and those that continue
+};
+
+class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
  public:
   PhotonMapper(uint64_t photon_count, float radius) : photon_count_(photon_count), requested_radius_(radius) {}
   const char* name() const override { return "photonmapper"; }
@@ -114,33 +122,27 @@ class PhotonMapper final : public Integrator {
     map_ = std::make_unique<PhotonMap>(std::move(all), radius);
   }
 
-  uint64_t Li(const Scene& scene, const RayBatch& camera_rays, std::span<Pcg32> rngs, TraceScratch& scratch,
-              std::span<Vec3> radiance) const override {
+ protected:
+  uint64_t Radiance(const Scene& scene, const RayBatch& camera_rays, std::span<Pcg32> rngs, PhotonMapperBuffers& b,
+                    std::span<Vec3> radiance) const override {
     std::fill(radiance.begin(), radiance.end(), Vec3(0.0f));
-    PathState& paths = scratch.paths;
-    paths.Resize(camera_rays.size());
-    paths.rays = camera_rays;  // after Resize, which would drop the batch's coherent-run promise
-    for (size_t i = 0; i < paths.size(); ++i) {
-      paths.throughput[i] = Vec3(1.0f);
-      paths.owner[i] = uint32_t(i);
-    }
+    b.paths.StartCamera(camera_rays);
     const double density_scale = map_ && emitted_ > 0 ? 1.0 / (kPi * double(map_->radius()) * map_->radius() * double(emitted_)) : 0.0;
     uint64_t traced = 0;
-    for (int depth = 0; paths.size() > 0; ++depth) {
-      const PathState& cur = scratch.paths;
-      PathState& next = scratch.next_paths;
-      scene.accel->Intersect(cur.rays, &scratch.hits);
+    for (int depth = 0; b.paths.size() > 0; ++depth) {
+      const PathQueue& cur = b.paths;
+      PathQueue& next = b.next_paths;
+      scene.accel->Intersect(cur.rays, &b.hits);
       traced += cur.size();
-      next.Resize(cur.size());
-      size_t next_count = 0;
+      next.Reset(cur.size());
       for (size_t k = 0; k < cur.size(); ++k) {
         const uint32_t owner = cur.owner[k];
-        const Vec3 dir(cur.rays.dx[k], cur.rays.dy[k], cur.rays.dz[k]);
+        const Vec3 dir = cur.rays.Get(k).direction;
         Vec3 add(0.0f);
-        if (scratch.hits.prim[k] == kInvalidPrim) {
+        if (b.hits.prim[k] == kInvalidPrim) {
           add = scene.lights.Background(dir);
         } else {
-          const SurfacePoint sp = scene.Surface(scratch.hits.prim[k], scratch.hits.u[k], scratch.hits.v[k]);
+          const SurfacePoint sp = scene.Surface(b.hits.prim[k], b.hits.u[k], b.hits.v[k]);
           add = scene.lights.AreaRadiance(sp.mesh, sp.ns, -dir);
           const Bsdf& bsdf = scene.bsdfs[sp.mesh];
           const Frame frame(sp.ns);
@@ -158,10 +160,11 @@ class PhotonMapper final : public Integrator {
               const bool survives = depth < 3 || rng.NextFloat() < 0.95f;  // Nori's whitted-style roulette
               if (depth >= 3) t = t / 0.95f;
               if (survives && !IsBlack(t) && IsFinite(t)) {
-                const Vec3 wo = frame.ToWorld(bs.wo);
-                next.rays.Set(next_count, Ray{OffsetRayOrigin(sp, wo, scene.scale()), wo, 0.0f, kInfinity});
-                next.throughput[next_count] = t;
-                next.owner[next_count++] = owner;
+                PathItem item;
+                item.ray = SpawnRay(sp, frame.ToWorld(bs.wo), scene.scale());
+                item.throughput = t;
+                item.owner = owner;
+                next.Push(item);
               }
             }
           }
@@ -169,8 +172,8 @@ class PhotonMapper final : public Integrator {
         const Vec3 c = cur.throughput[k] * add;
         if (IsFinite(c)) radiance[owner] = radiance[owner] + c;
       }
-      next.Resize(next_count);
-      std::swap(scratch.paths, scratch.next_paths);
+      next.Close();
+      std::swap(b.paths, b.next_paths);
     }
     return traced;
   }

@@ -2,24 +2,30 @@
 #include <algorithm>
 #include <cmath>
 
-#include "render/integrators/integrator.h"
 #include "render/assembly/scene.h"
-#include "render/integrators/shadow_batch.h"
+#include "render/integrators/integrator.h"
+#include "render/integrators/spawn_ray.h"
+#include "render/integrators/work_queues.h"
 
 namespace lanes {
 namespace {
 
-class SimpleIntegrator final : public Integrator {
+/// A thread's buffers: the camera rays' hits and their shadow rays toward the light.
+struct SimpleBuffers {
+  HitBatch hits;
+  ShadowQueue shadow;
+};
+
+class SimpleIntegrator final : public IntegratorWith<SimpleBuffers> {
  public:
   SimpleIntegrator(Vec3 position, Vec3 energy) : position_(position), energy_(energy) {}
   const char* name() const override { return "simple"; }
 
-  uint64_t Li(const Scene& scene, const RayBatch& rays, std::span<Pcg32>, TraceScratch& s,
-              std::span<Vec3> radiance) const override {
+ protected:
+  uint64_t Radiance(const Scene& scene, const RayBatch& rays, std::span<Pcg32>, SimpleBuffers& s,
+                    std::span<Vec3> radiance) const override {
     scene.accel->Intersect(rays, &s.hits);
-    BeginShadowBatch(s, rays.size());
-    s.pending.resize(rays.size());
-    size_t count = 0;
+    s.shadow.Reset(rays.size());
     for (size_t i = 0; i < rays.size(); ++i) {
       radiance[i] = Vec3(0.0f);
       if (s.hits.prim[i] == kInvalidPrim) continue;
@@ -30,16 +36,15 @@ class SimpleIntegrator final : public Integrator {
       to_light = to_light / dist;
       const float cos_theta = std::max(0.0f, Dot(sp.ns, to_light));
       if (!(cos_theta > 0) || !(dist2 > 0)) continue;
-      s.pending[i] = energy_ * (cos_theta / (4.0f * kPi * kPi * dist2));
-      const Vec3 origin = OffsetRayOrigin(sp, to_light, scene.scale());
-      const float length = Length(position_ - origin);
-      s.shadow_rays.Set(count, Ray{origin, to_light, 0.0f, length * (1.0f - 1e-4f)});
-      s.shadow_owner[count++] = uint32_t(i);
+      // Along to_light from the offset origin, up to just short of the light's distance from it.
+      Ray ray = SpawnRay(sp, to_light, scene.scale());
+      ray.tfar = ShadowRayEnd(Length(position_ - ray.origin));
+      s.shadow.Push(ray, uint32_t(i), energy_ * (cos_theta / (4.0f * kPi * kPi * dist2)));
     }
-    TraceShadowBatch(scene, s, count);
-    for (size_t k = 0; k < count; ++k)
-      if (!s.occluded[k]) radiance[s.shadow_owner[k]] = s.pending[s.shadow_owner[k]];
-    return rays.size() + count;
+    TraceShadowRays(scene, &s.shadow);
+    for (size_t k = 0; k < s.shadow.size(); ++k)
+      if (!s.shadow.occluded[k]) radiance[s.shadow.owner[k]] = s.shadow.value[k];
+    return rays.size() + s.shadow.size();
   }
 
  private:

@@ -5,24 +5,31 @@
 
 #include "core/frame.h"
 #include "core/warp.h"
-#include "render/integrators/integrator.h"
 #include "render/assembly/scene.h"
-#include "render/integrators/shadow_batch.h"
+#include "render/integrators/integrator.h"
+#include "render/integrators/spawn_ray.h"
+#include "render/integrators/work_queues.h"
 
 namespace lanes {
 namespace {
 
-class VisibilityIntegrator final : public Integrator {
+/// A thread's buffers: the camera rays' hits and one visibility ray per hit.
+struct VisibilityBuffers {
+  HitBatch hits;
+  ShadowQueue shadow;
+};
+
+class VisibilityIntegrator final : public IntegratorWith<VisibilityBuffers> {
  public:
   VisibilityIntegrator(bool cosine_weighted, float length, float miss_value, const char* name)
       : cosine_weighted_(cosine_weighted), length_(length), miss_value_(miss_value), name_(name) {}
   const char* name() const override { return name_; }
 
-  uint64_t Li(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs, TraceScratch& s,
-              std::span<Vec3> radiance) const override {
+ protected:
+  uint64_t Radiance(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs, VisibilityBuffers& s,
+                    std::span<Vec3> radiance) const override {
     scene.accel->Intersect(rays, &s.hits);
-    BeginShadowBatch(s, rays.size());
-    size_t count = 0;
+    s.shadow.Reset(rays.size());
     for (size_t i = 0; i < rays.size(); ++i) {
       if (s.hits.prim[i] == kInvalidPrim) {
         radiance[i] = Vec3(miss_value_);
@@ -32,12 +39,12 @@ class VisibilityIntegrator final : public Integrator {
       const Vec2 u(rngs[i].NextFloat(), rngs[i].NextFloat());
       const Vec3 local = cosine_weighted_ ? SquareToCosineHemisphere(u) : SquareToUniformHemisphere(u);
       const Vec3 dir = Frame(sp.ns).ToWorld(local);
-      s.shadow_rays.Set(count, Ray{OffsetRayOrigin(sp, dir, scene.scale()), dir, 0.0f, length_});
-      s.shadow_owner[count++] = uint32_t(i);
+      s.shadow.Push(SpawnRay(sp, dir, scene.scale(), length_), uint32_t(i), Vec3(1.0f));
     }
-    TraceShadowBatch(scene, s, count);
-    for (size_t k = 0; k < count; ++k) radiance[s.shadow_owner[k]] = Vec3(s.occluded[k] ? 0.0f : 1.0f);
-    return rays.size() + count;
+    TraceShadowRays(scene, &s.shadow);
+    for (size_t k = 0; k < s.shadow.size(); ++k)
+      radiance[s.shadow.owner[k]] = s.shadow.occluded[k] ? Vec3(0.0f) : s.shadow.value[k];
+    return rays.size() + s.shadow.size();
   }
 
  private:
