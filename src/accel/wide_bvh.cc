@@ -7,12 +7,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "accel/bvh_stats.h"
+#include "accel/leaf_packing.h"
 #include "core/error.h"
 #include "simd/traverse_internal.h"
 
@@ -23,18 +24,6 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 static_assert(simd_detail::kWideMaxDepth >= kBvhMaxDepth,
               "a collapsed tree is never deeper than its binary tree");
-
-constexpr uint32_t kNaNBits = 0x7FC00000u;
-
-// A leaf span of `blocks` units with rows of 4 * blocks lanes: NaN corners, padding ids.
-void FillNeverHit(TriBlock* first, uint32_t blocks) {
-  const uint32_t width = blocks * kTriBlockSize;
-  float* data = first->data;
-  for (uint32_t k = 0; k < 10 * width; ++k) {
-    const uint32_t bits = k < uint32_t(kPrimRow) * width ? kNaNBits : kPaddingPrim;
-    std::memcpy(data + k, &bits, sizeof(bits));
-  }
-}
 
 // Fills node.order from the child boxes (the first n slots used): for each octant list p,
 // the unused slots, then the used ones by the box centre's projection on p's diagonal,
@@ -61,94 +50,16 @@ void FillOctantOrders(WideNode<N>* node, int n) {
   }
 }
 
-// Where the collapse reads triangle j of the leaf order: its nine corner coordinates (v0,
-// v1, v2, each x y z) and its global id. Either a LeafTriangles copy...
-class PackedCorners {
- public:
-  explicit PackedCorners(const LeafTriangles& tris) : tris_(tris) {}
-  size_t size() const { return tris_.size(); }
-  void Get(uint32_t j, float corner[9], uint32_t* prim) const {
-    const float c[9] = {tris_.v0x[j], tris_.v0y[j], tris_.v0z[j], tris_.v1x[j], tris_.v1y[j],
-                        tris_.v1z[j], tris_.v2x[j], tris_.v2y[j], tris_.v2z[j]};
-    std::memcpy(corner, c, sizeof(c));
-    *prim = tris_.prim[j];
-  }
-  // Already sequential in leaf order: nothing to fetch ahead.
-  void PrefetchIndices(uint32_t) const {}
-  void PrefetchCorners(uint32_t) const {}
-
- private:
-  const LeafTriangles& tris_;
-};
-
-// ...or the meshes themselves through the tree's primitive order, which saves writing and
-// reading back a leaf-ordered copy of every triangle.
-class MeshCorners {
- public:
-  MeshCorners(std::span<const MeshSoA* const> meshes, std::span<const uint32_t> offsets,
-              std::span<const uint32_t> order)
-      : meshes_(meshes), offsets_(offsets), order_(order) {}
-  size_t size() const { return order_.size(); }
-  void Get(uint32_t j, float corner[9], uint32_t* prim) const {
-    const uint32_t global = order_[j];
-    const size_t k = MeshOf(global);
-    const MeshSoA& mesh = *meshes_[k];
-    const uint32_t local = global - offsets_[k];
-    const uint32_t v[3] = {mesh.i0[local], mesh.i1[local], mesh.i2[local]};
-    for (int c = 0; c < 3; ++c) {
-      corner[3 * c + 0] = mesh.px[v[c]];
-      corner[3 * c + 1] = mesh.py[v[c]];
-      corner[3 * c + 2] = mesh.pz[v[c]];
-    }
-    *prim = global;
-  }
-  // Fetching ahead for Get(j): first the corner indices, later (once those have arrived)
-  // the corners themselves.
-  void PrefetchIndices(uint32_t j) const {
-    const uint32_t global = order_[j];
-    const size_t k = MeshOf(global);
-    const uint32_t local = global - offsets_[k];
-    const MeshSoA& mesh = *meshes_[k];
-    __builtin_prefetch(&mesh.i0[local]);
-    __builtin_prefetch(&mesh.i1[local]);
-    __builtin_prefetch(&mesh.i2[local]);
-  }
-  void PrefetchCorners(uint32_t j) const {
-    const uint32_t global = order_[j];
-    const size_t k = MeshOf(global);
-    const uint32_t local = global - offsets_[k];
-    const MeshSoA& mesh = *meshes_[k];
-    for (const uint32_t v : {mesh.i0[local], mesh.i1[local], mesh.i2[local]}) {
-      __builtin_prefetch(&mesh.px[v]);
-      __builtin_prefetch(&mesh.py[v]);
-      __builtin_prefetch(&mesh.pz[v]);
-    }
-  }
-
- private:
-  // The mesh whose range holds `global`: the last offset <= global (upper_bound skips the
-  // empty meshes that share an offset with the next one).
-  size_t MeshOf(uint32_t global) const {
-    if (meshes_.size() == 1) return 0;
-    return size_t(std::upper_bound(offsets_.begin(), offsets_.end(), global) - offsets_.begin()) -
-           1;
-  }
-
-  std::span<const MeshSoA* const> meshes_;
-  std::span<const uint32_t> offsets_;
-  std::span<const uint32_t> order_;
-};
-
-template <int N, typename Corners>
+template <int N>
 class Collapser {
  public:
-  Collapser(const Bvh2& bvh, const Corners& tris, const CollapseOptions& options)
+  Collapser(const Bvh2& bvh, const CollapseOptions& options, const RangeBoundsFn& range_bounds)
       : bvh_(bvh),
-        tris_(tris),
+        range_bounds_(range_bounds),
         merge_(options.merge_leaf_triangles),
         parallel_cut_(options.parallel_cut_triangles) {}
 
-  void Run(WideBvh* out) {
+  void Run(CollapsedTree* out) {
     if (!bvh_.nodes.empty()) {
       // A wide node takes at least one binary interior node and a wide leaf at least one
       // binary leaf (bar the rare oversized leaves SplitLeaf cuts up), so neither array
@@ -160,30 +71,22 @@ class Collapser {
       cut_split_.assign(bvh_.nodes.size() * N, 0);
       node_split_.assign(bvh_.nodes.size(), 1);
       Cut(0);
-      root_area_ = bvh_.nodes[0].HalfArea();
       if (LeafLike(0)) {
         const Bvh2Node& r = bvh_.nodes[0];
-        root_ = EmitLeaf(first_[0], count_[0], r.lo, r.hi, 0);
+        root_ = EmitLeaf(first_[0], count_[0], r.lo, r.hi);
       } else {
         root_ = NewNode();
-        FillNode(0, root_, 0);
+        FillNode(0, root_);
       }
     }
-    if (max_depth_ > simd_detail::kWideMaxDepth) {
-      throw Error("wide BVH deeper than " + std::to_string(simd_detail::kWideMaxDepth) + " levels");
-    }
-    out->width = N;
-    out->node_count = node_count_;
-    out->node_storage = std::move(node_lines_);  // written in place: no copy
-    FillBlocks(&out->blocks);
-    FillOrders(out);
-    out->root = root_;
-    out->leaf_count = leaf_count_;
-    out->leaf_triangles = leaf_triangles_;
-    out->max_depth = max_depth_;
-    out->sah_cost = root_area_ > 0 && std::isfinite(root_area_) && std::isfinite(cost_)
-                        ? cost_ / root_area_
-                        : 0.0;
+    WideBvh& wide = out->bvh;
+    wide.width = N;
+    wide.node_count = node_count_;
+    wide.node_storage = std::move(node_lines_);  // written in place: no copy
+    FillOrders(&wide);
+    wide.root = root_;
+    out->leaves = std::move(leaves_);
+    out->block_count = block_count_;
   }
 
  private:
@@ -215,8 +118,8 @@ class Collapser {
   // their visits (the leaves are fixed by the merge rule), by dynamic programming up the
   // binary tree: the collapse of Ylitie, Karras, Laine 2017, "Efficient Incoherent Ray
   // Traversal on GPUs Through Compressed Wide BVHs", without their choice of leaves. It
-  // needs about half the wide nodes that opening the largest child first did (the dragon's
-  // BVH16: 8.8k against 19.6k) and traces every ray kind about 9% faster.
+  // needs far fewer wide nodes than opening the largest child first, and every ray kind
+  // traces faster through them.
   //
   // Cut(b) returns at_most[k - 1], the least area of wide nodes in which subtree b reaches
   // its parent as at most k children, and records how in cut_split_[b * N + k - 1]: 0 for
@@ -292,17 +195,16 @@ class Collapser {
     return bvh_.nodes[b].IsLeaf() || (count_[b] <= merge_ && contiguous_[b]);
   }
 
-  // Fills wide node `index` from the binary interior node `b` at depth `depth`.
-  void FillNode(uint32_t b, uint32_t index, int depth) {
-    cost_ += bvh_.nodes[b].HalfArea();  // traversal cost 1 per wide node
+  // Fills wide node `index` from the binary interior node `b`.
+  void FillNode(uint32_t b, uint32_t index) {
     uint32_t children[N];
     int n = 0;
     const int left = node_split_[b];
     CutChildren(b + 1, left, children, &n);
     CutChildren(bvh_.nodes[b].offset, N - left, children, &n);
 
-    // Written in place (a 512-byte node copied from the stack cost a third of this
-    // function); the reference is fetched again after anything that may add nodes.
+    // Written in place (a 512-byte node copied from the stack is a large part of this
+    // function's time); the reference is fetched again after anything that may add nodes.
     {
       WideNode<N>& node = NodeAt(index);
       for (int k = 0; k < N; ++k) {
@@ -321,8 +223,7 @@ class Collapser {
     for (int k = 0; k < n; ++k) {
       const uint32_t c = children[k];
       if (LeafLike(c)) {
-        const uint32_t ref =
-            EmitLeaf(first_[c], count_[c], bvh_.nodes[c].lo, bvh_.nodes[c].hi, depth + 1);
+        const uint32_t ref = EmitLeaf(first_[c], count_[c], bvh_.nodes[c].lo, bvh_.nodes[c].hi);
         NodeAt(index).child[k] = ref;
       } else {
         const uint32_t child = NewNode();
@@ -332,7 +233,7 @@ class Collapser {
     }
     for (int p = 0; p < pending_count; ++p) {
       const int k = int(pending[p]);
-      FillNode(children[k], NodeAt(index).child[k], depth + 1);
+      FillNode(children[k], NodeAt(index).child[k]);
     }
   }
 
@@ -343,21 +244,16 @@ class Collapser {
   }
   WideNode<N>& NodeAt(uint32_t i) { return reinterpret_cast<WideNode<N>*>(node_lines_.data())[i]; }
 
-  // A leaf over triangles [first, first + count) at `depth` with box (lo, hi): one reference
-  // if it fits, else a node splitting it into references that do.
-  uint32_t EmitLeaf(uint32_t first, uint32_t count, const float lo[3], const float hi[3],
-                    int depth) {
-    if (count > kMaxLeafTriangles) return SplitLeaf(first, count, lo, hi, depth);
-    max_depth_ = std::max(max_depth_, depth);
-    ++leaf_count_;
-    leaf_triangles_ += count;
-    cost_ += HalfArea(lo, hi) * count;  // intersection cost 1 per triangle
-    // Only the place is decided here; FillBlocks() writes all leaves at once, in parallel.
+  // A leaf over triangles [first, first + count) with box (lo, hi): one reference if it
+  // fits, else a node splitting it into references that do.
+  uint32_t EmitLeaf(uint32_t first, uint32_t count, const float lo[3], const float hi[3]) {
+    if (count > kMaxLeafTriangles) return SplitLeaf(first, count, lo, hi);
+    // Only the place is decided here; PackLeafBlocks writes all leaves at once, in parallel.
     const uint32_t block = block_count_;
     const uint32_t units = (count + kTriBlockSize - 1) / kTriBlockSize;
     if (uint64_t(block) + units - 1 > kMaxLeafBlock) {
       throw Error("scene too large for the wide BVH's leaf references (" +
-                  std::to_string(tris_.size()) + " triangles)");
+                  std::to_string(count_[0]) + " triangles)");
     }
     block_count_ += units;
     leaves_.push_back({first, count, block});
@@ -366,9 +262,7 @@ class Collapser {
 
   // Binary leaves never exceed the builder's max_leaf_size (8), so this only runs for
   // builder settings with bigger leaves: the range is cut into up to N equal parts.
-  uint32_t SplitLeaf(uint32_t first, uint32_t count, const float lo[3], const float hi[3],
-                     int depth) {
-    cost_ += HalfArea(lo, hi);
+  uint32_t SplitLeaf(uint32_t first, uint32_t count, const float lo[3], const float hi[3]) {
     const uint32_t index = NewNode();
     const uint32_t parts =
         std::min<uint32_t>(N, (count + kMaxLeafTriangles - 1) / kMaxLeafTriangles);
@@ -384,33 +278,20 @@ class Collapser {
     uint32_t k = 0;
     for (uint32_t begin = first; begin < first + count; begin += part, ++k) {
       const uint32_t n = std::min(part, first + count - begin);
-      float plo[3] = {kInf, kInf, kInf}, phi[3] = {-kInf, -kInf, -kInf};
-      for (uint32_t t = begin; t < begin + n; ++t) {
-        float p[3][3];
-        uint32_t prim;
-        tris_.Get(t, &p[0][0], &prim);
-        bool finite = true;
-        for (const auto& c : p)
-          for (float x : c) finite = finite && std::isfinite(x);
-        if (!finite) continue;  // never hit, as in the builder's bounds
-        for (const auto& c : p)
-          for (int a = 0; a < 3; ++a) {
-            plo[a] = std::min(plo[a], c[a]);
-            phi[a] = std::max(phi[a], c[a]);
-          }
-      }
+      float plo[3], phi[3];
+      range_bounds_(begin, n, plo, phi);
       for (int a = 0; a < 3; ++a) {
         node.bounds[a][k] = plo[a];
         node.bounds[3 + a][k] = phi[a];
       }
-      node.child[k] = EmitLeaf(begin, n, plo, phi, depth + 1);
+      node.child[k] = EmitLeaf(begin, n, plo, phi);
     }
     NodeAt(index) = node;
     return index;
   }
 
-  // Every node's octant lists, from its finished boxes, in parallel: filled in FillNode
-  // (with std::stable_sort) they were about 3 ms of the dragon's serial collapse.
+  // Every node's octant lists, from its finished boxes, in parallel: filled in FillNode they
+  // were a large part of the serial collapse.
   static void FillOrders(WideBvh* out) {
     auto* nodes = reinterpret_cast<WideNode<N>*>(out->node_storage.data());
     tbb::parallel_for(tbb::blocked_range<size_t>(0, out->node_count, 256),
@@ -421,51 +302,8 @@ class Collapser {
                       });
   }
 
-  // Copies every leaf's triangles into its units, rows of 4 ceil(count / 4) lanes, and ends
-  // the array in a spare never-hit unit (kSpareTriBlocks).
-  void FillBlocks(TreeVector<TriBlock>* blocks) const {
-    blocks->resize(block_count_ + kSpareTriBlocks);
-    FillNeverHit(blocks->data(), 1);
-    FillNeverHit(blocks->data() + block_count_, kSpareTriBlocks);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, leaves_.size(), 1024),
-                      [&](const tbb::blocked_range<size_t>& range) {
-                        for (size_t i = range.begin(); i < range.end(); ++i) {
-                          // Two leaves ahead the triangles' corner indices are fetched, one
-                          // leaf ahead their vertices: a leaf's gathers otherwise wait on
-                          // one cache miss after another.
-                          if (i + 2 < range.end()) {
-                            const PendingLeaf& next = leaves_[i + 2];
-                            for (uint32_t j = 0; j < next.count; ++j)
-                              tris_.PrefetchIndices(next.first + j);
-                          }
-                          if (i + 1 < range.end()) {
-                            const PendingLeaf& next = leaves_[i + 1];
-                            for (uint32_t j = 0; j < next.count; ++j)
-                              tris_.PrefetchCorners(next.first + j);
-                          }
-                          const PendingLeaf& leaf = leaves_[i];
-                          const uint32_t units = (leaf.count + kTriBlockSize - 1) / kTriBlockSize;
-                          const uint32_t width = units * kTriBlockSize;
-                          FillNeverHit(blocks->data() + leaf.block, units);
-                          float* rows = (*blocks)[leaf.block].data;
-                          for (uint32_t j = 0; j < leaf.count; ++j) {
-                            const uint32_t t = leaf.first + j;
-                            float corner[9];
-                            uint32_t prim;
-                            tris_.Get(t, corner, &prim);
-                            for (int r = 0; r < 9; ++r) rows[r * width + j] = corner[r];
-                            std::memcpy(rows + kPrimRow * width + j, &prim, sizeof(prim));
-                          }
-                        }
-                      });
-  }
-
-  struct PendingLeaf {
-    uint32_t first, count, block;
-  };
-
   const Bvh2& bvh_;
-  const Corners& tris_;
+  const RangeBoundsFn& range_bounds_;
   const uint32_t merge_;
   const uint32_t parallel_cut_;
   std::vector<uint32_t> first_, count_;
@@ -475,28 +313,43 @@ class Collapser {
   static_assert(sizeof(WideNode<N>) % sizeof(NodeLine) == 0, "nodes are whole lines");
   TreeVector<NodeLine> node_lines_;  // the output's node storage, WideNode<N>[node_count_]
   uint32_t node_count_ = 0;
-  TreeVector<PendingLeaf> leaves_;
+  TreeVector<LeafRange> leaves_;
   uint32_t block_count_ = 1;  // unit 0: the never-hit block
   uint32_t root_ = kEmptyChild;
-  uint64_t leaf_count_ = 0, leaf_triangles_ = 0;
-  int max_depth_ = 0;
-  double cost_ = 0, root_area_ = 0;
 };
 
-template <typename Corners>
-WideBvh Collapse(const Bvh2& bvh, const Corners& tris, const CollapseOptions& options) {
+// The whole collapse over one source of leaf triangles: nodes and leaf ranges, the leaves'
+// blocks packed from the source, then the figures.
+WideBvh Collapse(const Bvh2& bvh, const LeafSource& source, const CollapseOptions& options) {
+  CollapsedTree tree = CollapseNodes(
+      bvh, options, [&](uint32_t first, uint32_t count, float lo[3], float hi[3]) {
+        LeafRangeBounds(source, first, count, lo, hi);
+      });
+  WideBvh wide = std::move(tree.bvh);
+  MeasureWideBvh(bvh, &wide);
+  if (wide.max_depth > simd_detail::kWideMaxDepth) {
+    throw Error("wide BVH deeper than " + std::to_string(simd_detail::kWideMaxDepth) + " levels");
+  }
+  wide.blocks = PackLeafBlocks(tree.leaves, tree.block_count, source);
+  return wide;
+}
+
+}  // namespace
+
+CollapsedTree CollapseNodes(const Bvh2& bvh, const CollapseOptions& options,
+                            const RangeBoundsFn& range_bounds) {
   LANES_CHECK(options.merge_leaf_triangles >= 1 &&
               options.merge_leaf_triangles <= kMaxLeafTriangles);
-  WideBvh out;
+  CollapsedTree out;
   switch (options.width) {
     case 4:
-      Collapser<4, Corners>(bvh, tris, options).Run(&out);
+      Collapser<4>(bvh, options, range_bounds).Run(&out);
       break;
     case 8:
-      Collapser<8, Corners>(bvh, tris, options).Run(&out);
+      Collapser<8>(bvh, options, range_bounds).Run(&out);
       break;
     case 16:
-      Collapser<16, Corners>(bvh, tris, options).Run(&out);
+      Collapser<16>(bvh, options, range_bounds).Run(&out);
       break;
     default:
       LANES_CHECK(false && "wide BVH width must be 4, 8 or 16");
@@ -504,29 +357,15 @@ WideBvh Collapse(const Bvh2& bvh, const Corners& tris, const CollapseOptions& op
   return out;
 }
 
-}  // namespace
-
 WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOptions& options) {
-  return Collapse(bvh, PackedCorners(tris), options);
+  return Collapse(bvh, LeafSource(tris), options);
 }
 
 WideBvh CollapseBvh(const Bvh2& bvh, std::span<const MeshSoA* const> meshes,
                     std::span<const uint32_t> offsets, const CollapseOptions& options) {
   LANES_CHECK(offsets.size() == meshes.size() + 1);
   LANES_CHECK(bvh.prim_indices.size() == offsets.back());
-  return Collapse(bvh, MeshCorners(meshes, offsets, bvh.prim_indices), options);
-}
-
-void FillWideBvhStats(const WideBvh& wide, BvhStats* stats) {
-  stats->bvh_width = wide.width;
-  stats->interior_nodes = wide.node_count;
-  stats->leaf_nodes = wide.leaf_count;
-  stats->avg_tris_per_leaf =
-      wide.leaf_count ? double(wide.leaf_triangles) / double(wide.leaf_count) : 0.0;
-  stats->bytes_per_node = wide.NodeBytes();
-  stats->bvh_bytes = wide.Bytes();
-  stats->sah_cost = wide.sah_cost;
-  stats->max_depth = wide.max_depth;
+  return Collapse(bvh, LeafSource(meshes, offsets, bvh.prim_indices), options);
 }
 
 }  // namespace lanes
