@@ -13,12 +13,9 @@
 #include <vector>
 
 #include "bench/bench_modes.h"
-#include "core/malloc_huge_pages.h"
 #include "simd/simd_targets.h"
 
 int main(int argc, char** argv) {
-  // The same malloc as the lanes command (huge pages), for lanes and Embree alike.
-  lanes::ReexecWithHugePageMalloc(argv);
   using namespace lanes::bench;
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {

@@ -89,7 +89,7 @@ TEST(ObjLoader, DegenerateTrianglesAreDroppedAndCounted) {
   MeshSoA m = LoadText(dir, "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 2 0 0\nf 1 2 3\nf 1 2 4\nf 1 1 3\nf 3 2 1\n");
   EXPECT_EQ(m.TriangleCount(), 2u);
   EXPECT_EQ(m.dropped_degenerate, 2u);
-  EXPECT_EQ(m.source_triangle, (std::vector<uint32_t>{0, 3}));
+  EXPECT_EQ(m.source_triangle, (HugePageVector<uint32_t>{0, 3}));
 }
 
 TEST(ObjLoader, TinyTrianglesAreNotDegenerate) {

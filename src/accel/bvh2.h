@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <new>
 #include <utility>
 #include <vector>
@@ -56,30 +55,13 @@ static_assert(sizeof(Bvh2Node) == 32, "Bvh2Node must stay half a cache line");
 
 /// Allocator for the large arrays of a tree and of its build. Two things make builds slow that
 /// have nothing to do with the SAH: zero-filling arrays that a parallel loop overwrites anyway,
-/// and 4 KiB page faults on first touch (about 10 us each on the virtual machines this is
-/// measured on, i.e. 160 ms per 64 MiB). So elements are default-initialised (no zero fill for
-/// trivial types) and blocks of 1 MiB and more are 2 MiB-aligned and advised for transparent
-/// huge pages, as Embree's os_malloc does.
+/// and 4 KiB page faults on first touch. So elements are default-initialised (no zero fill for
+/// trivial types), and the storage is HugePageAllocator's (huge pages for large blocks).
 template <typename T>
-struct TreeAllocator {
-  using value_type = T;
-
+struct TreeAllocator : HugePageAllocator<T> {
   TreeAllocator() = default;
   template <typename U>
   TreeAllocator(const TreeAllocator<U>&) {}
-
-  T* allocate(size_t n) {
-    if (n > size_t(-1) / sizeof(T)) throw std::bad_array_new_length();
-    const size_t bytes = n * sizeof(T);
-    const size_t align = bytes >= kHugeThreshold ? kHugePage : 64;
-    // aligned_alloc wants a multiple of the alignment, and never 0 bytes.
-    const size_t rounded = std::max<size_t>(align, (bytes + align - 1) / align * align);
-    void* p = std::aligned_alloc(align, rounded);
-    if (p == nullptr) throw std::bad_alloc();
-    if (align == kHugePage) AdviseHugePages(p, rounded);
-    return static_cast<T*>(p);
-  }
-  void deallocate(T* p, size_t) { std::free(p); }
 
   /// Default-initialises instead of value-initialising, so resize() does not zero-fill.
   template <typename U>
@@ -95,10 +77,6 @@ struct TreeAllocator {
   bool operator==(const TreeAllocator<U>&) const {
     return true;
   }
-
- private:
-  static constexpr size_t kHugePage = size_t{2} << 20;
-  static constexpr size_t kHugeThreshold = size_t{1} << 20;
 };
 
 /// A vector of tree data; resize() leaves trivial elements uninitialised.

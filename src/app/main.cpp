@@ -1,7 +1,5 @@
 #include "app/cli.h"
-#include "core/malloc_huge_pages.h"
 
-int main(int argc, char** argv) {
-  lanes::ReexecWithHugePageMalloc(argv);
-  return lanes::RunLanes(argc, argv);
-}
+// Large allocations get transparent huge pages through core/huge_pages, linked in with the
+// library; nothing here restarts the process or changes its environment.
+int main(int argc, char** argv) { return lanes::RunLanes(argc, argv); }

@@ -5,11 +5,17 @@
 #endif
 
 #include <cstdint>
+#include <cstdlib>
+#include <new>
 
 namespace lanes {
+namespace {
+
+constexpr size_t kHugePage = size_t{2} << 20;
+
+}  // namespace
 
 void AdviseHugePages(void* data, size_t bytes) {
-  constexpr uintptr_t kHugePage = uintptr_t{2} << 20;
   const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHugePage - 1) & ~(kHugePage - 1);
   const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHugePage - 1);
   if (end <= begin) return;
@@ -19,4 +25,45 @@ void AdviseHugePages(void* data, size_t bytes) {
 #endif
 }
 
+void* AllocateHugePageAware(size_t bytes, size_t small_align) noexcept {
+  if (bytes >= kHugePageThreshold) {
+    if (bytes > size_t(-1) - kHugePage) return nullptr;
+    // aligned_alloc wants a multiple of the alignment; whole huge pages also keep the block's
+    // tail off a huge page shared with unrelated data.
+    const size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+    void* p = std::aligned_alloc(kHugePage, rounded);
+    if (p != nullptr) AdviseHugePages(p, rounded);
+    return p;
+  }
+  if (small_align == 0) return std::malloc(bytes == 0 ? 1 : bytes);
+  const size_t rounded = bytes == 0 ? small_align : (bytes + small_align - 1) / small_align * small_align;
+  return std::aligned_alloc(small_align, rounded);
+}
+
 }  // namespace lanes
+
+// The replaceable global allocation functions ([replacement.functions]) with the policy above,
+// for every binary that links lanes' core. The nothrow and array forms of libstdc++ call
+// these; the aligned forms use aligned_alloc and free, which mix with them.
+#if LANES_REPLACES_GLOBAL_NEW
+namespace {
+
+void* GlobalNew(size_t bytes) {
+  for (;;) {
+    if (void* p = lanes::AllocateHugePageAware(bytes)) return p;
+    // The standard's contract: call the new-handler until it frees memory, or throw.
+    std::new_handler handler = std::get_new_handler();
+    if (handler == nullptr) throw std::bad_alloc();
+    handler();
+  }
+}
+
+}  // namespace
+
+void* operator new(size_t bytes) { return GlobalNew(bytes); }
+void* operator new[](size_t bytes) { return GlobalNew(bytes); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, size_t) noexcept { std::free(p); }
+void operator delete[](void* p, size_t) noexcept { std::free(p); }
+#endif

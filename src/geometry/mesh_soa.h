@@ -3,24 +3,24 @@
 
 #include <cstdint>
 #include <string>
-#include <vector>
-
 #include "core/bbox.h"
+#include "core/huge_pages.h"
 #include "core/vec.h"
 
 namespace lanes {
 
 /// Triangle mesh as separate coordinate and index arrays (the layout the builder and the
-/// SIMD kernels read). normals/uvs are either empty or one entry per vertex.
+/// SIMD kernels read). normals/uvs are either empty or one entry per vertex. The arrays are
+/// written once at load and read by every build and trace, hence huge pages.
 struct MeshSoA {
   std::string name;  ///< the file it came from, for messages
-  std::vector<float> px, py, pz;      ///< vertex positions
-  std::vector<uint32_t> i0, i1, i2;   ///< triangle corners
-  std::vector<float> nx, ny, nz;      ///< per-vertex shading normals (optional)
-  std::vector<float> u, v;            ///< per-vertex texture coordinates (optional)
+  HugePageVector<float> px, py, pz;      ///< vertex positions
+  HugePageVector<uint32_t> i0, i1, i2;   ///< triangle corners
+  HugePageVector<float> nx, ny, nz;      ///< per-vertex shading normals (optional)
+  HugePageVector<float> u, v;            ///< per-vertex texture coordinates (optional)
   /// Per triangle: its index among the source file's triangles after triangulation, before
   /// degenerate ones were dropped (what the ray/hit files call prim).
-  std::vector<uint32_t> source_triangle;
+  HugePageVector<uint32_t> source_triangle;
   uint64_t dropped_degenerate = 0;    ///< zero-area triangles removed at load time
 
   size_t VertexCount() const { return px.size(); }

@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/huge_pages.h"
 #include "core/mapped_file.h"
 #include "core/memory_budget.h"
 #include "core/log.h"
@@ -92,7 +93,7 @@ struct ObjPiece {
 struct ParsedObj {
   std::vector<std::unique_ptr<ObjPiece>> pieces;             // own the shapes
   std::vector<const tinyobj::shape_t*> shapes;                // in file order
-  std::vector<float> vertices, normals, texcoords;            // concatenated over pieces
+  HugePageVector<float> vertices, normals, texcoords;         // concatenated over pieces
 };
 
 /// Files above this are parsed in pieces in parallel (when they use absolute indices only).
@@ -136,6 +137,15 @@ ParsedObj ParseWithTinyObj(std::string_view text, const std::string& path, bool 
   if (count == 1 && out.pieces[0]->out_of_bounds)
     throw Error(SourceLocation{path, LineFromMessage(out.pieces[0]->warning)},
                 "face refers to a vertex that does not exist");
+  size_t vertex_floats = 0, normal_floats = 0, texcoord_floats = 0;
+  for (const auto& piece : out.pieces) {
+    vertex_floats += piece->attrib.vertices.size();
+    normal_floats += piece->attrib.normals.size();
+    texcoord_floats += piece->attrib.texcoords.size();
+  }
+  out.vertices.reserve(vertex_floats);
+  out.normals.reserve(normal_floats);
+  out.texcoords.reserve(texcoord_floats);
   for (const auto& piece : out.pieces) {
     const tinyobj::attrib_t& a = piece->attrib;
     out.vertices.insert(out.vertices.end(), a.vertices.begin(), a.vertices.end());
@@ -160,9 +170,9 @@ MeshSoA LoadObjText(std::string_view text, const std::string& path, const Transf
                         std::to_string(summary.faces) + " faces)",
                     SourceLocation{path});
   const ParsedObj parsed = ParseWithTinyObj(text, path, summary.has_relative_indices);
-  const std::vector<float>& vertices = parsed.vertices;
-  const std::vector<float>& normals = parsed.normals;
-  const std::vector<float>& texcoords = parsed.texcoords;
+  const HugePageVector<float>& vertices = parsed.vertices;
+  const HugePageVector<float>& normals = parsed.normals;
+  const HugePageVector<float>& texcoords = parsed.texcoords;
   const size_t position_count = vertices.size() / 3;
   const size_t normal_count = normals.size() / 3;
   const size_t uv_count = texcoords.size() / 2;
@@ -201,7 +211,7 @@ MeshSoA LoadObjText(std::string_view text, const std::string& path, const Transf
   // Map each face corner to a mesh vertex. Without normals or uvs the OBJ's positions are the
   // vertices; otherwise distinct (position, uv, normal) triples become vertices.
   const bool remap = all_normals || all_uvs;
-  std::vector<uint32_t> corner_vertex(corner_count);
+  HugePageVector<uint32_t> corner_vertex(corner_count);
   std::vector<int> source_position, source_normal, source_uv;
   if (!remap) {
     size_t c = 0;
@@ -265,7 +275,10 @@ MeshSoA LoadObjText(std::string_view text, const std::string& path, const Transf
     mesh.nx.clear(); mesh.ny.clear(); mesh.nz.clear();
   }
 
-  // Fan-triangulate in file order and drop zero-area triangles.
+  // Fan-triangulate in file order and drop zero-area triangles. The arrays are reserved for
+  // the fans' triangle count, so each is allocated once.
+  const size_t most_triangles = corner_count - 2 * std::min<size_t>(face, corner_count / 2);
+  for (auto* indices : {&mesh.i0, &mesh.i1, &mesh.i2, &mesh.source_triangle}) indices->reserve(most_triangles);
   size_t c = 0;
   uint32_t source_index = 0;
   for (const tinyobj::shape_t* shape : parsed.shapes) {

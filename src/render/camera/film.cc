@@ -2,8 +2,6 @@
 
 #include <algorithm>
 
-#include "core/huge_pages.h"
-
 namespace lanes {
 
 uint64_t RenderImageBytes(int width, int height) {
@@ -18,9 +16,7 @@ uint64_t RenderImageBytes(int width, int height) {
 
 Film::Film(int width, int height, int block_count)
     : width_(width), height_(height), pending_(block_count) {
-  const size_t floats = 4 * size_t(width) * height;
-  ReserveHugePages(sums_, floats);
-  sums_.assign(floats, 0.0f);
+  sums_.assign(4 * size_t(width) * height, 0.0f);
 }
 
 void Film::MergeInOrder(int index, std::unique_ptr<ImageBlock> block) {
@@ -48,9 +44,9 @@ void Film::Accumulate(const ImageBlock& block) {
 }
 
 std::vector<float> Film::Resolve() const {
-  std::vector<float> rgb;
-  ReserveHugePages(rgb, 3 * size_t(width_) * height_);
-  rgb.assign(3 * size_t(width_) * height_, 0.0f);
+  // A plain vector for the callers; its storage still lies on huge pages through the global
+  // operator new (core/huge_pages.h).
+  std::vector<float> rgb(3 * size_t(width_) * height_, 0.0f);
   for (size_t i = 0; i < size_t(width_) * height_; ++i) {
     const float w = sums_[4 * i + 3];
     if (w != 0)

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <vector>
 
+#include "core/huge_pages.h"
 #include "render/camera/image_block.h"
 
 namespace lanes {
@@ -35,7 +36,7 @@ class Film {
   void Accumulate(const ImageBlock& block);
 
   int width_, height_;
-  std::vector<float> sums_;  // r, g, b, weight per pixel
+  HugePageVector<float> sums_;  // r, g, b, weight per pixel
   std::mutex mutex_;
   std::vector<std::unique_ptr<ImageBlock>> pending_;
   int next_ = 0;
