@@ -154,11 +154,10 @@ int RunSimdTableMode(const std::vector<std::string>& args) {
     table.embree_notes = {"lanes_bench was built without Embree (libembree-dev not found): no ratios"};
 #endif
     const std::string csv = (std::filesystem::path(out_dir) / "simd.csv").string();
-    const std::string png = (std::filesystem::path(out_dir) / "simd.png").string();
     WriteSimdCsv(csv, table);
-    WriteSimdPlot(png, table);
     std::printf("%s", FormatSimdTable(table).c_str());
-    std::printf("output   %s, %s\n", csv.c_str(), png.c_str());
+    std::printf("output   %s\n", csv.c_str());
+    std::printf("chart    %s\n", SimdPlotCommand(csv, table).c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "lanes_bench: error: %s\n", e.what());

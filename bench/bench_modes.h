@@ -22,7 +22,7 @@ void RegisterSplatBenchmarks();
 /// Returns the exit status.
 int RunQuickMode();
 /// --simd-table [MESH.obj] [options as for `lanes bench-simd`]: the SIMD width table with
-/// Embree ratios, printed and written as simd.csv / simd.png. Returns the exit status.
+/// Embree ratios, printed and written as simd.csv. Returns the exit status.
 int RunSimdTableMode(const std::vector<std::string>& args);
 /// --path-table [--threads N] [--spp N]: path-tracing time and rays/s on the bundled Cornell box
 /// and the dragon in it (when ../shared is there), wavefront against a single-ray loop.

@@ -1,12 +1,13 @@
 // The benchmarks' own machinery, run small so `make test` covers it: the generated meshes,
 // the check every benchmark does before timing (every kernel x BVH width x SIMD target x ray
-// kind against brute force), the median timer, the SIMD table with its CSV and chart, and
-// `lanes bench-simd` end to end.
+// kind against brute force), the median timer, the SIMD table with its CSV, the script that
+// draws the CSV, and `lanes bench-simd` end to end.
 #include "harness/bench_support.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -15,7 +16,6 @@
 #include <thread>
 
 #include "core/error.h"
-#include "harness/plot_png.h"
 #include "simd/simd_targets.h"
 #include "test_util.h"
 
@@ -137,7 +137,16 @@ TEST(BenchChecks, MedianTimerMeetsBothBounds) {
   EXPECT_EQ(TimePasses([] {}, 1, TimingOptions{0.0, 5}).passes, 5);
 }
 
-TEST(BenchSimd, TableCsvAndPlot) {
+std::vector<std::string> SplitCsvLine(const std::string& line) {
+  std::vector<std::string> fields(1);
+  for (char ch : line) {
+    if (ch == ',') fields.emplace_back();
+    else fields.back() += ch;
+  }
+  return fields;
+}
+
+TEST(BenchSimd, TableAndCsv) {
   TempDir dir;
   const MeshSoA mesh = GenerateBlobMesh(2000);
   SimdTableOptions options;
@@ -174,8 +183,30 @@ TEST(BenchSimd, TableCsvAndPlot) {
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "kind,target,hwy_target,lanes,kernel,mrays_per_s,speedup_vs_scalar,embree_mrays_per_s,vs_embree");
   EXPECT_EQ(size_t(std::count(csv.begin(), csv.end(), '\n')), table.rows.size() + 1);
-  WriteSimdPlot(dir.File("simd.png"), table);
-  EXPECT_EQ(ReadText(dir.File("simd.png")).substr(1, 3), "PNG");
+  // Each line holds its row: names as the table has them, numbers that read back, and empty
+  // Embree fields when there are no Embree figures.
+  std::istringstream lines(csv);
+  std::string line;
+  std::getline(lines, line);
+  for (const SimdTableRow& row : table.rows) {
+    ASSERT_TRUE(std::getline(lines, line));
+    const std::vector<std::string> f = SplitCsvLine(line);
+    ASSERT_EQ(f.size(), 9u) << line;
+    EXPECT_EQ(f[0], RayKindName(row.kind));
+    EXPECT_EQ(f[1], row.target);
+    EXPECT_EQ(f[2], row.target_name);
+    EXPECT_EQ(f[3], std::to_string(row.lanes));
+    EXPECT_EQ(f[4], TraceKernelName(row.kernel));
+    EXPECT_NEAR(std::stod(f[5]), row.mrays_per_s, 1e-4) << line;
+    EXPECT_NEAR(std::stod(f[6]), row.speedup_vs_scalar, 1e-4) << line;
+    EXPECT_EQ(f[7], "");
+    EXPECT_EQ(f[8], "");
+  }
+  EXPECT_FALSE(std::getline(lines, line));
+  EXPECT_THROW(WriteSimdCsv(dir.File("no/dir/simd.csv"), table), Error);
+  const std::string command = SimdPlotCommand(dir.File("simd.csv"), table);
+  EXPECT_NE(command.find("tools/plot_simd.py '" + dir.File("simd.csv") + "'"), std::string::npos) << command;
+  EXPECT_NE(command.find(mesh.name), std::string::npos) << command;
 }
 
 TEST(BenchSimd, EmbreeColumnsWhenFilledIn) {
@@ -200,38 +231,38 @@ TEST(BenchSimd, EmbreeColumnsWhenFilledIn) {
   EXPECT_NE(text.find("rtcIntersect1"), std::string::npos) << text;
 }
 
-TEST(BenchPlot, BarsInSeriesColoursAndLabels) {
-  BarChart chart;
-  chart.title = "Test chart";
-  chart.y_label = "Mrays/s";
-  chart.series = {"a", "b"};
-  chart.groups = {{"x", "one", {10.0, 5.0}}, {"y", "one", {2.0, std::nan("")}}, {"z", "two", {0.0, 4.0}}};
-  const RgbImage image = RenderBarChart(chart, 400, 300);
-  ASSERT_EQ(image.width, 400);
-  ASSERT_EQ(image.rgb.size(), 400u * 300 * 3);
-  std::map<int, int> pixels_of_series;
-  float colors[2][3];
-  SeriesColor(0, colors[0]);
-  SeriesColor(1, colors[1]);
-  size_t black = 0;
-  for (size_t p = 0; p < image.rgb.size(); p += 3) {
-    for (int s = 0; s < 2; ++s)
-      if (image.rgb[p] == colors[s][0] && image.rgb[p + 1] == colors[s][1] && image.rgb[p + 2] == colors[s][2])
-        ++pixels_of_series[s];
-    black += image.rgb[p] == 0 && image.rgb[p + 1] == 0 && image.rgb[p + 2] == 0;
-  }
-  // Series a has the tallest bar (10 of a 10 axis); b is drawn too; text is drawn in black.
-  EXPECT_GT(pixels_of_series[0], pixels_of_series[1]);
-  EXPECT_GT(pixels_of_series[1], 100);
-  EXPECT_GT(black, 300u);
-  EXPECT_EQ(TextWidth("ab", 2), 22);
+// The chart is drawn by tools/plot_simd.py with Debian's matplotlib; PYTHON overrides the
+// interpreter. Skipped where matplotlib is missing, as on a machine without python3-matplotlib.
+TEST(BenchSimd, PlotScriptDrawsPngAndSvg) {
+  const char* env = std::getenv("PYTHON");
+  const std::string python = env != nullptr && *env != '\0' ? env : "/usr/bin/python3";
+  if (std::system(("'" + python + "' -c 'import matplotlib' >/dev/null 2>&1").c_str()) != 0)
+    GTEST_SKIP() << python << " has no matplotlib";
+  SimdTable table;
+  table.mesh = "m";
+  for (const char* target : {"avx2", "scalar"})
+    for (RayKind kind : {RayKind::kPrimary, RayKind::kShadow, RayKind::kDiffuse})
+      for (TraceKernel kernel : AllTraceKernels(false)) {
+        SimdTableRow row;
+        row.target = target;
+        row.target_name = target;
+        row.lanes = target == std::string("avx2") ? 8 : 1;
+        row.kind = kind;
+        row.kernel = kernel;
+        row.mrays_per_s = row.lanes;
+        row.embree_mrays_per_s = 4;
+        table.rows.push_back(row);
+      }
   TempDir dir;
-  WriteBarChartPng(dir.File("c.png"), chart, 400, 300);
-  EXPECT_EQ(ReadText(dir.File("c.png")).substr(1, 3), "PNG");
-  EXPECT_THROW(WriteBarChartPng(dir.File("no/dir/c.png"), chart, 400, 300), Error);
+  WriteSimdCsv(dir.File("simd.csv"), table);
+  const std::string command = "'" + python + "' '" LANES_SOURCE_DIR "/tools/plot_simd.py' '" + dir.File("simd.csv") +
+                              "' --out '" + dir.File("chart") + "' >/dev/null";
+  ASSERT_EQ(std::system(command.c_str()), 0) << command;
+  EXPECT_EQ(ReadText(dir.File("chart.png")).substr(1, 3), "PNG");
+  EXPECT_NE(ReadText(dir.File("chart.svg")).find("<svg"), std::string::npos);
 }
 
-TEST(BenchSimd, CommandWritesTableCsvAndPng) {
+TEST(BenchSimd, CommandWritesTableAndCsv) {
   TempDir dir;
   const auto r = RunLanesBinary("bench-simd --triangles 1500 --width 24 --height 16 --min-time 0 --threads 2 --out-dir '" +
                                 dir.File("out") + "'");
@@ -240,7 +271,8 @@ TEST(BenchSimd, CommandWritesTableCsvAndPng) {
   EXPECT_NE(r.output.find("lanes_bench --simd-table"), std::string::npos) << r.output;
   const std::string csv = ReadText(dir.File("out/simd.csv"));
   EXPECT_EQ(size_t(std::count(csv.begin(), csv.end(), '\n')), AvailableSimdTargetNames().size() * 15 + 1) << csv;
-  EXPECT_EQ(ReadText(dir.File("out/simd.png")).substr(1, 3), "PNG");
+  EXPECT_NE(r.output.find("tools/plot_simd.py"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out/simd.png")));
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 // `lanes bench-simd`: the SIMD width comparison (every available target, ray kind and
-// kernel), printed as a table and saved as simd.csv and simd.png. Ratios to Embree need
-// Embree, which only lanes_bench links (`lanes_bench --simd-table` prints the same table
-// with them).
+// kernel), printed as a table and saved as simd.csv; tools/plot_simd.py draws the chart from
+// that CSV (its header says why it is a separate step). Ratios to Embree need Embree, which
+// only lanes_bench links (`lanes_bench --simd-table` prints the same table with them).
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -62,12 +62,11 @@ int RunBenchSimdCommand(const std::vector<std::string>& argv_rest) {
   if (!args.mesh.empty()) table.mesh = std::filesystem::path(args.mesh).filename().string();
 
   const std::string csv = (std::filesystem::path(args.out_dir) / "simd.csv").string();
-  const std::string png = (std::filesystem::path(args.out_dir) / "simd.png").string();
   WriteSimdCsv(csv, table);
-  WriteSimdPlot(png, table);
   std::printf("%s", FormatSimdTable(table).c_str());
   std::printf("Embree ratios: run lanes_bench --simd-table (the lanes binary does not link Embree)\n");
-  std::printf("output   %s, %s (%.1f s)\n", csv.c_str(), png.c_str(), timer.Milliseconds() * 1e-3);
+  std::printf("output   %s (%.1f s)\n", csv.c_str(), timer.Milliseconds() * 1e-3);
+  std::printf("chart    %s\n", SimdPlotCommand(csv, table).c_str());
   return 0;
 }
 

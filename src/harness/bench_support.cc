@@ -17,7 +17,6 @@
 #include "harness/brute_force.h"
 #include "core/error.h"
 #include "core/rng.h"
-#include "harness/plot_png.h"
 #include "simd/simd_targets.h"
 
 namespace lanes {
@@ -80,6 +79,13 @@ std::string Format(const char* fmt, double a) {
   char buf[64];
   std::snprintf(buf, sizeof buf, fmt, a);
   return buf;
+}
+
+/// `text` as one word for a POSIX shell: in single quotes, each ' written as '\''.
+std::string ShellQuote(const std::string& text) {
+  std::string out = "'";
+  for (char ch : text) out += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return out + "'";
 }
 
 std::string Digits(uint64_t n) {
@@ -508,39 +514,11 @@ void WriteSimdCsv(const std::string& path, const SimdTable& table) {
   WriteTextAtomic(path, csv);
 }
 
-void WriteSimdPlot(const std::string& path, const SimdTable& table) {
-  BarChart chart;
-  chart.title = "Trace speed by SIMD target: " + table.mesh + ", " + Digits(table.triangles) + " triangles, BVH" +
-                std::to_string(table.bvh_width) + ", " + std::to_string(table.threads) + " threads";
-  chart.y_label = "Mrays/s";
-  std::vector<std::string> targets;
-  for (const SimdTableRow& r : table.rows)
-    if (std::find(targets.begin(), targets.end(), r.target) == targets.end()) {
-      targets.push_back(r.target);
-      chart.series.push_back(r.target + " (" + std::to_string(r.lanes) + ")");
-    }
-  bool have_embree = false;
-  for (const SimdTableRow& r : table.rows) have_embree |= std::isfinite(r.embree_mrays_per_s);
-  if (have_embree) chart.series.push_back("Embree");
-  for (RayKind kind : kKinds)
-    for (TraceKernel kernel : AllTraceKernels(false)) {
-      BarChart::Group group{TraceKernelName(kernel), RayKindName(kind), {}};
-      double embree = std::numeric_limits<double>::quiet_NaN();
-      bool any = false;
-      for (const std::string& target : targets) {
-        double v = std::numeric_limits<double>::quiet_NaN();
-        for (const SimdTableRow& r : table.rows)
-          if (r.kind == kind && r.kernel == kernel && r.target == target) {
-            v = r.mrays_per_s;
-            embree = r.embree_mrays_per_s;
-            any = true;
-          }
-        group.values.push_back(v);
-      }
-      if (have_embree) group.values.push_back(embree);
-      if (any) chart.groups.push_back(group);
-    }
-  WriteBarChartPng(path, chart);
+std::string SimdPlotCommand(const std::string& csv_path, const SimdTable& table) {
+  const std::string title = "trace speed by simd target: " + table.mesh + ", " + Digits(table.triangles) +
+                            " triangles, bvh" + std::to_string(table.bvh_width) + ", " +
+                            std::to_string(table.threads) + " threads";
+  return "/usr/bin/python3 tools/plot_simd.py " + ShellQuote(csv_path) + " --title " + ShellQuote(title);
 }
 
 }  // namespace lanes

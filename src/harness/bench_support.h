@@ -183,7 +183,8 @@ std::string FormatSimdTable(const SimdTable& table);
 /// One line per row: kind,target,hwy_target,lanes,kernel,mrays_per_s,speedup_vs_scalar,
 /// embree_mrays_per_s,vs_embree (empty where unknown). Atomic write; throws Error.
 void WriteSimdCsv(const std::string& path, const SimdTable& table);
-/// Bar chart: a group per ray kind and kernel, a bar per target. Throws Error.
-void WriteSimdPlot(const std::string& path, const SimdTable& table);
+/// The shell command that draws the table's CSV at `csv_path` as PNG and SVG with
+/// tools/plot_simd.py (run from the source tree), titled with the mesh and set-up.
+std::string SimdPlotCommand(const std::string& csv_path, const SimdTable& table);
 
 }  // namespace lanes
