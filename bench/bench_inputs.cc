@@ -6,6 +6,8 @@
 
 #include "core/error.h"
 #include "geometry/obj_loader.h"
+#include "harness/blob_mesh.h"
+#include "harness/ray_sets.h"
 
 namespace lanes::bench {
 

@@ -12,7 +12,9 @@
 #include <vector>
 
 #include "bench/embree_baseline.h"
-#include "harness/bench_support.h"
+#include "harness/bench_timer.h"
+#include "harness/kernel_checks.h"
+#include "harness/trace_work.h"
 
 namespace lanes::bench {
 

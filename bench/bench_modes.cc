@@ -12,6 +12,9 @@
 
 #include "core/error.h"
 #include "geometry/obj_loader.h"
+#include "harness/blob_mesh.h"
+#include "harness/ray_sets.h"
+#include "harness/simd_table.h"
 
 namespace lanes::bench {
 namespace {

@@ -13,7 +13,8 @@
 #include <string>
 
 #include "geometry/mesh_soa.h"
-#include "harness/bench_support.h"
+#include "harness/kernel_checks.h"
+#include "harness/trace_work.h"
 
 namespace lanes::bench {
 

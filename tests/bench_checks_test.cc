@@ -2,7 +2,12 @@
 // the check every benchmark does before timing (every kernel x BVH width x SIMD target x ray
 // kind against brute force), the median timer, the SIMD table with its CSV, the script that
 // draws the CSV, and `lanes bench-simd` end to end.
-#include "harness/bench_support.h"
+#include "harness/blob_mesh.h"
+#include "harness/bench_timer.h"
+#include "harness/kernel_checks.h"
+#include "harness/ray_sets.h"
+#include "harness/simd_table.h"
+#include "harness/trace_work.h"
 
 #include <gtest/gtest.h>
 
@@ -209,7 +214,8 @@ TEST(BenchSimd, TableAndCsv) {
   EXPECT_NE(command.find(mesh.name), std::string::npos) << command;
 }
 
-TEST(BenchSimd, EmbreeColumnsWhenFilledIn) {
+/// A made-up table with Embree figures: targets avx2 (8 lanes, 10 Mrays/s) and scalar.
+SimdTable TableWithEmbree() {
   SimdTable table;
   table.mesh = "m";
   for (const char* target : {"avx2", "scalar"})
@@ -217,6 +223,8 @@ TEST(BenchSimd, EmbreeColumnsWhenFilledIn) {
       for (TraceKernel kernel : AllTraceKernels(false)) {
         SimdTableRow row;
         row.target = target;
+        row.target_name = target;
+        row.lanes = target == std::string("avx2") ? 8 : 1;
         row.kind = kind;
         row.kernel = kernel;
         row.mrays_per_s = 10;
@@ -224,6 +232,11 @@ TEST(BenchSimd, EmbreeColumnsWhenFilledIn) {
         row.vs_embree = 0.5;
         table.rows.push_back(row);
       }
+  return table;
+}
+
+TEST(BenchSimd, EmbreeColumnsWhenFilledIn) {
+  SimdTable table = TableWithEmbree();
   table.embree_notes = {"single: rtcIntersect1"};
   const std::string text = FormatSimdTable(table);
   EXPECT_NE(text.find("lanes / Embree"), std::string::npos) << text;
@@ -238,21 +251,7 @@ TEST(BenchSimd, PlotScriptDrawsPngAndSvg) {
   const std::string python = env != nullptr && *env != '\0' ? env : "/usr/bin/python3";
   if (std::system(("'" + python + "' -c 'import matplotlib' >/dev/null 2>&1").c_str()) != 0)
     GTEST_SKIP() << python << " has no matplotlib";
-  SimdTable table;
-  table.mesh = "m";
-  for (const char* target : {"avx2", "scalar"})
-    for (RayKind kind : {RayKind::kPrimary, RayKind::kShadow, RayKind::kDiffuse})
-      for (TraceKernel kernel : AllTraceKernels(false)) {
-        SimdTableRow row;
-        row.target = target;
-        row.target_name = target;
-        row.lanes = target == std::string("avx2") ? 8 : 1;
-        row.kind = kind;
-        row.kernel = kernel;
-        row.mrays_per_s = row.lanes;
-        row.embree_mrays_per_s = 4;
-        table.rows.push_back(row);
-      }
+  const SimdTable table = TableWithEmbree();
   TempDir dir;
   WriteSimdCsv(dir.File("simd.csv"), table);
   const std::string command = "'" + python + "' '" LANES_SOURCE_DIR "/tools/plot_simd.py' '" + dir.File("simd.csv") +

@@ -10,7 +10,8 @@
 #include "core/error.h"
 #include "core/timer.h"
 #include "geometry/obj_loader.h"
-#include "harness/bench_support.h"
+#include "harness/blob_mesh.h"
+#include "harness/simd_table.h"
 
 namespace lanes {
 namespace {

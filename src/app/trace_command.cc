@@ -9,7 +9,8 @@
 #include "core/timer.h"
 #include "geometry/obj_loader.h"
 #include "io/ray_file.h"
-#include "harness/bench_support.h"
+#include "harness/bench_timer.h"
+#include "harness/trace_work.h"
 
 namespace lanes {
 namespace {
