@@ -156,11 +156,10 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
     const int x0 = (t % tiles_x) * kTileSize, y0 = (t / tiles_x) * kTileSize;
     const int tw = std::min(kTileSize, result.width - x0), th = std::min(kTileSize, result.height - y0);
     TileBlocks blocks;
-    auto make_block = [&] { return std::make_unique<ImageBlock>(x0, y0, tw, th, scene.filter); };
-    blocks.image = make_block();
-    if (aovs.albedo) blocks.albedo = make_block();
-    if (aovs.normal) blocks.normal = make_block();
-    if (aovs.depth) blocks.depth = make_block();
+    blocks.image = film.NewBlock(x0, y0, tw, th, scene.filter);
+    if (aovs.albedo) blocks.albedo = albedo_film->NewBlock(x0, y0, tw, th, scene.filter);
+    if (aovs.normal) blocks.normal = normal_film->NewBlock(x0, y0, tw, th, scene.filter);
+    if (aovs.depth) blocks.depth = depth_film->NewBlock(x0, y0, tw, th, scene.filter);
     // After a cancel, tiles not yet started are skipped (left black); tiles in flight stop
     // at their next batch.
     if (CancelRequested(options)) {

@@ -19,12 +19,27 @@ Film::Film(int width, int height, int block_count)
   sums_.assign(4 * size_t(width) * height, 0.0f);
 }
 
+std::unique_ptr<ImageBlock> Film::NewBlock(int x0, int y0, int width, int height,
+                                           const ReconstructionFilter& filter) {
+  std::unique_ptr<ImageBlock> block;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!free_.empty()) {
+      block = std::move(free_.back());
+      free_.pop_back();
+    }
+  }
+  if (!block) return std::make_unique<ImageBlock>(x0, y0, width, height, filter);
+  block->Reset(x0, y0, width, height);
+  return block;
+}
+
 void Film::MergeInOrder(int index, std::unique_ptr<ImageBlock> block) {
   std::lock_guard<std::mutex> lock(mutex_);
   pending_[index] = std::move(block);
   while (next_ < int(pending_.size()) && pending_[next_]) {
     Accumulate(*pending_[next_]);
-    pending_[next_].reset();
+    free_.push_back(std::move(pending_[next_]));
     ++next_;
   }
 }

@@ -25,6 +25,10 @@ class Film {
   int width() const { return width_; }
   int height() const { return height_; }
 
+  /// An empty block for the tile at (x0, y0) of width x height: a merged block's storage when
+  /// one is free, so a render touches fresh memory only for the blocks in flight.
+  std::unique_ptr<ImageBlock> NewBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter);
+
   /// Hands over block `index`; it and any later blocks already handed over are merged once
   /// every block before them has been.
   void MergeInOrder(int index, std::unique_ptr<ImageBlock> block);
@@ -39,6 +43,7 @@ class Film {
   HugePageVector<float> sums_;  // r, g, b, weight per pixel
   std::mutex mutex_;
   std::vector<std::unique_ptr<ImageBlock>> pending_;
+  std::vector<std::unique_ptr<ImageBlock>> free_;  // merged blocks, for NewBlock to reuse
   int next_ = 0;
 };
 

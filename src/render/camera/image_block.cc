@@ -23,8 +23,13 @@ inline int CeilToInt(float x) {
 }  // namespace
 
 ImageBlock::ImageBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter)
-    : x0_(x0), y0_(y0), width_(width), height_(height),
-      border_(int(std::ceil(filter.radius() - 0.5f))), filter_(&filter) {
+    : border_(int(std::ceil(filter.radius() - 0.5f))), filter_(&filter) {
+  Reset(x0, y0, width, height);
+}
+
+void ImageBlock::Reset(int x0, int y0, int width, int height) {
+  x0_ = x0, y0_ = y0, width_ = width, height_ = height;
+  // +0 everywhere: the SIMD splat's bit-exactness needs a buffer free of -0 (simd/splat.h).
   data_.assign(4 * size_t(stored_width()) * stored_height() + kSplatPadFloats, 0.0f);
 }
 

@@ -16,6 +16,10 @@ class ImageBlock {
   /// (x0, y0) is the tile's first pixel in the image, (width, height) its size.
   ImageBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter);
 
+  /// Makes this block the empty block of another tile (same filter), reusing its storage:
+  /// pages already touched are not faulted in again.
+  void Reset(int x0, int y0, int width, int height);
+
   /// Splats radiance L of a sample at image position `pos` (pixel (i, j) covers [i, i+1]):
   /// every pixel whose centre is within the filter radius gets weight w(dx)·w(dy).
   /// The scalar reference for PutBatch.
