@@ -16,6 +16,7 @@
 #include "render/camera/image_block.h"
 #include "simd/camera_samples.h"
 #include "simd/simd_targets.h"
+#include "tests/simd_target_param.h"
 
 namespace lanes {
 namespace {
@@ -26,11 +27,7 @@ uint32_t Bits(float f) {
   return u;
 }
 
-class BatchPerTarget : public ::testing::TestWithParam<std::string> {
- protected:
-  void SetUp() override { ASSERT_TRUE(ForceSimdTarget(GetParam())); }
-  void TearDown() override { ForceSimdTarget("auto"); }
-};
+using BatchPerTarget = testing::SimdTargetTest;
 
 /// Samples over the tile, its border and beyond: uniform, on pixel centres and edges (where
 /// footprints are widest and weights hit the table's end), a few non-finite radiances, then
@@ -213,8 +210,7 @@ TEST_P(BatchPerTarget, GenerateRaysMatchesGenerateRayBitForBit) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Batch, BatchPerTarget, ::testing::ValuesIn(AvailableSimdTargetNames()),
-                         [](const auto& info) { return info.param; });
+LANES_INSTANTIATE_PER_SIMD_TARGET(BatchPerTarget);
 
 }  // namespace
 }  // namespace lanes

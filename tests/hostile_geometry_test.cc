@@ -16,6 +16,7 @@
 #include "accel/bvh2.h"
 #include "core/error.h"
 #include "geometry/obj_loader.h"
+#include "tests/simd_target_param.h"
 #include "tests/wide_test_scenes.h"
 
 namespace lanes {
@@ -38,6 +39,9 @@ constexpr bool kSanitized = false;
 constexpr bool kSanitized = false;
 #endif
 
+/// The cases that trace through the SIMD kernels, once per target.
+using HostileGeometryPerTarget = testing::SimdTargetTest;
+
 /// Rays that must hit: from outside `b` at its centre and at random points in it, plus
 /// rays from inside and with zero direction components.
 std::vector<std::vector<Ray>> ProbeSets(const BBox& b, uint64_t seed) {
@@ -45,7 +49,7 @@ std::vector<std::vector<Ray>> ProbeSets(const BBox& b, uint64_t seed) {
           WithInvalid(TowardsBox(b, 120, seed + 3))};
 }
 
-TEST(HostileGeometryTest, AllTrianglesIdentical) {
+TEST_P(HostileGeometryPerTarget, AllTrianglesIdentical) {
   MeshSoA m;
   const uint32_t a = Vertex(&m, {0, 0, 0}), b = Vertex(&m, {1, 0, 0}), c = Vertex(&m, {0, 1, 0.5f});
   for (int i = 0; i < 3000; ++i) Triangle(&m, a, b, c);
@@ -104,7 +108,7 @@ void ExpectSameUpToCoplanarTies(std::span<const MeshSoA* const> meshes, const st
   });
 }
 
-TEST(HostileGeometryTest, EveryVertexOnOnePlane) {
+TEST_P(HostileGeometryPerTarget, EveryVertexOnOnePlane) {
   // A 24 x 24 tiling (no overlaps: answers must match brute force exactly) laid into the
   // planes z = 0.25, y = 0.25, x = 0.25 and the tilted plane through (0, 0, 1) spanned by
   // (1, 0, -1) and (0, 1, -1).
@@ -138,7 +142,7 @@ TEST(HostileGeometryTest, EveryVertexOnOnePlane) {
   ExpectSameUpToCoplanarTies(list, rays, "overlapping coplanar");
 }
 
-TEST(HostileGeometryTest, EveryVertexOnOneLine) {
+TEST_P(HostileGeometryPerTarget, EveryVertexOnOneLine) {
   // Zero-area triangles only: nothing to hit, nothing to loop on.
   Pcg32 rng(300, 1);
   MeshSoA line;
@@ -178,7 +182,7 @@ std::vector<Ray> AlongZ(float scale, int n, uint64_t seed) {
   return rays;
 }
 
-TEST(HostileGeometryTest, CoordinatesNearTheFloatLimits) {
+TEST_P(HostileGeometryPerTarget, CoordinatesNearTheFloatLimits) {
   // Up to the loader's bound (kMaxWorldCoordinate) hits must be found.
   {
     const float scale = kMaxWorldCoordinate;
@@ -200,7 +204,7 @@ TEST(HostileGeometryTest, CoordinatesNearTheFloatLimits) {
   EXPECT_THROW(LoadObjText("v 0 0 0\nv 3e38 0 0\nv 0 -3e38 0\nf 1 2 3\n", "far.obj"), Error);
 }
 
-TEST(HostileGeometryTest, MixedTinyAndHugeScales) {
+TEST_P(HostileGeometryPerTarget, MixedTinyAndHugeScales) {
   // Twelve orders of magnitude apart in one scene: 1e-6-sized triangles at the origin and
   // 1e6-sized ones around it. Every hit must be found.
   for (float small : {1e-6f, 1e-20f}) {
@@ -226,7 +230,7 @@ TEST(HostileGeometryTest, MixedTinyAndHugeScales) {
   }
 }
 
-TEST(HostileGeometryTest, RaysWithZeroNaNAndInfComponents) {
+TEST_P(HostileGeometryPerTarget, RaysWithZeroNaNAndInfComponents) {
   const MeshSoA cube = ClosedCube(6);
   const MeshSoA* list[] = {&cube};
   std::vector<Ray> rays;
@@ -262,7 +266,7 @@ TEST(HostileGeometryTest, RaysWithZeroNaNAndInfComponents) {
   EXPECT_GT(got.hits, 20u);
 }
 
-TEST(HostileGeometryTest, DenormalDirectionComponents) {
+TEST_P(HostileGeometryPerTarget, DenormalDirectionComponents) {
   // A grid centred on the origin, and rays straight down onto its lattice lines and vertices
   // with a denormal sideways component, starting a denormal distance off the line: 1 / d
   // overflows there, and the fuzzer found the box test and the triangle test disagreeing (a
@@ -283,7 +287,7 @@ TEST(HostileGeometryTest, DenormalDirectionComponents) {
   EXPECT_EQ(got.hits, rays.size());
 }
 
-TEST(HostileGeometryTest, AdversarialInputReachesTheDepthBound) {
+TEST_P(HostileGeometryPerTarget, AdversarialInputReachesTheDepthBound) {
   // Square triangles 8x smaller at each step, over the whole float range (2^124 down to
   // denormals): with 64 bins the SAH can only ever peel off the largest one, so without the
   // bound the tree would be as deep as there are triangles (91).
@@ -314,6 +318,8 @@ TEST(HostileGeometryTest, AdversarialInputReachesTheDepthBound) {
   for (int width : kWideWidths)
     EXPECT_LE(Accel::Build(list, AccelOptions{width}).stats().max_depth, kBvhMaxDepth) << width;
 }
+
+LANES_INSTANTIATE_PER_SIMD_TARGET(HostileGeometryPerTarget);
 
 // 16 million tiny triangles: a 4096 x 2048 grid of quads of side 2^-12 in the z = 0 plane.
 // Where a ray straight down lands decides the triangle, so the answers are known without a

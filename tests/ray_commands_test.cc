@@ -16,6 +16,7 @@
 #include "harness/bench_support.h"
 #include "harness/ray_sets.h"
 #include "simd/simd_targets.h"
+#include "tests/simd_target_param.h"
 #include "test_util.h"
 
 namespace lanes {
@@ -161,7 +162,8 @@ TEST(RayCommands, SourceTriangleSkipsDegenerateFaces) {
   for (uint32_t i = 0; i < 1200; ++i) ASSERT_EQ(mesh.source_triangle[i], i < 600 ? i + 1 : i + 2) << i;
 }
 
-class RayCommandsPerTarget : public ::testing::TestWithParam<std::string> {};
+/// Per target through the binary's --simd flag (the fixture forces this process's dispatch too).
+using RayCommandsPerTarget = testing::SimdTargetTest;
 
 TEST_P(RayCommandsPerTarget, EveryKernelAndWidthMatchesBruteForce) {
   const auto& env = RayCommandsEnv::Get();
@@ -182,8 +184,7 @@ TEST_P(RayCommandsPerTarget, EveryKernelAndWidthMatchesBruteForce) {
       }
 }
 
-INSTANTIATE_TEST_SUITE_P(RayCommands, RayCommandsPerTarget, ::testing::ValuesIn(AvailableSimdTargetNames()),
-                         [](const ::testing::TestParamInfo<std::string>& info) { return info.param; });
+LANES_INSTANTIATE_PER_SIMD_TARGET(RayCommandsPerTarget);
 
 std::string JsonValue(const std::string& json, const std::string& key) {
   const std::string k = "\"" + key + "\": ";

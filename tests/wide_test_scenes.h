@@ -25,6 +25,7 @@
 #include "geometry/mesh_soa.h"
 #include "simd/simd_targets.h"
 #include "simd/traverse.h"
+#include "tests/simd_target_param.h"
 
 namespace lanes::wide_testing {
 
@@ -342,9 +343,15 @@ inline Agreement ExpectSameAnswers(const Reference& ref, const HitBatch& hits,
 }
 
 /// Runs `body(name)` with dynamic dispatch forced to each SIMD target this machine runs,
-/// restoring "auto" afterwards even when the body fails.
+/// restoring "auto" afterwards even when the body fails. Inside a per-target test
+/// (testing::SimdTargetTest) it runs `body` once, on that test's target.
 template <typename Body>
 void ForEachSimdTarget(Body&& body) {
+  if (const std::string* target = testing::SimdTargetTest::Current()) {
+    SCOPED_TRACE("SIMD target " + *target);
+    body(*target);
+    return;
+  }
   struct Restore {
     ~Restore() { ForceSimdTarget("auto"); }
   } restore;
@@ -380,7 +387,9 @@ inline Agreement ExpectAllKernelsMatch(std::span<const MeshSoA* const> meshes,
   std::vector<Accel> accels;
   for (int width : widths) accels.push_back(Accel::Build(meshes, AccelOptions{width}));
   Agreement total;
+  std::string tallied;  // the first target visited: the tallies are the reference's, counted once
   ForEachSimdTarget([&](const std::string& target) {
+    if (tallied.empty()) tallied = target;
     for (size_t w = 0; w < accels.size(); ++w) {
       ASSERT_EQ(accels[w].stats().bvh_width, widths[w]);
       for (TraceKernel kernel : kAllKernels) {
@@ -392,7 +401,7 @@ inline Agreement ExpectAllKernelsMatch(std::span<const MeshSoA* const> meshes,
           const Agreement a =
               ExpectSameAnswers(refs[s], hits, occluded,
                                 Label(what + " set " + std::to_string(s), widths[w], kernel));
-          if (target == "scalar" && w == 0 && kernel == TraceKernel::kSingle) {
+          if (target == tallied && w == 0 && kernel == TraceKernel::kSingle) {
             total.hits += a.hits;
             total.occluded += a.occluded;
           }
