@@ -21,38 +21,23 @@
 #include "accel/bvh_traversal.h"
 #include "accel/leaf_triangles.h"
 #include "core/rng.h"
+#include "tests/wide_test_scenes.h"
 
 namespace lanes {
 namespace {
 
-constexpr float kInf = std::numeric_limits<float>::infinity();
-constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+using wide_testing::BoundsOf;
+using wide_testing::ClosedCube;
+using wide_testing::kInf;
+using wide_testing::kNaN;
+using wide_testing::OnSphere;
+using wide_testing::ToRayBatch;
+using wide_testing::Triangle;
+using wide_testing::Uniform3;
+using wide_testing::Vertex;
 
 // ---------------------------------------------------------------------------------------
 // Meshes.
-
-uint32_t AddVertex(MeshSoA* m, Vec3 p) {
-  m->px.push_back(p.x);
-  m->py.push_back(p.y);
-  m->pz.push_back(p.z);
-  return uint32_t(m->px.size() - 1);
-}
-
-void AddTriangle(MeshSoA* m, uint32_t a, uint32_t b, uint32_t c) {
-  m->i0.push_back(a);
-  m->i1.push_back(b);
-  m->i2.push_back(c);
-}
-
-Vec3 RandomPoint(Pcg32& rng) { return {rng.NextFloat(), rng.NextFloat(), rng.NextFloat()}; }
-
-// Unit vector, uniform on the sphere.
-Vec3 RandomDirection(Pcg32& rng) {
-  const float z = 2.0f * rng.NextFloat() - 1.0f;
-  const float phi = 2.0f * kPi * rng.NextFloat();
-  const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
 
 // n independent triangles of about `size` in [offset, offset + scale]^3.
 MeshSoA Soup(size_t n, uint64_t seed, float scale = 1.0f, Vec3 offset = Vec3(0.0f),
@@ -60,48 +45,12 @@ MeshSoA Soup(size_t n, uint64_t seed, float scale = 1.0f, Vec3 offset = Vec3(0.0
   Pcg32 rng(seed, 11);
   MeshSoA m;
   for (size_t i = 0; i < n; ++i) {
-    const Vec3 c = RandomPoint(rng);
+    const Vec3 c = Uniform3(rng);
     uint32_t v[3];
     for (uint32_t& k : v) {
-      k = AddVertex(&m, offset + (c + (RandomPoint(rng) - Vec3(0.5f)) * size) * scale);
+      k = Vertex(&m, offset + (c + (Uniform3(rng) - Vec3(0.5f)) * size) * scale);
     }
-    AddTriangle(&m, v[0], v[1], v[2]);
-  }
-  return m;
-}
-
-// The closed surface of [-1, 1]^3, each face split into k x k quads, vertices shared
-// between faces (so edges are shared exactly, the case watertightness is about).
-MeshSoA Cube(int k) {
-  MeshSoA m;
-  std::map<std::tuple<int, int, int>, uint32_t> index;
-  auto vertex = [&](int i, int j, int l) {
-    auto [it, inserted] = index.try_emplace({i, j, l}, 0);
-    if (inserted) {
-      it->second =
-          AddVertex(&m, {-1.0f + 2.0f * float(i) / float(k), -1.0f + 2.0f * float(j) / float(k),
-                         -1.0f + 2.0f * float(l) / float(k)});
-    }
-    return it->second;
-  };
-  for (int axis = 0; axis < 3; ++axis) {
-    for (int side : {0, k}) {
-      for (int a = 0; a < k; ++a) {
-        for (int b = 0; b < k; ++b) {
-          auto at = [&](int u, int v) {
-            int c[3];
-            c[axis] = side;
-            c[(axis + 1) % 3] = u;
-            c[(axis + 2) % 3] = v;
-            return vertex(c[0], c[1], c[2]);
-          };
-          const uint32_t p00 = at(a, b), p10 = at(a + 1, b), p01 = at(a, b + 1),
-                         p11 = at(a + 1, b + 1);
-          AddTriangle(&m, p00, p10, p11);
-          AddTriangle(&m, p00, p11, p01);
-        }
-      }
-    }
+    Triangle(&m, v[0], v[1], v[2]);
   }
   return m;
 }
@@ -112,7 +61,7 @@ MeshSoA Sphere(int levels) {
   const float t = (1.0f + std::sqrt(5.0f)) / 2.0f;
   const Vec3 base[12] = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
                          {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
-  for (const Vec3& v : base) AddVertex(&m, Normalize(v));
+  for (const Vec3& v : base) Vertex(&m, Normalize(v));
   std::vector<std::array<uint32_t, 3>> faces = {
       {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
       {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
@@ -122,7 +71,7 @@ MeshSoA Sphere(int levels) {
     auto midpoint = [&](uint32_t a, uint32_t b) {
       auto key = std::minmax(a, b);
       auto [it, inserted] = mid.try_emplace(key, 0);
-      if (inserted) it->second = AddVertex(&m, Normalize((m.Position(a) + m.Position(b)) * 0.5f));
+      if (inserted) it->second = Vertex(&m, Normalize((m.Position(a) + m.Position(b)) * 0.5f));
       return it->second;
     };
     std::vector<std::array<uint32_t, 3>> next;
@@ -135,7 +84,7 @@ MeshSoA Sphere(int levels) {
     }
     faces = std::move(next);
   }
-  for (const auto& f : faces) AddTriangle(&m, f[0], f[1], f[2]);
+  for (const auto& f : faces) Triangle(&m, f[0], f[1], f[2]);
   return m;
 }
 
@@ -143,13 +92,13 @@ MeshSoA Sphere(int levels) {
 MeshSoA Grid(int g) {
   MeshSoA m;
   for (int y = 0; y <= g; ++y) {
-    for (int x = 0; x <= g; ++x) AddVertex(&m, {float(x) / float(g), float(y) / float(g), 0.0f});
+    for (int x = 0; x <= g; ++x) Vertex(&m, {float(x) / float(g), float(y) / float(g), 0.0f});
   }
   for (int y = 0; y < g; ++y) {
     for (int x = 0; x < g; ++x) {
       const uint32_t a = uint32_t(y * (g + 1) + x), b = a + 1, c = a + uint32_t(g) + 1, d = c + 1;
-      AddTriangle(&m, a, b, d);
-      AddTriangle(&m, a, d, c);
+      Triangle(&m, a, b, d);
+      Triangle(&m, a, d, c);
     }
   }
   return m;
@@ -165,8 +114,8 @@ std::vector<Ray> AimedRays(const BBox& bounds, size_t n, uint64_t seed, float ma
   const Vec3 size = bounds.Extent();
   std::vector<Ray> rays;
   for (size_t i = 0; i < n; ++i) {
-    const Vec3 from = bounds.min - size * margin + RandomPoint(rng) * size * (1 + 2 * margin);
-    const Vec3 to = bounds.min + RandomPoint(rng) * size;
+    const Vec3 from = bounds.min - size * margin + Uniform3(rng) * size * (1 + 2 * margin);
+    const Vec3 to = bounds.min + Uniform3(rng) * size;
     Ray r;
     r.origin = from;
     r.direction = (to - from) * (0.25f + 4.0f * rng.NextFloat());
@@ -185,8 +134,8 @@ std::vector<Ray> InsideRays(const BBox& bounds, size_t n, uint64_t seed) {
   std::vector<Ray> rays;
   for (size_t i = 0; i < n; ++i) {
     Ray r;
-    r.origin = bounds.min + RandomPoint(rng) * bounds.Extent();
-    r.direction = RandomDirection(rng);
+    r.origin = bounds.min + Uniform3(rng) * bounds.Extent();
+    r.direction = OnSphere(rng);
     rays.push_back(r);
   }
   return rays;
@@ -199,8 +148,8 @@ std::vector<Ray> AxisParallelRays(const BBox& bounds, size_t n, uint64_t seed) {
   const Vec3 size = bounds.Extent();
   for (size_t i = 0; i < n; ++i) {
     Ray r;
-    r.origin = bounds.min - size * 0.5f + RandomPoint(rng) * size * 2.0f;
-    Vec3 d = RandomDirection(rng);
+    r.origin = bounds.min - size * 0.5f + Uniform3(rng) * size * 2.0f;
+    Vec3 d = OnSphere(rng);
     const int zeros = 1 + int(i % 2);
     for (int z = 0; z < zeros; ++z) d[int((i / 2 + z) % 3)] = (i / 6) % 2 ? -0.0f : 0.0f;
     if (d.x == 0 && d.y == 0 && d.z == 0) d.x = 1.0f;
@@ -208,19 +157,6 @@ std::vector<Ray> AxisParallelRays(const BBox& bounds, size_t n, uint64_t seed) {
     rays.push_back(r);
   }
   return rays;
-}
-
-RayBatch ToBatch(const std::vector<Ray>& rays) {
-  RayBatch batch;
-  batch.Resize(rays.size());
-  for (size_t i = 0; i < rays.size(); ++i) batch.Set(i, rays[i]);
-  return batch;
-}
-
-BBox Bounds(std::span<const MeshSoA* const> meshes) {
-  BBox b;
-  for (const MeshSoA* m : meshes) b.Extend(m->Bounds());
-  return b;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -258,7 +194,7 @@ TriangleHit BruteForceClosestOf(std::span<const MeshSoA* const> meshes, const Ra
 // never a nearer one. Returns counts so callers can check the rays did not all miss.
 Compared ExpectMatchesBruteForce(const Accel& accel, std::span<const MeshSoA* const> meshes,
                                  const std::vector<Ray>& rays, const std::string& what) {
-  const RayBatch batch = ToBatch(rays);
+  const RayBatch batch = ToRayBatch(rays);
   HitBatch got, want;
   std::vector<uint8_t> got_occ, want_occ;
   accel.Intersect(batch, &got);
@@ -384,10 +320,10 @@ TEST(BvhTriangleTest, AgreesWithDoubleReferenceAwayFromEdges) {
   Pcg32 rng(21, 1);
   int hits = 0, checked = 0;
   for (int i = 0; i < 20000; ++i) {
-    const Vec3 a = RandomPoint(rng), b = RandomPoint(rng), c = RandomPoint(rng);
+    const Vec3 a = Uniform3(rng), b = Uniform3(rng), c = Uniform3(rng);
     Ray ray;
-    ray.origin = RandomPoint(rng) * 4.0f - Vec3(1.5f);
-    ray.direction = RandomPoint(rng) - ray.origin;
+    ray.origin = Uniform3(rng) * 4.0f - Vec3(1.5f);
+    ray.direction = Uniform3(rng) - ray.origin;
     double dt, du, dv;
     if (!MollerTrumbore(ray, a, b, c, &dt, &du, &dv)) continue;
     const double margin = std::min({du, dv, 1.0 - du - dv});
@@ -433,10 +369,10 @@ TEST(BvhTraversalTest, SeveralMeshesUseGlobalPrimIndices) {
   const Accel accel = Accel::Build(list);
   EXPECT_EQ(accel.stats().triangles, 500u + 700u + c.TriangleCount());
   const Compared hits =
-      ExpectMatchesBruteForce(accel, list, AimedRays(Bounds(list), 4000, 3), "meshes");
+      ExpectMatchesBruteForce(accel, list, AimedRays(BoundsOf(list), 4000, 3), "meshes");
   EXPECT_GT(hits.hits, 2000u);
   // Hits on the last mesh carry its offset.
-  RayBatch batch = ToBatch({Ray{{0, 0, 5}, {0, 0, -1}}});
+  RayBatch batch = ToRayBatch({Ray{{0, 0, 5}, {0, 0, -1}}});
   HitBatch hit;
   const MeshSoA* sphere_only[] = {&c};
   Accel::Build(sphere_only).Intersect(batch, &hit);
@@ -449,7 +385,7 @@ TEST(BvhTraversalTest, SeveralMeshesUseGlobalPrimIndices) {
 }
 
 TEST(BvhTraversalTest, ClosedMeshesFromInsideAndOutside) {
-  for (const MeshSoA& mesh : {Cube(6), Sphere(3)}) {
+  for (const MeshSoA& mesh : {ClosedCube(6), Sphere(3)}) {
     const Accel accel = BuildOne(mesh);
     const MeshSoA* list[] = {&mesh};
     BBox inner;
@@ -470,7 +406,7 @@ TEST(BvhTraversalTest, ClosedMeshesFromInsideAndOutside) {
 }
 
 TEST(BvhTraversalTest, GrazingRays) {
-  const MeshSoA grid = Grid(16), cube = Cube(4);
+  const MeshSoA grid = Grid(16), cube = ClosedCube(4);
   std::vector<Ray> grid_rays, cube_rays;
   Pcg32 rng(31, 2);
   for (int i = 0; i < 500; ++i) {
@@ -515,7 +451,7 @@ TEST(BvhTraversalTest, InvalidRaysMissAndNeverHang) {
   rays.push_back({o, d, kInf, kInf});  // empty at infinity
   rays.push_back({o, d, -kInf, -kInf});
   rays.push_back({{kNaN, kNaN, kNaN}, {kNaN, kNaN, kNaN}, kNaN, kNaN});
-  const RayBatch batch = ToBatch(rays);
+  const RayBatch batch = ToRayBatch(rays);
   HitBatch hits;
   std::vector<uint8_t> occluded;
   accel.Intersect(batch, &hits);
@@ -531,8 +467,8 @@ TEST(BvhTraversalTest, InvalidRaysMissAndNeverHang) {
 
 TEST(BvhTraversalTest, IntervalIsInclusiveAndRespected) {
   MeshSoA tri;
-  AddTriangle(&tri, AddVertex(&tri, {0, 0, 0}), AddVertex(&tri, {1, 0, 0}),
-              AddVertex(&tri, {0, 1, 0}));
+  Triangle(&tri, Vertex(&tri, {0, 0, 0}), Vertex(&tri, {1, 0, 0}),
+              Vertex(&tri, {0, 1, 0}));
   const Accel accel = BuildOne(tri);
   const Vec3 o(0.25f, 0.25f, 1.0f), d(0, 0, -1);
   const float below = std::nextafter(1.0f, 0.0f), above = std::nextafter(1.0f, 2.0f);
@@ -540,7 +476,7 @@ TEST(BvhTraversalTest, IntervalIsInclusiveAndRespected) {
                                  {o, d, 0.0f, below},  {o, d, above, kInf}, {o, d, -kInf, kInf},
                                  {o, -d, -kInf, kInf}, {o, -d, 0.0f, kInf}, {o, -d, -2.0f, 0.0f}};
   const std::vector<bool> expect = {true, true, true, false, false, true, true, false, true};
-  const RayBatch batch = ToBatch(rays);
+  const RayBatch batch = ToRayBatch(rays);
   HitBatch hits;
   std::vector<uint8_t> occluded;
   accel.Intersect(batch, &hits);
@@ -556,7 +492,7 @@ TEST(BvhTraversalTest, IntervalIsInclusiveAndRespected) {
   // or the far side when tnear is past the near one.
   const MeshSoA sphere = Sphere(3);
   const Accel s = BuildOne(sphere);
-  const RayBatch through = ToBatch({{{0, 0, -3}, {0, 0, 1}},
+  const RayBatch through = ToRayBatch({{{0, 0, -3}, {0, 0, 1}},
                                     {{0, 0, -3}, {0, 0, 1}, 3.0f, kInf},
                                     {{0, 0, -3}, {0, 0, 1}, 0.0f, 1.5f}});
   s.Intersect(through, &hits);
@@ -602,7 +538,7 @@ std::vector<Ray> EdgeAndVertexRays(const MeshSoA& mesh, const std::vector<Vec3>&
 }
 
 TEST(BvhWatertightTest, SharedEdgesAndVerticesOfACube) {
-  const MeshSoA cube = Cube(5);
+  const MeshSoA cube = ClosedCube(5);
   ExpectAllHit(cube, EdgeAndVertexRays(cube, {{0, 0, 0}, {0.1f, -0.3f, 0.7f}}), "cube");
 }
 
@@ -641,7 +577,7 @@ TEST(BvhFacadeTest, EmptySceneMissesEverything) {
     EXPECT_EQ(accel.stats().triangles, 0u);
     EXPECT_EQ(accel.stats().leaf_nodes, 0u);
     EXPECT_EQ(accel.stats().interior_nodes, 0u);
-    const RayBatch batch = ToBatch(InsideRays(BBox{Vec3(-1.0f), Vec3(1.0f)}, 50, 1));
+    const RayBatch batch = ToRayBatch(InsideRays(BBox{Vec3(-1.0f), Vec3(1.0f)}, 50, 1));
     HitBatch hits;
     std::vector<uint8_t> occluded;
     accel.Intersect(batch, &hits);
@@ -660,13 +596,13 @@ TEST(BvhFacadeTest, EmptySceneMissesEverything) {
 
 TEST(BvhFacadeTest, OneTriangle) {
   MeshSoA tri;
-  AddTriangle(&tri, AddVertex(&tri, {0, 0, 0}), AddVertex(&tri, {1, 0, 0}),
-              AddVertex(&tri, {0, 1, 0}));
+  Triangle(&tri, Vertex(&tri, {0, 0, 0}), Vertex(&tri, {1, 0, 0}),
+              Vertex(&tri, {0, 1, 0}));
   const Accel accel = BuildOne(tri);
   EXPECT_EQ(accel.stats().leaf_nodes, 1u);
   EXPECT_EQ(accel.stats().interior_nodes, 0u);
   HitBatch hits;
-  accel.Intersect(ToBatch({{{0.2f, 0.3f, 1.0f}, {0, 0, -1}}, {{0.8f, 0.3f, 1.0f}, {0, 0, -1}}}),
+  accel.Intersect(ToRayBatch({{{0.2f, 0.3f, 1.0f}, {0, 0, -1}}, {{0.8f, 0.3f, 1.0f}, {0, 0, -1}}}),
                   &hits);
   EXPECT_EQ(hits.prim[0], 0u);
   EXPECT_FLOAT_EQ(hits.t[0], 1.0f);
@@ -680,11 +616,11 @@ TEST(BvhFacadeTest, OneTriangle) {
 TEST(BvhFacadeTest, IdenticalTrianglesHitTheLowestIndex) {
   MeshSoA m;
   for (int i = 0; i < 1000; ++i) {
-    AddTriangle(&m, AddVertex(&m, {0, 0, 0}), AddVertex(&m, {1, 0, 0}), AddVertex(&m, {0, 1, 0}));
+    Triangle(&m, Vertex(&m, {0, 0, 0}), Vertex(&m, {1, 0, 0}), Vertex(&m, {0, 1, 0}));
   }
   const Accel accel = BuildOne(m);
   HitBatch hits;
-  accel.Intersect(ToBatch({{{0.2f, 0.3f, 1.0f}, {0, 0, -1}}}), &hits);
+  accel.Intersect(ToRayBatch({{{0.2f, 0.3f, 1.0f}, {0, 0, -1}}}), &hits);
   EXPECT_EQ(hits.prim[0], 0u);
   const MeshSoA* list[] = {&m};
   BBox around = m.Bounds();
@@ -698,12 +634,12 @@ TEST(BvhFacadeTest, DegenerateScenes) {
   MeshSoA line, point, mixed = Soup(300, 5), plane = Grid(60);
   for (int i = 0; i < 2000; ++i) {
     const float x = float(i) * 0.001f;
-    AddTriangle(&line, AddVertex(&line, {x, 0, 0}), AddVertex(&line, {x + 0.01f, 0, 0}),
-                AddVertex(&line, {x + 0.003f, 0, 0}));
-    const uint32_t p = AddVertex(&point, {0.5f, 0.5f, 0.5f});
-    AddTriangle(&point, p, p, p);
-    const uint32_t q = AddVertex(&mixed, {0.5f, 0.5f, float(i) * 1e-4f});
-    AddTriangle(&mixed, q, q, AddVertex(&mixed, {0.6f, 0.5f, 0.5f}));  // zero-area slivers
+    Triangle(&line, Vertex(&line, {x, 0, 0}), Vertex(&line, {x + 0.01f, 0, 0}),
+                Vertex(&line, {x + 0.003f, 0, 0}));
+    const uint32_t p = Vertex(&point, {0.5f, 0.5f, 0.5f});
+    Triangle(&point, p, p, p);
+    const uint32_t q = Vertex(&mixed, {0.5f, 0.5f, float(i) * 1e-4f});
+    Triangle(&mixed, q, q, Vertex(&mixed, {0.6f, 0.5f, 0.5f}));  // zero-area slivers
   }
   for (const MeshSoA* m : {&line, &point, &mixed, &plane}) {
     const MeshSoA* list[] = {m};
@@ -738,20 +674,20 @@ TEST(BvhFacadeTest, HugeAndTinyCoordinates) {
 
 TEST(BvhFacadeTest, NonFiniteVerticesDoNotBreakTheRest) {
   MeshSoA mesh = Soup(500, 8);
-  const uint32_t nan = AddVertex(&mesh, {kNaN, 0.5f, 0.5f});
-  const uint32_t inf = AddVertex(&mesh, {0.5f, kInf, 0.5f});
-  for (int i = 0; i < 50; ++i) AddTriangle(&mesh, nan, uint32_t(i), uint32_t(i + 1));
-  for (int i = 0; i < 50; ++i) AddTriangle(&mesh, inf, uint32_t(i + 3), uint32_t(i + 7));
+  const uint32_t nan = Vertex(&mesh, {kNaN, 0.5f, 0.5f});
+  const uint32_t inf = Vertex(&mesh, {0.5f, kInf, 0.5f});
+  for (int i = 0; i < 50; ++i) Triangle(&mesh, nan, uint32_t(i), uint32_t(i + 1));
+  for (int i = 0; i < 50; ++i) Triangle(&mesh, inf, uint32_t(i + 3), uint32_t(i + 7));
   const Accel accel = BuildOne(mesh);
   EXPECT_EQ(accel.stats().triangles, 600u);
   const std::vector<Ray> rays = AimedRays(Soup(500, 8).Bounds(), 2000, 9);
   HitBatch hits;
-  accel.Intersect(ToBatch(rays), &hits);
+  accel.Intersect(ToRayBatch(rays), &hits);
   // Every reported hit is a real one on a finite triangle, and all of those are found.
   const MeshSoA finite = Soup(500, 8);
   const MeshSoA* finite_list[] = {&finite};
   HitBatch want;
-  BruteForceIntersect(finite_list, ToBatch(rays), &want);
+  BruteForceIntersect(finite_list, ToRayBatch(rays), &want);
   size_t agree = 0;
   for (size_t i = 0; i < rays.size(); ++i) {
     if (hits.prim[i] != kInvalidPrim) {
@@ -785,7 +721,7 @@ TEST(BvhFacadeTest, StatsAreConsistent) {
 TEST(BvhFacadeTest, SameResultsForAnyThreadCount) {
   const MeshSoA mesh = Soup(40000, 11);
   const MeshSoA* list[] = {&mesh};
-  const RayBatch batch = ToBatch(AimedRays(mesh.Bounds(), 2000, 12));
+  const RayBatch batch = ToRayBatch(AimedRays(mesh.Bounds(), 2000, 12));
   BvhStats stats[2];
   HitBatch hits[2];
   int k = 0;
@@ -809,7 +745,7 @@ TEST(BvhFacadeTest, ConcurrentQueriesMatchSerial) {
   const MeshSoA mesh = Sphere(4);
   const Accel accel = BuildOne(mesh);
   std::vector<RayBatch> batches;
-  for (int i = 0; i < 32; ++i) batches.push_back(ToBatch(InsideRays(mesh.Bounds(), 500, 50 + i)));
+  for (int i = 0; i < 32; ++i) batches.push_back(ToRayBatch(InsideRays(mesh.Bounds(), 500, 50 + i)));
   std::vector<HitBatch> serial(batches.size()), parallel(batches.size());
   std::vector<std::vector<uint8_t>> serial_occ(batches.size()), parallel_occ(batches.size());
   for (size_t i = 0; i < batches.size(); ++i) {

@@ -35,12 +35,7 @@ void WriteSmallScene(const TempDir& dir, const std::string& integrator = R"(<int
 )");
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadFile;
 
 TEST(Cli, RenderWritesExrAndPngNextToTheScene) {
   TempDir dir;
@@ -65,7 +60,7 @@ TEST(Cli, RenderWritesExrAndPngNextToTheScene) {
   // No temporary files are left behind.
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     EXPECT_EQ(e.path().string().find(".tmp"), std::string::npos) << e.path();
-  const std::string json = ReadText(dir.File("stats.json"));
+  const std::string json = ReadFile(dir.File("stats.json"));
   for (const char* key : {"\"load_ms\"", "\"build_ms\"", "\"render_ms\"", "\"triangles\": 4", "\"rays\"", "\"spp\": 4"})
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   EXPECT_NE(r.output.find("Mrays/s"), std::string::npos) << r.output;

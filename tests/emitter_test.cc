@@ -35,12 +35,7 @@ Parsed Parse(const std::string& emitter_xml, const std::string& path = "dir/scen
 /// The message LoadEmitter throws for the emitter, or "" if it loads.
 std::string LoadError(const std::string& emitter_xml, const std::string& path = "dir/scene.xml") {
   const Parsed p = Parse(emitter_xml, path);
-  try {
-    LoadEmitter(p.emitter());
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorMessage([&] { LoadEmitter(p.emitter()); });
 }
 
 TEST(LoadEmitter, EachTypeReadsEveryProperty) {

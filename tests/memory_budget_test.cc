@@ -16,6 +16,7 @@
 #include "render/assembly/scene_loader.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
+#include "test_util.h"
 
 namespace lanes {
 namespace {
@@ -27,14 +28,7 @@ class ScopedLimit {
   ~ScopedLimit() { ::unsetenv(kMemoryLimitVariable); }
 };
 
-std::string MessageOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::ErrorMessage;
 
 TEST(MemoryBudget, DefaultsToWhatTheMachineHas) {
   ::unsetenv(kMemoryLimitVariable);
@@ -61,7 +55,7 @@ TEST(MemoryBudget, EnvironmentLowersIt) {
   }
   for (const char* bad : {"lots", "-1", "1Q", "99999999999999999999999", "2G2"}) {
     ScopedLimit limit(bad);
-    EXPECT_NE(MessageOf([] { MemoryBudgetBytes(); }).find(kMemoryLimitVariable), std::string::npos) << bad;
+    EXPECT_NE(ErrorMessage([] { MemoryBudgetBytes(); }).find(kMemoryLimitVariable), std::string::npos) << bad;
   }
 }
 
@@ -69,7 +63,7 @@ TEST(MemoryBudget, CheckNamesSizesAndPlace) {
   ScopedLimit limit("1M");
   CheckFitsInMemory(uint64_t(1) << 20, "exactly the budget", SourceLocation{"a.xml", 3, 4});
   const std::string message =
-      MessageOf([] { CheckFitsInMemory(uint64_t(3) << 30, "the thing", SourceLocation{"a.xml", 3, 4}); });
+      ErrorMessage([] { CheckFitsInMemory(uint64_t(3) << 30, "the thing", SourceLocation{"a.xml", 3, 4}); });
   EXPECT_NE(message.find("a.xml:3:4: the thing needs about 3.0 GiB"), std::string::npos) << message;
   EXPECT_NE(message.find("1.0 MiB"), std::string::npos) << message;
   EXPECT_EQ(FormatBytes(512), "512 bytes");
@@ -95,7 +89,7 @@ TEST(MemoryBudget, CameraRefusesAnImageThatCannotFit) {
   const auto root = ParseSceneText(scene, "big.xml");
   {
     ScopedLimit limit("256M");
-    const std::string message = MessageOf([&] { AssembleScene(*root, "big.xml"); });
+    const std::string message = ErrorMessage([&] { AssembleScene(*root, "big.xml"); });
     EXPECT_NE(message.find("big.xml:3:"), std::string::npos) << message;
     EXPECT_NE(message.find("4096x4096"), std::string::npos) << message;
   }
@@ -109,7 +103,7 @@ TEST(MemoryBudget, ObjLoadIsRefusedBeforeParsing) {
   const MeshSoA loaded = LoadObjText(text, "m.obj");
   EXPECT_EQ(loaded.TriangleCount() + loaded.dropped_degenerate, 2998u);
   ScopedLimit limit("64K");
-  const std::string message = MessageOf([&] { LoadObjText(text, "m.obj"); });
+  const std::string message = ErrorMessage([&] { LoadObjText(text, "m.obj"); });
   EXPECT_NE(message.find("m.obj: loading this mesh (3000 vertices, 2998 faces) needs about"), std::string::npos)
       << message;
 }
@@ -122,7 +116,7 @@ TEST(MemoryBudget, BvhBuildIsRefusedBeforeBuilding) {
   for (uint32_t i = 0; i + 2 < 3000; ++i) m.i0.push_back(i), m.i1.push_back(i + 1), m.i2.push_back(i + 2);
   const MeshSoA* list[] = {&m};
   ScopedLimit limit("64K");
-  EXPECT_NE(MessageOf([&] { Accel::Build(list); }).find("building the BVH over 2998 triangles"), std::string::npos);
+  EXPECT_NE(ErrorMessage([&] { Accel::Build(list); }).find("building the BVH over 2998 triangles"), std::string::npos);
 }
 
 }  // namespace

@@ -21,12 +21,7 @@ MeshSoA LoadText(const TempDir& dir, const std::string& text, const Transform& t
 
 /// The message of the Error that loading `text` throws ("" if it loads).
 std::string LoadError(const TempDir& dir, const std::string& text) {
-  try {
-    LoadText(dir, text);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorMessage([&] { LoadText(dir, text); });
 }
 
 TEST(ObjLoader, QuadIsFanTriangulated) {

@@ -7,36 +7,21 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "test_util.h"
 
 namespace lanes {
 namespace {
 
 SourceLocation Loc(int line, int column) { return SourceLocation{"p.xml", line, column}; }
 
+using testing::QuietWarnings;
+
 // Runs `fn`, which must throw lanes::Error whose message starts with `prefix` and contains
 // `phrase`.
 template <typename Fn>
 void ExpectError(Fn fn, const std::string& prefix, const std::string& phrase) {
-  EXPECT_THROW(
-      {
-        try {
-          fn();
-        } catch (const Error& e) {
-          std::string message = e.what();
-          EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
-          EXPECT_NE(message.find(phrase), std::string::npos) << message;
-          throw;
-        }
-      },
-      Error);
+  testing::ExpectErrorWith(fn, prefix, phrase);
 }
-
-// Warnings are counted even when silenced, so tests can check them without noise.
-class QuietWarnings {
- public:
-  QuietWarnings() { SetWarningsEnabled(false); }
-  ~QuietWarnings() { SetWarningsEnabled(true); }
-};
 
 TEST(PropertyListTest, SetAndGetEveryType) {
   PropertyList p;

@@ -33,12 +33,7 @@ RayFile SampleRays() {
   return f;
 }
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadFile;
 
 void WriteBytes(const std::string& path, const std::string& bytes) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -74,7 +69,7 @@ TEST(RayFile, RaysRoundTripBitExactly) {
     const Ray a = in.rays.Get(i), b = out.rays.Get(i);
     EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << i;  // -0.0f and 1e-30f too
   }
-  EXPECT_EQ(ReadBytes(dir.File("a.rays")).size(), 32u + 6 * 32);
+  EXPECT_EQ(ReadFile(dir.File("a.rays")).size(), 32u + 6 * 32);
   for (const auto& e : std::filesystem::directory_iterator(dir.path()))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
@@ -82,7 +77,7 @@ TEST(RayFile, RaysRoundTripBitExactly) {
 TEST(RayFile, HeaderIsLittleEndianAsSpecified) {
   TempDir dir;
   WriteRayFile(dir.File("a.rays"), SampleRays());
-  const std::string b = ReadBytes(dir.File("a.rays"));
+  const std::string b = ReadFile(dir.File("a.rays"));
   ASSERT_GE(b.size(), 36u);
   EXPECT_EQ(b.substr(0, 4), "RAYS");
   const unsigned char expected[28] = {1, 0, 0, 0, 2, 0, 0, 0, 6, 0, 0, 0, 3, 0, 0, 0, 2, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
@@ -99,8 +94,8 @@ TEST(RayFile, HitsRoundTrip) {
   in.t = {kInf, 0.5f, 3.25f};
   in.prim = {0u, 1u, 0xFFFFFFFFu};
   WriteHitFile(dir.File("a.hits"), in);
-  EXPECT_EQ(ReadBytes(dir.File("a.hits")).substr(0, 4), "HITS");
-  EXPECT_EQ(ReadBytes(dir.File("a.hits")).size(), 32u + 3 * 8);
+  EXPECT_EQ(ReadFile(dir.File("a.hits")).substr(0, 4), "HITS");
+  EXPECT_EQ(ReadFile(dir.File("a.hits")).size(), 32u + 3 * 8);
   const HitFile out = ReadHitFile(dir.File("a.hits"));
   EXPECT_EQ(out.kind, RayKind::kShadow);
   EXPECT_EQ(out.width, 0u);
@@ -133,7 +128,7 @@ TEST(RayFile, RejectsMissingFileAndDirectory) {
 TEST(RayFile, RejectsEveryCorruption) {
   TempDir dir;
   WriteRayFile(dir.File("good.rays"), SampleRays());
-  const std::string good = ReadBytes(dir.File("good.rays"));
+  const std::string good = ReadFile(dir.File("good.rays"));
   const std::string bad = dir.File("bad.rays");
   auto with = [&](size_t offset, uint32_t value) {
     std::string b = good;
@@ -186,7 +181,7 @@ TEST(RayFile, RejectsEveryCorruption) {
 TEST(RayFile, AbsurdCountsAreRefusedWithoutAllocating) {
   TempDir dir;
   WriteRayFile(dir.File("good.rays"), SampleRays());
-  std::string b = ReadBytes(dir.File("good.rays"));
+  std::string b = ReadFile(dir.File("good.rays"));
   PutU32(&b, 16, 0);
   PutU32(&b, 20, 0);
   // 2^32 - 1 records would be 128 GiB: refused by the cap, not by a failed allocation.
@@ -214,7 +209,7 @@ TEST(RayFile, HitFileChecksItsOwnMagicAndSize) {
   h.prim = {3u, 4u};
   WriteHitFile(dir.File("a.hits"), h);
   EXPECT_THROW(ReadRayFile(dir.File("a.hits")), Error);
-  std::string b = ReadBytes(dir.File("a.hits"));
+  std::string b = ReadFile(dir.File("a.hits"));
   WriteBytes(dir.File("t.hits"), b.substr(0, b.size() - 4));
   try {
     ReadHitFile(dir.File("t.hits"));

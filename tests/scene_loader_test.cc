@@ -22,12 +22,7 @@ Scene LoadXml(const TempDir& dir, const std::string& body) {
 }
 
 std::string LoadXmlError(const TempDir& dir, const std::string& body) {
-  try {
-    LoadXml(dir, body);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
+  return testing::ErrorMessage([&] { LoadXml(dir, body); });
 }
 
 TEST(SceneLoader, NoriDefaults) {

@@ -1,12 +1,18 @@
 #pragma once
-// Helpers shared by the tests: temporary directories, files, running the lanes binary.
+// Helpers shared by the tests: temporary directories, files, running the lanes binary, error
+// messages and silenced warnings.
 
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <sstream>
 #include <string>
+
+#include "core/error.h"
+#include "core/log.h"
 
 namespace lanes::testing {
 
@@ -29,10 +35,52 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+/// Writes `text` to `path` as it is (binary).
 inline void WriteFile(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary);
   out << text;
 }
+
+/// The whole of `path`, byte for byte ("" if it cannot be read).
+inline std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The message of the lanes::Error that `f` throws, or "" if it returns.
+inline std::string ErrorMessage(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// `f` must throw a lanes::Error whose message starts with `prefix` and contains `phrase`.
+inline void ExpectErrorWith(const std::function<void()>& f, const std::string& prefix, const std::string& phrase) {
+  EXPECT_THROW(
+      {
+        try {
+          f();
+        } catch (const Error& e) {
+          const std::string message = e.what();
+          EXPECT_EQ(message.rfind(prefix, 0), 0u) << "expected prefix " << prefix << "\n  got " << message;
+          EXPECT_NE(message.find(phrase), std::string::npos) << "expected phrase " << phrase << "\n  got " << message;
+          throw;
+        }
+      },
+      Error);
+}
+
+/// Silences warnings for its scope; they are still counted, so tests can check them quietly.
+class QuietWarnings {
+ public:
+  QuietWarnings() { SetWarningsEnabled(false); }
+  ~QuietWarnings() { SetWarningsEnabled(true); }
+};
 
 /// Result of running a command: exit status and everything it printed on stdout and stderr.
 struct CommandResult {

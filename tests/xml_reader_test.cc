@@ -13,6 +13,7 @@
 #include "core/log.h"
 #include "core/transform.h"
 #include "scene/value_parsing.h"
+#include "test_util.h"
 
 namespace lanes {
 namespace {
@@ -24,28 +25,11 @@ std::unique_ptr<SceneNode> Parse(std::string_view text) { return ParseSceneText(
 // Parsing `text` must throw an Error whose message starts with "t.xml:<where>: " (where is
 // "line:column", or empty for a file-level error) and contains `phrase`.
 void ExpectParseError(std::string_view text, const std::string& where, const std::string& phrase) {
-  std::string prefix = where.empty() ? "t.xml: " : "t.xml:" + where + ": ";
-  EXPECT_THROW(
-      {
-        try {
-          Parse(text);
-        } catch (const Error& e) {
-          std::string message = e.what();
-          EXPECT_EQ(message.rfind(prefix, 0), 0u)
-              << "expected prefix " << prefix << "\n  got " << message;
-          EXPECT_NE(message.find(phrase), std::string::npos)
-              << "expected phrase " << phrase << "\n  got " << message;
-          throw;
-        }
-      },
-      Error);
+  const std::string prefix = where.empty() ? "t.xml: " : "t.xml:" + where + ": ";
+  testing::ExpectErrorWith([&] { Parse(text); }, prefix, phrase);
 }
 
-class QuietWarnings {
- public:
-  QuietWarnings() { SetWarningsEnabled(false); }
-  ~QuietWarnings() { SetWarningsEnabled(true); }
-};
+using testing::QuietWarnings;
 
 // The matrix of `<transform name="t">ops</transform>` in a scene.
 Matrix4 TransformOf(const std::string& ops) {
