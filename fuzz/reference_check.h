@@ -16,9 +16,9 @@ class ReferenceScene {
  public:
   /// Keeps the span: the meshes must outlive the object.
   explicit ReferenceScene(std::span<const MeshSoA* const> meshes);
-  /// Traces `rays` through every width and kernel; aborts (LANES_CHECK) on any answer that
-  /// differs from brute force, closest hits up to a tie (another triangle at the same t,
-  /// 1e-6 relative, as in the accel tests).
+  /// Traces `rays` through every width and kernel; aborts (LANES_CHECK) on any answer the
+  /// double-precision brute force does not accept (RayVerdict: its answer within float
+  /// rounding, or either answer where rounding decides).
   void Check(const RayBatch& rays) const;
 
  private:
@@ -26,10 +26,9 @@ class ReferenceScene {
   std::vector<Accel> accels_;
 };
 
-/// One-shot form of ReferenceScene: builds `meshes` at every BVH width (2, 4, 8, 16), traces `rays` through every kernel, and
-/// aborts (LANES_CHECK) where a closest hit or an any-hit answer differs from brute force.
-/// Closest hits may differ only at a tie: another triangle at the same t (1e-6 relative), as
-/// in the accel tests.
+/// One-shot form of ReferenceScene: builds `meshes` at every BVH width (2, 4, 8, 16), traces
+/// `rays` through every kernel, and aborts (LANES_CHECK) where a closest hit or an any-hit
+/// answer is not one the double-precision brute force accepts.
 void CheckAgainstBruteForce(std::span<const MeshSoA* const> meshes, const RayBatch& rays);
 
 }  // namespace lanes::fuzz

@@ -168,57 +168,29 @@ struct Compared {
   size_t near_ties = 0;
 };
 
-// Brute force against the one triangle with global index `prim`.
-TriangleHit BruteForceClosestOf(std::span<const MeshSoA* const> meshes, const Ray& ray,
-                                uint32_t prim) {
-  for (const MeshSoA* m : meshes) {
-    if (prim >= m->TriangleCount()) {
-      prim -= uint32_t(m->TriangleCount());
-      continue;
-    }
-    MeshSoA one = *m;
-    one.i0 = {m->i0[prim]};
-    one.i1 = {m->i1[prim]};
-    one.i2 = {m->i2[prim]};
-    const MeshSoA* list[] = {&one};
-    TriangleHit h = BruteForceClosest(list, ray);
-    return h;
-  }
-  return {};
-}
-
-// The BVH tests a subset of the triangles brute force tests, with the same function and the
-// same tie-break, and its culling is conservative: so it must find the same hit, except for
-// near-ties where two triangles' distances differ by rounding (a ray through a shared edge).
-// There the BVH may return the other triangle, but only a real hit on it within a few ulps,
-// never a nearer one. Returns counts so callers can check the rays did not all miss.
+// The BVH's float answers against the double-precision reference (harness/brute_force.h):
+// the same triangle at t, u, v within float rounding, or where rounding decides (a ray
+// within rounding of an edge, or of tnear or tfar) another triangle the ray may meet there,
+// never one behind a certain hit. A different triangle is a near-tie (a ray through a shared
+// edge). Returns counts so callers can check the rays did not all miss.
 Compared ExpectMatchesBruteForce(const Accel& accel, std::span<const MeshSoA* const> meshes,
                                  const std::vector<Ray>& rays, const std::string& what) {
   const RayBatch batch = ToRayBatch(rays);
-  HitBatch got, want;
-  std::vector<uint8_t> got_occ, want_occ;
+  HitBatch got;
+  std::vector<uint8_t> got_occ;
   accel.Intersect(batch, &got);
   accel.Occluded(batch, &got_occ);
-  BruteForceIntersect(meshes, batch, &want);
-  BruteForceOccluded(meshes, batch, &want_occ);
+  std::vector<RayVerdict> verdicts;
+  for (const Ray& r : rays) verdicts.push_back(BruteForceJudge(meshes, r));
   EXPECT_EQ(got.size(), rays.size());
   EXPECT_EQ(got_occ.size(), rays.size());
   Compared c;
   int failures = 0;
   for (size_t i = 0; i < rays.size() && failures < 10; ++i) {
-    bool ok = got_occ[i] == want_occ[i];
-    if (got.prim[i] == want.prim[i]) {
-      ok = ok && got.t[i] == want.t[i] && got.u[i] == want.u[i] && got.v[i] == want.v[i];
-    } else {
-      // A near-tie: both hit, the BVH's is not nearer, and it is a real hit at that t.
-      ok = ok && got.prim[i] != kInvalidPrim && want.prim[i] != kInvalidPrim &&
-           got.t[i] >= want.t[i] && got.t[i] - want.t[i] <= 4e-7f * std::fabs(want.t[i]);
-      if (ok) {
-        ++c.near_ties;
-        const TriangleHit alone = BruteForceClosestOf(meshes, rays[i], got.prim[i]);
-        ok = alone.Hit() && alone.t == got.t[i];
-      }
-    }
+    const bool ok = verdicts[i].AcceptsClosest({got.t[i], got.u[i], got.v[i], got.prim[i]}) &&
+                    verdicts[i].AcceptsOccluded(got_occ[i] != 0);
+    const TriangleHit want = verdicts[i].closest();
+    c.near_ties += ok && got.prim[i] != want.prim && got.prim[i] != kInvalidPrim && want.Hit();
     if (!ok) {
       ++failures;
       const Ray& r = rays[i];
@@ -226,8 +198,7 @@ Compared ExpectMatchesBruteForce(const Accel& accel, std::span<const MeshSoA* co
                     << r.origin.z << ") d=(" << r.direction.x << "," << r.direction.y << ","
                     << r.direction.z << ") [" << r.tnear << "," << r.tfar << "]: bvh prim "
                     << got.prim[i] << " t " << got.t[i] << " occ " << int(got_occ[i])
-                    << ", brute prim " << want.prim[i] << " t " << want.t[i] << " occ "
-                    << int(want_occ[i]);
+                    << ", brute prim " << want.prim << " t " << want.t << " occ " << int(want.Hit());
     }
     // Contract of the batch form.
     if (got.prim[i] == kInvalidPrim) {
@@ -686,14 +657,12 @@ TEST(BvhFacadeTest, NonFiniteVerticesDoNotBreakTheRest) {
   // Every reported hit is a real one on a finite triangle, and all of those are found.
   const MeshSoA finite = Soup(500, 8);
   const MeshSoA* finite_list[] = {&finite};
-  HitBatch want;
-  BruteForceIntersect(finite_list, ToRayBatch(rays), &want);
   size_t agree = 0;
   for (size_t i = 0; i < rays.size(); ++i) {
     if (hits.prim[i] != kInvalidPrim) {
       EXPECT_TRUE(std::isfinite(hits.t[i]));
     }
-    agree += hits.prim[i] == want.prim[i];
+    agree += BruteForceJudge(finite_list, rays[i]).AcceptsClosest({hits.t[i], hits.u[i], hits.v[i], hits.prim[i]});
   }
   EXPECT_EQ(agree, rays.size());
 }

@@ -76,10 +76,11 @@ TEST_P(HostileGeometryPerTarget, AllTrianglesIdentical) {
   EXPECT_EQ(accel.stats().triangles, 4000u);
 }
 
-/// Closest hits must hit or miss as brute force does, any-hit answers must be equal, and where
-/// the triangle differs it must be hit at the same distance up to float error (|o| ~ 1, unit
-/// directions): overlapping coplanar triangles are z-fighting, every one of them is "the"
+/// Closest hits must hit or miss as the binary tree does, any-hit answers must be equal, and
+/// where the triangle differs it must be hit at the same distance up to float error (|o| ~ 1,
+/// unit directions): overlapping coplanar triangles are z-fighting, every one of them is "the"
 /// closest, and which one a traversal meets first depends on rounding in the triangle test.
+/// Every answer must be one the double-precision reference accepts.
 void ExpectSameUpToCoplanarTies(std::span<const MeshSoA* const> meshes, const std::vector<Ray>& rays,
                                 const std::string& what) {
   const Reference ref = MakeReference(meshes, rays);
@@ -94,13 +95,18 @@ void ExpectSameUpToCoplanarTies(std::span<const MeshSoA* const> meshes, const st
         accels[w].Occluded(ref.rays, &occluded, kernel);
         int failures = 0;
         for (size_t i = 0; i < rays.size() && failures < 3; ++i) {
-          const bool want_hit = ref.hits.prim[i] != kInvalidPrim;
-          const bool ok = (hits.prim[i] != kInvalidPrim) == want_hit && occluded[i] == ref.occluded[i] &&
-                          (!want_hit || std::fabs(hits.t[i] - ref.hits.t[i]) <= 1e-6f * (1.0f + ref.hits.t[i]));
+          const bool want_hit = ref.float_hits.prim[i] != kInvalidPrim;
+          const bool ok =
+              (hits.prim[i] != kInvalidPrim) == want_hit && occluded[i] == ref.float_occluded[i] &&
+              (!want_hit || std::fabs(hits.t[i] - ref.float_hits.t[i]) <= 1e-6f * (1.0f + ref.float_hits.t[i])) &&
+              ref.verdicts[i].AcceptsClosest({hits.t[i], hits.u[i], hits.v[i], hits.prim[i]}) &&
+              ref.verdicts[i].AcceptsOccluded(occluded[i] != 0);
           if (!ok) {
             ++failures;
             ADD_FAILURE() << Label(what, kEveryWidth[w], kernel) << " ray " << i << ": prim " << hits.prim[i]
-                          << " t " << hits.t[i] << ", want prim " << ref.hits.prim[i] << " t " << ref.hits.t[i];
+                          << " t " << hits.t[i] << ", binary tree prim " << ref.float_hits.prim[i]
+                          << " t " << ref.float_hits.t[i] << ", reference prim " << ref.hits.prim[i]
+                          << " t " << ref.hits.t[i];
           }
         }
       }
@@ -390,7 +396,7 @@ TEST(HostileGeometryTest, SixteenMillionTinyTriangles) {
                              {{-0.1f, 0.1f, 0.0f}, {1.0f, 0.0f, 0.0f}},
                              {{0.5f * cell, 0.5f * cell, 1.0f}, {0, 0, -1}},
                              {{0.125f, 0.125f, -1.0f}, {0.0f, 0.0f, 1.0f}}};
-  const Reference ref = MakeReference(list, probes);
+  const Reference ref = MakeReference(list, probes, /*with_binary_tree=*/false);
   HitBatch hits;
   std::vector<uint8_t> occluded;
   accel.Intersect(ref.rays, &hits, TraceKernel::kAuto);

@@ -1,4 +1,4 @@
-// The BVH against brute force on real meshes: the bundled knot always, and the shared
+// The BVH against the double-precision brute force on real meshes: the bundled knot always, and the shared
 // scanned meshes (bunny, teapot, dragon levels) when ../shared is beside the project.
 #include <gtest/gtest.h>
 
@@ -35,20 +35,21 @@ void CheckMesh(const std::string& path, size_t ray_count) {
   const MeshSoA* list[] = {&mesh};
   Accel accel = Accel::Build(list);
   RayBatch rays = RaysAround(mesh, ray_count, 42);
-  HitBatch hits, reference;
+  HitBatch hits;
   accel.Intersect(rays, &hits);
-  BruteForceIntersect(list, rays, &reference);
-  std::vector<uint8_t> occluded, reference_occluded;
+  std::vector<uint8_t> occluded;
   accel.Occluded(rays, &occluded);
-  BruteForceOccluded(list, rays, &reference_occluded);
   size_t hit_count = 0;
   for (size_t i = 0; i < rays.size(); ++i) {
-    ASSERT_EQ(hits.prim[i], reference.prim[i]) << "ray " << i;
-    if (hits.prim[i] != kInvalidPrim) {
-      ++hit_count;
-      EXPECT_EQ(hits.t[i], reference.t[i]) << "ray " << i;
-    }
-    ASSERT_EQ(occluded[i], reference_occluded[i]) << "ray " << i;
+    // The same triangle at the same t, u, v up to float rounding, or - within rounding of an
+    // edge - its neighbour (RayVerdict).
+    const RayVerdict verdict = BruteForceJudge(list, rays.Get(i));
+    const TriangleHit want = verdict.closest();
+    ASSERT_TRUE(verdict.AcceptsClosest({hits.t[i], hits.u[i], hits.v[i], hits.prim[i]}))
+        << "ray " << i << ": prim " << hits.prim[i] << " t " << hits.t[i] << ", reference prim " << want.prim
+        << " t " << want.t;
+    hit_count += hits.prim[i] != kInvalidPrim;
+    ASSERT_TRUE(verdict.AcceptsOccluded(occluded[i] != 0)) << "ray " << i << ": occluded " << int(occluded[i]);
   }
   EXPECT_GT(hit_count, ray_count / 10);  // the rays really test something
 }

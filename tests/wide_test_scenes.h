@@ -281,19 +281,37 @@ inline BinaryScene BuildBinary(std::span<const MeshSoA* const> meshes,
 
 // ---- Comparing with the reference ------------------------------------------------------------
 
-/// The reference's answers for a ray set.
+/// The answers a ray set is checked against: the independent double-precision reference
+/// (harness/brute_force.h) with its verdicts on what float rounding may decide either way,
+/// and the binary tree's scalar float traversal, which every kernel must match bit for bit.
 struct Reference {
   RayBatch rays;
-  HitBatch hits;
-  std::vector<uint8_t> occluded;
+  HitBatch hits;                  ///< the double-precision reference's closest hits
+  std::vector<uint8_t> occluded;  ///< and its any-hit answers
+  std::vector<RayVerdict> verdicts;
+  HitBatch float_hits;  ///< the binary tree's answers
+  std::vector<uint8_t> float_occluded;
 };
 
+/// `with_binary_tree` false leaves the binary tree's answers empty, and ExpectSameAnswers
+/// checks against the double-precision reference alone (for meshes too big to build twice).
 inline Reference MakeReference(std::span<const MeshSoA* const> meshes,
-                               const std::vector<Ray>& rays) {
+                               const std::vector<Ray>& rays, bool with_binary_tree = true) {
   Reference ref;
   ref.rays = ToRayBatch(rays);
-  BruteForceIntersect(meshes, ref.rays, &ref.hits);
-  BruteForceOccluded(meshes, ref.rays, &ref.occluded);
+  ref.hits.Resize(rays.size());
+  ref.occluded.resize(rays.size());
+  for (size_t i = 0; i < rays.size(); ++i) {
+    ref.verdicts.push_back(BruteForceJudge(meshes, rays[i]));
+    const TriangleHit h = ref.verdicts.back().closest();  // as BruteForceIntersect / Occluded
+    ref.hits.t[i] = h.t, ref.hits.u[i] = h.u, ref.hits.v[i] = h.v, ref.hits.prim[i] = h.prim;
+    ref.occluded[i] = h.Hit() ? 1 : 0;
+  }
+  if (with_binary_tree) {
+    const Accel binary = Accel::Build(meshes, AccelOptions{2});
+    binary.Intersect(ref.rays, &ref.float_hits);
+    binary.Occluded(ref.rays, &ref.float_occluded);
+  }
   return ref;
 }
 
@@ -302,41 +320,57 @@ struct Agreement {
   size_t hits = 0, occluded = 0, ties = 0;
 };
 
-/// Closest hits must equal the reference's (t, u, v, prim), except at a tie: another prim at
-/// the same t within 1e-6 relative, both hits. Any-hit answers must be equal. Reports at
-/// most a few failures per call.
+/// Every answer must be one the double-precision reference accepts (RayVerdict: its hit or
+/// miss, t, u, v within float rounding, or either answer where rounding decides). And the
+/// float kernels agree bit for bit: closest hits equal the binary tree's (t, u, v, prim),
+/// except at a tie (another prim at the same t within 1e-6 relative, both hits), and any-hit
+/// answers are equal. Reports at most a few failures per call; the tallies are the
+/// double-precision reference's.
 inline Agreement ExpectSameAnswers(const Reference& ref, const HitBatch& hits,
                                    const std::vector<uint8_t>& occluded, const std::string& what) {
   Agreement a;
   EXPECT_EQ(hits.size(), ref.rays.size()) << what;
   EXPECT_EQ(occluded.size(), ref.rays.size()) << what;
   if (hits.size() != ref.rays.size() || occluded.size() != ref.rays.size()) return a;
+  const bool exact = ref.float_hits.size() == ref.rays.size();
   int failures = 0;
   for (size_t i = 0; i < ref.rays.size() && failures < 5; ++i) {
-    const HitBatch& want = ref.hits;
-    bool ok = occluded[i] == ref.occluded[i];
-    if (hits.prim[i] == want.prim[i]) {
-      ok = ok && (hits.prim[i] == kInvalidPrim
-                      ? hits.t[i] == kInf && hits.u[i] == 0.0f && hits.v[i] == 0.0f
-                      : hits.t[i] == want.t[i] && hits.u[i] == want.u[i] && hits.v[i] == want.v[i]);
-    } else {
-      const bool tie = hits.prim[i] != kInvalidPrim && want.prim[i] != kInvalidPrim &&
-                       std::fabs(hits.t[i] - want.t[i]) <= 1e-6f * std::fabs(want.t[i]);
-      ok = ok && tie;
-      a.ties += tie;
+    const RayVerdict& verdict = ref.verdicts[i];
+    const bool accepted = verdict.AcceptsClosest({hits.t[i], hits.u[i], hits.v[i], hits.prim[i]}) &&
+                          verdict.AcceptsOccluded(occluded[i] != 0);
+    bool ok = accepted;
+    if (hits.prim[i] == kInvalidPrim) ok = ok && hits.t[i] == kInf && hits.u[i] == 0.0f && hits.v[i] == 0.0f;
+    if (exact) {
+      const HitBatch& want = ref.float_hits;
+      ok = ok && occluded[i] == ref.float_occluded[i];
+      if (hits.prim[i] == want.prim[i]) {
+        ok = ok && (hits.prim[i] == kInvalidPrim ||
+                    (hits.t[i] == want.t[i] && hits.u[i] == want.u[i] && hits.v[i] == want.v[i]));
+      } else {
+        const bool tie = hits.prim[i] != kInvalidPrim && want.prim[i] != kInvalidPrim &&
+                         std::fabs(hits.t[i] - want.t[i]) <= 1e-6f * std::fabs(want.t[i]);
+        ok = ok && tie;
+        a.ties += tie;
+      }
     }
-    a.hits += want.prim[i] != kInvalidPrim;
+    a.hits += ref.hits.prim[i] != kInvalidPrim;
     a.occluded += ref.occluded[i];
     if (!ok) {
       ++failures;
       const Ray r = ref.rays.Get(i);
+      std::string binary;
+      if (exact) {
+        binary = ", binary tree prim " + std::to_string(ref.float_hits.prim[i]) + " t " +
+                 std::to_string(ref.float_hits.t[i]) + " occluded " + std::to_string(int(ref.float_occluded[i]));
+      }
       ADD_FAILURE() << what << ": ray " << i << " o=(" << r.origin.x << ", " << r.origin.y << ", "
                     << r.origin.z << ") d=(" << r.direction.x << ", " << r.direction.y << ", "
                     << r.direction.z << ") [" << r.tnear << ", " << r.tfar << "]: got prim "
                     << hits.prim[i] << " t " << hits.t[i] << " u " << hits.u[i] << " v "
-                    << hits.v[i] << " occluded " << int(occluded[i]) << ", want prim "
-                    << want.prim[i] << " t " << want.t[i] << " u " << want.u[i] << " v "
-                    << want.v[i] << " occluded " << int(ref.occluded[i]);
+                    << hits.v[i] << " occluded " << int(occluded[i]) << binary
+                    << (accepted ? "" : ", not a right answer:") << " reference prim "
+                    << ref.hits.prim[i] << " t " << ref.hits.t[i] << " u " << ref.hits.u[i] << " v "
+                    << ref.hits.v[i] << " occluded " << int(ref.occluded[i]);
     }
   }
   return a;
