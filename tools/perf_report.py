@@ -101,6 +101,15 @@ def path_table(bench, spp):
     return lines[0], rows
 
 
+def bench_command(bench_filter, repetitions):
+    return f"`build/lanes_bench --benchmark_filter='{bench_filter}' --benchmark_repetitions={repetitions}`"
+
+
+def section(title, text, columns):
+    """A markdown section: heading, the paragraph saying how it was measured, a table header."""
+    return [f"## {title}", "", text, "", "| " + " | ".join(columns) + " |", "|" + "---|" * len(columns)]
+
+
 def walk_counts(lanes, mesh, out_dir):
     """Nodes, leaves and triangles a diffuse ray costs per BVH width (counted, not timed)."""
     rays = os.path.join(out_dir, "diffuse.rays")
@@ -161,12 +170,10 @@ def main():
 
         build_filter = f"Build/lanes/{meshes}/bvh:16/threads:2/"
         rows = bench_json(bench, build_filter, args.repetitions)
-        md += ["## BVH build against Embree", "",
-               f"`build/lanes_bench --benchmark_filter='{build_filter}' --benchmark_repetitions={args.repetitions}`: "
-               "medians; each lanes build is followed by an untimed Embree `RTC_BUILD_QUALITY_MEDIUM` commit "
-               "of the same mesh, so both see the same stretch of the machine.", "",
-               "| mesh | lanes BVH16 | Embree MEDIUM | lanes / Embree time | bytes per triangle |",
-               "|---|---|---|---|---|"]
+        md += section("BVH build against Embree", bench_command(build_filter, args.repetitions) +
+                      ": medians; each lanes build is followed by an untimed Embree `RTC_BUILD_QUALITY_MEDIUM` "
+                      "commit of the same mesh, so both see the same stretch of the machine.",
+                      ["mesh", "lanes BVH16", "Embree MEDIUM", "lanes / Embree time", "bytes per triangle"])
         for name, b in sorted(rows.items()):
             mesh = name.split("/")[2]
             ratio = 1.0 / b["vs_embree"] if b.get("vs_embree") else float("nan")
@@ -180,12 +187,10 @@ def main():
         kinds = "(primary/(packet16|hybrid)|shadow/(single|packet16)|diffuse/single)"
         trace_filter = f"Trace/lanes/{meshes}/{kinds}/bvh:16/simd:avx512/"
         rows = bench_json(bench, trace_filter, args.repetitions)
-        md += ["## Tracing against Embree", "",
-               f"`build/lanes_bench --benchmark_filter='{trace_filter}' --benchmark_repetitions={args.repetitions}`: "
-               "medians over 512² rays of each kind; every lanes pass is followed by an untimed pass of the "
-               "Embree call named, on the same rays, and the ratio is that of the two medians.", "",
-               "| mesh | rays | lanes kernel | lanes Mrays/s | Embree call | Embree Mrays/s | ratio |",
-               "|---|---|---|---|---|---|---|"]
+        md += section("Tracing against Embree", bench_command(trace_filter, args.repetitions) +
+                      ": medians over 512² rays of each kind; every lanes pass is followed by an untimed pass of "
+                      "the Embree call named, on the same rays, and the ratio is that of the two medians.",
+                      ["mesh", "rays", "lanes kernel", "lanes Mrays/s", "Embree call", "Embree Mrays/s", "ratio"])
         for name, b in sorted(rows.items()):
             parts = name.split("/")
             mesh, kind, kernel = parts[2], parts[3], parts[4]

@@ -4,15 +4,6 @@
 
 namespace lanes {
 
-std::string GroupDigits(uint64_t n) {
-  std::string s = std::to_string(n), out;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (i > 0 && (s.size() - i) % 3 == 0) out += ',';
-    out += s[i];
-  }
-  return out;
-}
-
 void AddBvhStats(const BvhStats& s, JsonObject* json) {
   json->Add("triangles", s.triangles);
   json->Add("build_ms", s.build_ms);

@@ -5,6 +5,7 @@
 
 #include "accel/accel.h"
 #include "app/json_writer.h"
+#include "core/group_digits.h"
 
 namespace lanes {
 
@@ -13,7 +14,5 @@ namespace lanes {
 void AddBvhStats(const BvhStats& stats, JsonObject* json);
 /// One human-readable line of BVH figures.
 std::string FormatBvhStats(const BvhStats& stats);
-/// 1234567 -> "1,234,567".
-std::string GroupDigits(uint64_t n);
 
 }  // namespace lanes

@@ -7,6 +7,7 @@
 #include <ostream>
 
 #include "core/atomic_file.h"
+#include "core/group_digits.h"
 #include "harness/simd_table.h"
 
 namespace lanes {
@@ -27,20 +28,11 @@ std::string ShellQuote(const std::string& text) {
   return out + "'";
 }
 
-std::string Digits(uint64_t n) {
-  std::string s = std::to_string(n), out;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (i > 0 && (s.size() - i) % 3 == 0) out += ',';
-    out += s[i];
-  }
-  return out;
-}
-
 }  // namespace
 
 std::string FormatSimdTable(const SimdTable& table) {
   const std::vector<TraceKernel> kernels = AllTraceKernels(false);
-  std::string out = "SIMD width comparison: " + table.mesh + " (" + Digits(table.triangles) + " triangles), " +
+  std::string out = "SIMD width comparison: " + table.mesh + " (" + GroupDigits(table.triangles) + " triangles), " +
                     std::to_string(table.width) + "x" + std::to_string(table.height) + " rays per kind, BVH width " +
                     std::to_string(table.bvh_width) + ", " + std::to_string(table.threads) + " threads\n";
   auto header = [&](const char* what) {
@@ -124,7 +116,7 @@ void WriteSimdCsv(const std::string& path, const SimdTable& table) {
 }
 
 std::string SimdPlotCommand(const std::string& csv_path, const SimdTable& table) {
-  const std::string title = "trace speed by simd target: " + table.mesh + ", " + Digits(table.triangles) +
+  const std::string title = "trace speed by simd target: " + table.mesh + ", " + GroupDigits(table.triangles) +
                             " triangles, bvh" + std::to_string(table.bvh_width) + ", " +
                             std::to_string(table.threads) + " threads";
   return "/usr/bin/python3 tools/plot_simd.py " + ShellQuote(csv_path) + " --title " + ShellQuote(title);
