@@ -1,7 +1,7 @@
 #pragma once
 // Wide-BVH ray traversal kernels, compiled once per Highway target and chosen at run time.
 // Plain C++: structure-of-arrays rays in, structure-of-arrays hits out; the per-target code
-// lives in traverse-inl.h.
+// lives in the simd/*-inl.h headers (trace_batch-inl.h includes the rest).
 
 #include <cstddef>
 #include <cstdint>

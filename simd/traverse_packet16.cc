@@ -1,6 +1,6 @@
-// The packet16 traversal kernel, compiled for every Highway target (see traverse-inl.h).
+// The packet16 traversal kernel, compiled for every Highway target (see trace_batch-inl.h).
 // Contraction off before anything is included: the triangle test must round exactly as the
-// scalar reference does (traverse-inl.h explains why), and every function of this file has
+// scalar reference does (triangle_test-inl.h explains why), and every function of this file has
 // to carry the same optimisation options for Highway's always-inline ops to inline.
 #pragma GCC optimize("fp-contract=off")
 
@@ -9,7 +9,7 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "simd/traverse-inl.h"
+#include "simd/trace_batch-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace lanes {
