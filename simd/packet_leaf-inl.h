@@ -10,6 +10,7 @@
 
 #include <hwy/highway.h>
 
+#include "simd/hit_epilog-inl.h"
 #include "simd/packet-inl.h"
 #include "simd/single_leaf-inl.h"
 #include "simd/traverse_common-inl.h"
@@ -28,10 +29,10 @@ namespace traverse {
 template <int K, bool kAny>
 HWY_INLINE void PacketLeaf(const TriBlock* blocks, uint32_t ref, uint32_t triangles, const float* dist,
                            Packet<K>* p) {
-  const hn::CappedTag<float, K> d;
-  const hn::RebindToUnsigned<decltype(d)> du;
-  const hn::RebindToSigned<decltype(d)> di;
-  using V = hn::Vec<decltype(d)>;
+  using D = hn::CappedTag<float, K>;
+  const D d;
+  const hn::RebindToSigned<D> di;
+  using V = hn::Vec<D>;
   const size_t lanes = hn::Lanes(d);
   const bool one_class = (p->classes & (p->classes - 1)) == 0;
   const uint32_t width = LeafLanes(ref);
@@ -44,11 +45,10 @@ HWY_INLINE void PacketLeaf(const TriBlock* blocks, uint32_t ref, uint32_t triang
       const float* cx = rows + width * kShearAxes[cls][0] + k;
       const float* cy = rows + width * kShearAxes[cls][1] + k;
       const float* cz = rows + width * kShearAxes[cls][2] + k;
-      const V p0x = hn::Set(d, cx[0]), p0y = hn::Set(d, cy[0]), p0z = hn::Set(d, cz[0]);
-      const V p1x = hn::Set(d, cx[3 * width]), p1y = hn::Set(d, cy[3 * width]),
-              p1z = hn::Set(d, cz[3 * width]);
-      const V p2x = hn::Set(d, cx[6 * width]), p2y = hn::Set(d, cy[6 * width]),
-              p2z = hn::Set(d, cz[6 * width]);
+      const TriangleCorners<D> tri = {
+          {hn::Set(d, cx[0]), hn::Set(d, cy[0]), hn::Set(d, cz[0])},
+          {hn::Set(d, cx[3 * width]), hn::Set(d, cy[3 * width]), hn::Set(d, cz[3 * width])},
+          {hn::Set(d, cx[6 * width]), hn::Set(d, cy[6 * width]), hn::Set(d, cz[6 * width])}};
       for (size_t c = 0; c < size_t(K); c += lanes) {
         const V best = hn::Load(d, p->t + c);
         auto active = hn::Le(hn::Load(d, dist + c), Widen(d, best));
@@ -57,41 +57,11 @@ HWY_INLINE void PacketLeaf(const TriBlock* blocks, uint32_t ref, uint32_t triang
                                                             hn::Set(di, cls))));
         }
         if (hn::AllFalse(d, active)) continue;
-        V t, u, v;
-        const auto ok = Watertight(d, active, p0x, p0y, p0z, p1x, p1y, p1z, p2x, p2y, p2z,
-                                   hn::Load(d, p->px + c), hn::Load(d, p->py + c),
-                                   hn::Load(d, p->pz + c), hn::Load(d, p->sx + c),
-                                   hn::Load(d, p->sy + c), hn::Load(d, p->sz + c),
-                                   hn::Load(d, p->tnear + c), best, &t, &u, &v);
-        if (hn::AllFalse(d, ok)) continue;
-        if constexpr (kAny) {
-          hn::Store(hn::IfThenElse(ok, hn::Set(d, kNaN), best), d, p->t + c);
-          p->occluded |= MaskBits(d, ok) << c;
-        } else {
-          const auto closer = hn::And(ok, hn::Lt(t, best));
-          hn::Store(hn::IfThenElse(closer, t, best), d, p->t + c);
-          hn::Store(hn::IfThenElse(closer, u, hn::Load(d, p->u + c)), d, p->u + c);
-          hn::Store(hn::IfThenElse(closer, v, hn::Load(d, p->v + c)), d, p->v + c);
-          hn::Store(hn::IfThenElse(hn::RebindMask(du, closer), hn::Set(du, prim),
-                                   hn::Load(du, p->prim + c)),
-                    du, p->prim + c);
-          // A hit at exactly the best t so far: the lower primitive id wins, as in the
-          // reference. Rare enough for lane-by-lane code.
-          const auto tie = hn::And(ok, hn::Eq(t, best));
-          if (HWY_UNLIKELY(!hn::AllFalse(d, tie))) {
-            alignas(64) float us[kMaxFloatLanes], vs[kMaxFloatLanes];
-            hn::Store(u, d, us);
-            hn::Store(v, d, vs);
-            for (uint32_t bits = MaskBits(d, tie); bits != 0; bits &= bits - 1) {
-              const int i = __builtin_ctz(bits);
-              if (prim < p->prim[c + i]) {
-                p->u[c + i] = us[i];
-                p->v[c + i] = vs[i];
-                p->prim[c + i] = prim;
-              }
-            }
-          }
-        }
+        const TriangleRay<D> ray = {
+            {hn::Load(d, p->px + c), hn::Load(d, p->py + c), hn::Load(d, p->pz + c)},
+            {hn::Load(d, p->sx + c), hn::Load(d, p->sy + c), hn::Load(d, p->sz + c)},
+            hn::Load(d, p->tnear + c)};
+        HitEpilog<kAny>::Lanes(d, Watertight(d, active, ray, tri, best), best, prim, c, p);
       }
     }
     if (kAny && p->occluded == p->valid) return;
@@ -104,19 +74,9 @@ template <int K, bool kAny>
 HWY_INLINE void SparseLeaf(const TriBlock* blocks, uint32_t ref, uint32_t active, Packet<K>* p) {
   for (; active != 0; active &= active - 1) {
     const int l = __builtin_ctz(active);
-    SingleHit hit{p->t[l], p->u[l], p->v[l], p->prim[l]};
-    const bool any = SingleLeaf<kAny>(blocks, ref, RayOfLane(*p, l), &hit);
-    if constexpr (kAny) {
-      if (any) {
-        p->t[l] = kNaN;
-        p->occluded |= 1u << l;
-      }
-    } else {
-      p->t[l] = hit.t;
-      p->u[l] = hit.u;
-      p->v[l] = hit.v;
-      p->prim[l] = hit.prim;
-    }
+    SingleHit hit = LaneHit(*p, l);
+    const bool done = SingleLeaf<kAny>(blocks, ref, RayOfLane(*p, l), &hit);
+    HitEpilog<kAny>::Lane(done, hit, l, p);
   }
 }
 

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "simd/hit_epilog-inl.h"
 #include "simd/packet-inl.h"
 #include "simd/packet_frustum-inl.h"
 #include "simd/packet_leaf-inl.h"
@@ -72,19 +73,9 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
       if (__builtin_popcount(active_bits) <= switch_threshold) {
         for (uint32_t bits = active_bits; bits != 0; bits &= bits - 1) {
           const int l = __builtin_ctz(bits);
-          SingleHit hit{p->t[l], p->u[l], p->v[l], p->prim[l]};
-          const bool any = SingleTraverse<N, kAny>(nodes, blocks, ref, RayOfLane(*p, l), &hit);
-          if constexpr (kAny) {
-            if (any) {
-              p->t[l] = kNaN;
-              p->occluded |= 1u << l;
-            }
-          } else {
-            p->t[l] = hit.t;
-            p->u[l] = hit.u;
-            p->v[l] = hit.v;
-            p->prim[l] = hit.prim;
-          }
+          SingleHit hit = LaneHit(*p, l);
+          const bool done = SingleTraverse<N, kAny>(nodes, blocks, ref, RayOfLane(*p, l), &hit);
+          HitEpilog<kAny>::Lane(done, hit, l, p);
         }
         if (kAny && p->occluded == p->valid) return;
         continue;

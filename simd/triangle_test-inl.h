@@ -53,19 +53,49 @@ HWY_NOINLINE void RedoEdgeFunctionsInDouble(D d, hn::Mask<D> redo, V sax, V say,
   *ew = hn::Load(d, e[2]);
 }
 
+/// Three coordinates, a vector each: one point per lane.
+template <class D>
+struct LanePoint {
+  hn::Vec<D> x, y, z;
+};
+
+/// One ray per lane as the triangle test takes it (PreparedRay's triangle part): the origin
+/// in the ray's (kx, ky, kz) frame, the shear s = (d[kx] / d[kz], d[ky] / d[kz], 1 / d[kz]),
+/// and tnear.
+template <class D>
+struct TriangleRay {
+  LanePoint<D> org;
+  LanePoint<D> shear;
+  hn::Vec<D> tnear;
+};
+
+/// One triangle per lane: its corners' components in the ray's (kx, ky, kz) order.
+template <class D>
+struct TriangleCorners {
+  LanePoint<D> p0, p1, p2;
+};
+
+/// What the triangle test found: the lanes that hit, and their t and barycentrics u, v
+/// (corners 1 and 2), defined only in those lanes.
+template <class D>
+struct LaneHits {
+  hn::Mask<D> hit;
+  hn::Vec<D> t, u, v;
+};
+
 /// Woop, Benthin, Wald 2013, "Watertight Ray/Triangle Intersection" (JCGT 2(1)), two-sided,
 /// one triangle/ray pair per lane, with the float operations of IntersectTriangle() in
-/// bvh_traversal.h in the same order. p{0,1,2}{x,y,z} are the corners' kx, ky, kz components,
-/// o{x,y,z} the origin's, s{x,y,z} the shear. Returns the lanes of `lanes` (those that hold
-/// a triangle) that hit in [tnear, tmax] at a finite t; t, u, v are filled only when one of
-/// them passes the edge test.
+/// bvh_traversal.h in the same order. Returns the lanes of `lanes` (those that hold a
+/// triangle) that hit in [tnear, tmax] at a finite t; t, u, v are computed only when one
+/// of them passes the edge test.
 template <class D, class V = hn::Vec<D>>
-HWY_INLINE hn::Mask<D> Watertight(D d, hn::Mask<D> lanes, V p0x, V p0y, V p0z, V p1x, V p1y,
-                                  V p1z, V p2x, V p2y, V p2z, V ox, V oy, V oz, V sx, V sy, V sz,
-                                  V tnear, V tmax, V* t, V* u, V* v) {
-  const V ax = p0x - ox, ay = p0y - oy, az = p0z - oz;
-  const V bx = p1x - ox, by = p1y - oy, bz = p1z - oz;
-  const V cx = p2x - ox, cy = p2y - oy, cz = p2z - oz;
+HWY_INLINE LaneHits<D> Watertight(D d, hn::Mask<D> lanes, const TriangleRay<D>& ray,
+                                  const TriangleCorners<D>& tri, V tmax) {
+  const LanePoint<D>& o = ray.org;
+  const V sx = ray.shear.x, sy = ray.shear.y, sz = ray.shear.z;
+  const V ax = tri.p0.x - o.x, ay = tri.p0.y - o.y, az = tri.p0.z - o.z;
+  const V bx = tri.p1.x - o.x, by = tri.p1.y - o.y, bz = tri.p1.z - o.z;
+  const V cx = tri.p2.x - o.x, cy = tri.p2.y - o.y, cz = tri.p2.z - o.z;
   const V sax = ax - sx * az, say = ay - sy * az;
   const V sbx = bx - sx * bz, sby = by - sy * bz;
   const V scx = cx - sx * cz, scy = cy - sy * cz;
@@ -85,18 +115,19 @@ HWY_INLINE hn::Mask<D> Watertight(D d, hn::Mask<D> lanes, V p0x, V p0y, V p0z, V
   // functions) never hits, and neither does a non-finite t.
   const V inf = hn::Set(d, kInf);
   const V abs_det = hn::Abs(det);
-  const auto inside =
-      hn::AndNot(hn::And(any_negative, any_positive),
-                 hn::And(lanes, hn::And(hn::Gt(abs_det, zero), hn::Lt(abs_det, inf))));
+  LaneHits<D> out;
+  out.hit = hn::AndNot(hn::And(any_negative, any_positive),
+                       hn::And(lanes, hn::And(hn::Gt(abs_det, zero), hn::Lt(abs_det, inf))));
   // Most triangles a ray meets are misses: skip the division for them.
-  if (hn::AllFalse(d, inside)) return inside;
+  if (hn::AllFalse(d, out.hit)) return out;
   const V tz = eu * (sz * az) + ev * (sz * bz) + ew * (sz * cz);
   const V inv_det = hn::Set(d, 1.0f) / det;
-  *t = tz * inv_det;
-  *u = ev * inv_det;
-  *v = ew * inv_det;
-  return hn::And(hn::And(inside, hn::Lt(hn::Abs(*t), inf)),
-                 hn::And(hn::Ge(*t, tnear), hn::Le(*t, tmax)));
+  out.t = tz * inv_det;
+  out.u = ev * inv_det;
+  out.v = ew * inv_det;
+  out.hit = hn::And(hn::And(out.hit, hn::Lt(hn::Abs(out.t), inf)),
+                    hn::And(hn::Ge(out.t, ray.tnear), hn::Le(out.t, tmax)));
+  return out;
 }
 
 }  // namespace traverse
