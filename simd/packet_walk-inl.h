@@ -36,10 +36,11 @@ namespace traverse {
 /// need is finished by single-ray traversal of each of them, which wastes no lanes on
 /// incoherent rays deeper in the tree. kOneOctant: all rays' directions have the same signs,
 /// so each axis's entry and exit planes are chosen once for the packet (as for single
-/// rays), not per lane, and the frustum exists.
-template <int N, int K, bool kAny, bool kHybrid, bool kOneOctant>
+/// rays), not per lane, and the frustum exists. `stats` hears of every node and leaf the
+/// packet visits, and of the hybrid switch's single-ray walks.
+template <int N, int K, bool kAny, bool kHybrid, bool kOneOctant, class Stats = NoWalkStats>
 HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* blocks, uint32_t root,
-                                 int switch_threshold, Packet<K>* p) {
+                                 int switch_threshold, Packet<K>* p, Stats stats = {}) {
   const hn::CappedTag<float, K> d;
   using V = hn::Vec<decltype(d)>;
   const size_t lanes = hn::Lanes(d);
@@ -74,7 +75,8 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
         for (uint32_t bits = active_bits; bits != 0; bits &= bits - 1) {
           const int l = __builtin_ctz(bits);
           SingleHit hit = LaneHit(*p, l);
-          const bool done = SingleTraverse<N, kAny>(nodes, blocks, ref, RayOfLane(*p, l), &hit);
+          const bool done =
+              SingleTraverse<N, kAny>(nodes, blocks, ref, RayOfLane(*p, l), &hit, stats);
           HitEpilog<kAny>::Lane(done, hit, l, p);
         }
         if (kAny && p->occluded == p->valid) return;
@@ -83,6 +85,7 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
     }
 
     if (IsLeafRef(ref)) {
+      stats.Leaf(ref);
       const uint32_t count = LeafTriangleCount(ref);
       uint32_t triangles = count >= 32 ? ~0u : (1u << count) - 1;
       if constexpr (kOneOctant) {
@@ -112,6 +115,7 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
       continue;
     }
 
+    stats.Node();
     const WideNode<N>& node = nodes[ref];
     const int children = ChildCount(node);
     // Children some ray may enter: all of them, or those the packet's frustum overlaps.

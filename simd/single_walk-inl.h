@@ -13,168 +13,179 @@
 #include "simd/single_leaf-inl.h"
 #include "simd/slab_test-inl.h"
 #include "simd/traverse_common-inl.h"
+#include "simd/walk_stats.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace lanes {
 namespace HWY_NAMESPACE {
 namespace traverse {
 
-/// A single ray in the subtree under `start` when a node's N boxes fill one vector: the hit
-/// children are pushed in the node's order for the ray's octant (farthest first,
-/// WideNode::order), compressed into the stack as one vector each for their references and
-/// entry distances, and the top is popped. No branch depends on how many children were
-/// hit, nor on their distances. Closest hit: updates `hit`, returns false; any hit: returns
-/// whether something is hit.
-template <int N, bool kAny, bool kFused>
-HWY_NOINLINE bool SingleInOctantOrder(const WideNode<N>* nodes, const TriBlock* blocks,
-                                      uint32_t start, const PreparedRay& r, SingleHit* hit) {
+using simd_detail::CountingWalkStats;
+using simd_detail::NoWalkStats;
+
+/// The single-ray walk's stack: pending children and the distances at which the ray enters
+/// their boxes (unused by any-hit walks). An ordered descent pushes at most N - 1 siblings
+/// a level, and a push may store a whole vector at the top: StackCapacity() bounds both.
+template <int N>
+struct SingleStack {
+  alignas(64) uint32_t ref[StackCapacity(N, kWideMaxDepth)];
+  alignas(64) float dist[StackCapacity(N, kWideMaxDepth)];
+  size_t size = 0;
+};
+
+/// Pushes the children of `node` that the ray enters, when the node's N boxes fill one
+/// vector: in the node's order for the ray's octant (farthest first, WideNode::order) for
+/// closest hits, in slot order for any hit (which needs no order), compressed into the stack
+/// as one vector each for their references and entry distances. No branch depends on how
+/// many children were hit, nor on their distances.
+template <int N, bool kAny, class D, class Slabs>
+HWY_INLINE void PushInOctantOrder(D d, const Slabs& slabs, OctantOrder octant,
+                                  const WideNode<N>& node, const TriBlock* blocks, float tmax,
+                                  SingleStack<N>* stack) {
+  const hn::RebindToUnsigned<D> du;
+  const hn::Rebind<uint8_t, D> d8;
+  using V = hn::Vec<D>;
+  V t0, t1;
+  slabs.Interval(d, node, 0, hn::Set(d, tmax), &t0, &t1);
+  if constexpr (kAny) {
+    const auto hits = hn::Le(t0, Widen(d, t1));
+    const auto refs = hn::Load(du, node.child);
+    hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack->ref + stack->size);
+    PrefetchLeafChildren(du, node, refs, hn::RebindMask(du, hits), blocks);
+    stack->size += hn::CountTrue(d, hits);
+  } else {
+    auto slots = hn::PromoteTo(du, hn::LoadU(d8, node.order[octant.list]));
+    if (octant.backwards) slots = hn::Reverse(du, slots);
+    const auto by_order = hn::IndicesFromVec(d, slots);
+    const V entry = hn::TableLookupLanes(t0, by_order);
+    const V exit = Widen(d, t1);
+    const auto hits = hn::Le(entry, hn::TableLookupLanes(exit, by_order));
+    const auto children = hn::Load(du, node.child);
+    const auto refs = hn::TableLookupLanes(children, hn::IndicesFromVec(du, slots));
+    hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack->ref + stack->size);
+    // The prefetch takes the hits in slot order, as the node stores its children.
+    PrefetchLeafChildren(du, node, children, hn::RebindMask(du, hn::Le(t0, exit)), blocks);
+    hn::StoreU(hn::Compress(entry, hits), d, stack->dist + stack->size);
+    stack->size += hn::CountTrue(d, hits);
+  }
+}
+
+/// Tests the N child boxes of `node` N / Lanes(d) vectors at a time, when they do not fill
+/// one, and picks the child to visit next: the nearest hit one by entry distance (closest
+/// hit) or the lowest hit slot (any hit), the other hit ones pushed (closest hit: farthest
+/// first, so that the nearest is popped first). Returns false if no child is hit.
+template <int N, bool kAny, class D, class Slabs>
+HWY_INLINE bool DescendNearestFirst(D d, const Slabs& slabs, const WideNode<N>* nodes,
+                                    const WideNode<N>& node, const TriBlock* blocks, float tmax,
+                                    SingleStack<N>* stack, uint32_t* next) {
+  using V = hn::Vec<D>;
+  alignas(64) float entry[N];
+  const V tmax_v = hn::Set(d, tmax);
+  uint32_t hit_bits = 0;
+  for (size_t i = 0; i < size_t(N); i += hn::Lanes(d)) {
+    V t0, t1;
+    slabs.Interval(d, node, i, tmax_v, &t0, &t1);
+    hit_bits |= MaskBits(d, hn::Le(t0, Widen(d, t1))) << i;
+    hn::Store(t0, d, entry + i);
+  }
+  // The hit children by their bits, not a compressing store: AVX-512's compress to memory
+  // is microcoded on AMD Zen 4, and the scalar walk over two or three set bits costs less
+  // than any vector shuffle.
+  if (hit_bits == 0) return false;
+  const int first = __builtin_ctz(hit_bits);
+  hit_bits &= hit_bits - 1;
+  if (hit_bits == 0) {
+    *next = node.child[first];
+    return true;
+  }
+  if constexpr (kAny) {
+    for (; hit_bits != 0; hit_bits &= hit_bits - 1) {
+      const int j = __builtin_ctz(hit_bits);
+      PrefetchChild(nodes, blocks, node.child[j]);
+      stack->ref[stack->size++] = node.child[j];
+    }
+    *next = node.child[first];
+  } else {
+    // An insertion sort into the stack's top, so the nearest ends up on top.
+    const size_t base = stack->size;
+    PrefetchChild(nodes, blocks, node.child[first]);
+    stack->ref[stack->size] = node.child[first];
+    stack->dist[stack->size++] = entry[first];
+    for (; hit_bits != 0; hit_bits &= hit_bits - 1) {
+      const int j = __builtin_ctz(hit_bits);
+      const uint32_t ref = node.child[j];
+      const float dist = entry[j];
+      PrefetchChild(nodes, blocks, ref);
+      size_t b = stack->size++;
+      for (; b > base && stack->dist[b - 1] < dist; --b) {
+        stack->ref[b] = stack->ref[b - 1];
+        stack->dist[b] = stack->dist[b - 1];
+      }
+      stack->ref[b] = ref;
+      stack->dist[b] = dist;
+    }
+    *next = stack->ref[--stack->size];
+  }
+  return true;
+}
+
+/// The single-ray walk of the subtree under `start` (a node or a leaf reference). kOneVector
+/// (a node's N boxes fill one vector of the target): every node's hit children go on the
+/// stack in octant order and the top is popped (PushInOctantOrder); else the nearest hit
+/// child is visited next and the others wait (DescendNearestFirst). kFused picks SlabRay's
+/// form. `stats` hears of every node and leaf visited. Closest hit: updates `hit`, returns
+/// false; any hit: returns whether something is hit.
+template <int N, bool kAny, bool kFused, class Stats>
+HWY_NOINLINE bool SingleWalk(const WideNode<N>* nodes, const TriBlock* blocks, uint32_t start,
+                             const PreparedRay& r, SingleHit* hit, Stats stats) {
   const hn::CappedTag<float, N> d;
-  const hn::RebindToUnsigned<decltype(d)> du;
-  const hn::Rebind<uint8_t, decltype(d)> d8;
-  using V = hn::Vec<decltype(d)>;
+  constexpr bool kOneVector = hn::MaxLanes(d) >= size_t(N);
   const SlabRay<decltype(d), kFused> slabs(d, r);
   const OctantOrder octant = OctantOrderOf(r.near_is_hi);
-
-  // A push stores a whole vector at the top; the capacity bound leaves room for it.
-  alignas(64) uint32_t stack_ref[StackCapacity(N, kWideMaxDepth)];
-  alignas(64) float stack_dist[StackCapacity(N, kWideMaxDepth)];
-  size_t size = 0;
+  SingleStack<N> stack;
   uint32_t current = start;
   while (true) {
     if (!IsLeafRef(current)) {
+      stats.Node();
       const WideNode<N>& node = nodes[current];
-      V t0, t1;
-      slabs.Interval(d, node, 0, hn::Set(d, hit->t), &t0, &t1);
-      if constexpr (kAny) {
-        // Any hit needs no order (the octant's nearest-first measured no faster): slot
-        // order, the highest hit slot popped first.
-        const auto hits = hn::Le(t0, Widen(d, t1));
-        const auto refs = hn::Load(du, node.child);
-        hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
-        PrefetchLeafChildren(du, node, refs, hn::RebindMask(du, hits), blocks);
-        size += hn::CountTrue(d, hits);
-      } else {
-        auto slots = hn::PromoteTo(du, hn::LoadU(d8, node.order[octant.list]));
-        if (octant.backwards) slots = hn::Reverse(du, slots);
-        const auto by_order = hn::IndicesFromVec(d, slots);
-        const V entry = hn::TableLookupLanes(t0, by_order);
-        const V exit = Widen(d, t1);
-        const auto hits = hn::Le(entry, hn::TableLookupLanes(exit, by_order));
-        const auto children = hn::Load(du, node.child);
-        const auto refs = hn::TableLookupLanes(children, hn::IndicesFromVec(du, slots));
-        hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack_ref + size);
-        // The prefetch takes the hits in slot order, as the node stores its children.
-        PrefetchLeafChildren(du, node, children, hn::RebindMask(du, hn::Le(t0, exit)), blocks);
-        hn::StoreU(hn::Compress(entry, hits), d, stack_dist + size);
-        size += hn::CountTrue(d, hits);
+      if constexpr (kOneVector) {
+        PushInOctantOrder<N, kAny>(d, slabs, octant, node, blocks, hit->t, &stack);
+      } else if (DescendNearestFirst<N, kAny>(d, slabs, nodes, node, blocks, hit->t, &stack,
+                                              &current)) {
+        continue;
       }
-    } else if (SingleLeaf<kAny>(blocks, current, r, hit)) {
-      return true;  // any hit
+    } else {
+      stats.Leaf(current);
+      if (SingleLeaf<kAny>(blocks, current, r, hit)) return true;  // any hit
     }
     if constexpr (kAny) {
-      if (size == 0) return false;
-      current = stack_ref[--size];
+      if (stack.size == 0) return false;
+      current = stack.ref[--stack.size];
     } else {
       // Pop the nearest pending child the closest hit has not ruled out since it was pushed.
       const float cull = WidenScalar(hit->t);
       do {
-        if (size == 0) return false;
-        --size;
-      } while (stack_dist[size] > cull);
-      current = stack_ref[size];
+        if (stack.size == 0) return false;
+        --stack.size;
+      } while (stack.dist[stack.size] > cull);
+      current = stack.ref[stack.size];
     }
   }
 }
 
-/// Single-ray traversal of the subtree under `start` (a node or a leaf reference). The
-/// walk goes to SingleInOctantOrder when a node's boxes fill one vector
-/// (N <= L); otherwise each node's N child boxes are tested N / L vectors at a time and hit
-/// children are visited nearest first by entry distance (closest hit) or in slot order (any
-/// hit). The rest wait on a stack that an ordered descent bounds by
-/// kWideMaxDepth * (N - 1) + N entries.
-template <int N, bool kAny>
-HWY_NOINLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* blocks, uint32_t start,
-                                 const PreparedRay& r, SingleHit* hit) {
+/// Single-ray traversal of the subtree under `start`: SingleWalk with the fused slab form
+/// where it is tight for the ray and a node fills one vector (the chunked test keeps the
+/// reference's form).
+template <int N, bool kAny, class Stats = NoWalkStats>
+HWY_INLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* blocks, uint32_t start,
+                               const PreparedRay& r, SingleHit* hit, Stats stats = {}) {
   const hn::CappedTag<float, N> d;
   if constexpr (hn::MaxLanes(d) >= size_t(N)) {
-    return SlabRay<decltype(d), true>::FusedIsTight(r)
-               ? SingleInOctantOrder<N, kAny, true>(nodes, blocks, start, r, hit)
-               : SingleInOctantOrder<N, kAny, false>(nodes, blocks, start, r, hit);
-  }
-  using V = hn::Vec<decltype(d)>;
-  const SlabRay<decltype(d), false> slabs(d, r);
-
-  struct Entry {
-    uint32_t ref;
-    float dist;  // where the ray enters the child's box
-  };
-  Entry stack[StackCapacity(N, kWideMaxDepth)];
-  int size = 0;
-  alignas(64) float entry[N];
-  uint32_t current = start;
-  while (true) {
-    if (!IsLeafRef(current)) {
-      const WideNode<N>& node = nodes[current];
-      const V tmax = hn::Set(d, hit->t);
-      uint32_t hit_bits = 0;
-      for (size_t i = 0; i < size_t(N); i += hn::Lanes(d)) {
-        V t0, t1;
-        slabs.Interval(d, node, i, tmax, &t0, &t1);
-        hit_bits |= MaskBits(d, hn::Le(t0, Widen(d, t1))) << i;
-        hn::Store(t0, d, entry + i);
-      }
-      // The hit children by their bits, not a compressing store: AVX-512's compress to
-      // memory is microcoded on AMD Zen 4, and the scalar walk over two or three set bits
-      // costs less than any vector shuffle.
-      if (hit_bits != 0) {
-        const int first = __builtin_ctz(hit_bits);
-        hit_bits &= hit_bits - 1;
-        if (hit_bits == 0) {
-          current = node.child[first];
-          continue;
-        }
-        if constexpr (kAny) {
-          for (; hit_bits != 0; hit_bits &= hit_bits - 1) {
-            const int j = __builtin_ctz(hit_bits);
-            PrefetchChild(nodes, blocks, node.child[j]);
-            stack[size++] = {node.child[j], 0.0f};
-          }
-          current = node.child[first];
-          continue;
-        } else {
-          // Push the hit children farthest first: an insertion sort into the stack's top,
-          // so the nearest ends up on top and is popped right away.
-          const int base = size;
-          PrefetchChild(nodes, blocks, node.child[first]);
-          stack[size++] = {node.child[first], entry[first]};
-          for (; hit_bits != 0; hit_bits &= hit_bits - 1) {
-            const int j = __builtin_ctz(hit_bits);
-            const Entry e{node.child[j], entry[j]};
-            PrefetchChild(nodes, blocks, e.ref);
-            int b = size++;
-            for (; b > base && stack[b - 1].dist < e.dist; --b) stack[b] = stack[b - 1];
-            stack[b] = e;
-          }
-          current = stack[--size].ref;
-          continue;
-        }
-      }
-    } else if (SingleLeaf<kAny>(blocks, current, r, hit)) {
-      return true;  // any hit
-    }
-    // Pop the nearest pending child the closest hit has not ruled out since it was pushed.
-    if constexpr (kAny) {
-      if (size == 0) return false;
-      current = stack[--size].ref;
-    } else {
-      const float cull = WidenScalar(hit->t);
-      do {
-        if (size == 0) return false;
-        --size;
-      } while (stack[size].dist > cull);
-      current = stack[size].ref;
+    if (SlabRay<decltype(d), true>::FusedIsTight(r)) {
+      return SingleWalk<N, kAny, true>(nodes, blocks, start, r, hit, stats);
     }
   }
+  return SingleWalk<N, kAny, false>(nodes, blocks, start, r, hit, stats);
 }
 
 }  // namespace traverse

@@ -25,8 +25,19 @@ namespace lanes {
 namespace HWY_NAMESPACE {
 namespace traverse {
 
-template <int N, bool kAny>
-void SingleBatch(const simd_detail::TraceRequest& q) {
+/// Writes ray i's closest hit (a miss where `hit` holds none) to the request's outputs.
+HWY_INLINE void StoreHit(const simd_detail::TraceRequest& q, size_t i, const SingleHit& hit) {
+  const bool found = hit.prim != kPaddingPrim;
+  q.hits.t[i] = found ? hit.t : kInf;
+  q.hits.u[i] = found ? hit.u : 0.0f;
+  q.hits.v[i] = found ? hit.v : 0.0f;
+  q.hits.prim[i] = hit.prim;
+}
+
+/// The single-ray kernel on a batch; `stats` hears of every valid ray and of what its walk
+/// visits.
+template <int N, bool kAny, class Stats>
+void SingleBatch(const simd_detail::TraceRequest& q, Stats stats) {
   const auto* nodes = static_cast<const WideNode<N>*>(q.bvh.nodes);
   // Rays are set up 16 at a time in vectors (the scalar PrepareRay's numbers, bit for bit),
   // then traced one by one: the set-up's divisions and branches cost as much as the walk
@@ -40,21 +51,17 @@ void SingleBatch(const simd_detail::TraceRequest& q) {
       const size_t i = begin + l;
       const bool valid = (p.valid >> l & 1u) != 0;
       SingleHit hit{kInf, 0.0f, 0.0f, kPaddingPrim};
-      PreparedRay r;
+      bool done = false;
       if (valid) {
-        r = RayOfLane(p, int(l));
+        const PreparedRay r = RayOfLane(p, int(l));
         hit.t = r.tfar;
+        stats.Ray();
+        done = SingleTraverse<N, kAny>(nodes, q.bvh.blocks, q.bvh.root, r, &hit, stats);
       }
       if constexpr (kAny) {
-        q.occluded[i] =
-            valid && SingleTraverse<N, true>(nodes, q.bvh.blocks, q.bvh.root, r, &hit) ? 1 : 0;
+        q.occluded[i] = done ? 1 : 0;
       } else {
-        if (valid) SingleTraverse<N, false>(nodes, q.bvh.blocks, q.bvh.root, r, &hit);
-        const bool found = hit.prim != kPaddingPrim;
-        q.hits.t[i] = found ? hit.t : kInf;
-        q.hits.u[i] = found ? hit.u : 0.0f;
-        q.hits.v[i] = found ? hit.v : 0.0f;
-        q.hits.prim[i] = hit.prim;
+        StoreHit(q, i, hit);
       }
     }
   }
@@ -80,25 +87,22 @@ void PacketBatch(const simd_detail::TraceRequest& q) {
       if constexpr (kAny) {
         q.occluded[i] = uint8_t((p.occluded >> l) & 1u);
       } else {
-        const bool found = p.prim[l] != kPaddingPrim;
-        q.hits.t[i] = found ? p.t[l] : kInf;
-        q.hits.u[i] = found ? p.u[l] : 0.0f;
-        q.hits.v[i] = found ? p.v[l] : 0.0f;
-        q.hits.prim[i] = p.prim[l];
+        StoreHit(q, i, LaneHit(p, int(l)));
       }
     }
   }
 }
 
 /// Every width and query kind of the single-ray kernel, for one dispatch per batch.
-inline void SingleKernel(const simd_detail::TraceRequest& q) {
+template <class Stats>
+void SingleKernel(const simd_detail::TraceRequest& q, Stats stats) {
   switch (q.bvh.width) {
     case 4:
-      return q.any_hit ? SingleBatch<4, true>(q) : SingleBatch<4, false>(q);
+      return q.any_hit ? SingleBatch<4, true>(q, stats) : SingleBatch<4, false>(q, stats);
     case 8:
-      return q.any_hit ? SingleBatch<8, true>(q) : SingleBatch<8, false>(q);
+      return q.any_hit ? SingleBatch<8, true>(q, stats) : SingleBatch<8, false>(q, stats);
     default:
-      return q.any_hit ? SingleBatch<16, true>(q) : SingleBatch<16, false>(q);
+      return q.any_hit ? SingleBatch<16, true>(q, stats) : SingleBatch<16, false>(q, stats);
   }
 }
 

@@ -57,6 +57,28 @@ void TraceAny(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel, u
   Run(request, kernel);
 }
 
+void CountClosest(const WideBvhView& bvh, const RaySpans& rays, const HitSpans& hits,
+                  TraceCounts* counts) {
+  simd_detail::TraceRequest request;
+  request.bvh = bvh;
+  request.rays = rays;
+  request.hits = hits;
+  // An empty tree's root stands for no leaf: nothing is walked.
+  if (bvh.root != kEmptyChild) request.counts = counts;
+  Run(request, SimdKernel::kSingle);
+}
+
+void CountAny(const WideBvhView& bvh, const RaySpans& rays, uint8_t* occluded,
+              TraceCounts* counts) {
+  simd_detail::TraceRequest request;
+  request.bvh = bvh;
+  request.rays = rays;
+  request.occluded = occluded;
+  request.any_hit = true;
+  if (bvh.root != kEmptyChild) request.counts = counts;
+  Run(request, SimdKernel::kSingle);
+}
+
 void SetHybridSwitchThreshold(int active_rays) {
   g_switch_threshold.store(active_rays, std::memory_order_relaxed);
 }

@@ -64,6 +64,24 @@ void TraceClosest(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kerne
 /// occluded[i] = 1 if ray i hits anything in [tnear, tfar], else 0.
 void TraceAny(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel, uint8_t* occluded);
 
+/// What single-ray walks visited, summed over rays: the work a tree asks of single-ray
+/// traversal, counted rather than timed.
+struct TraceCounts {
+  uint64_t rays = 0;       ///< valid rays walked
+  uint64_t nodes = 0;      ///< interior nodes whose child boxes were tested
+  uint64_t leaves = 0;     ///< leaves whose triangles were tested
+  uint64_t triangles = 0;  ///< triangles tested (padding lanes not counted)
+};
+
+/// TraceClosest through the single-ray kernel (SimdKernel::kSingle), adding what each valid
+/// ray's walk visited to `counts`; an empty tree counts nothing.
+void CountClosest(const WideBvhView& bvh, const RaySpans& rays, const HitSpans& hits,
+                  TraceCounts* counts);
+
+/// TraceAny through the single-ray kernel, counting as CountClosest does.
+void CountAny(const WideBvhView& bvh, const RaySpans& rays, uint8_t* occluded,
+              TraceCounts* counts);
+
 /// Active rays at or below which the hybrid kernel finishes a node's subtree with single-ray
 /// traversal of each of them (packets whose rays point into different octants go single
 /// from the root whatever this is). Default 1, by measurement (traverse.cc); exposed so

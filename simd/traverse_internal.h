@@ -11,9 +11,6 @@
 
 namespace lanes::simd_detail {
 
-/// Deepest wide tree the kernels' fixed-size stacks allow (root = 0); the collapse checks it.
-inline constexpr int kWideMaxDepth = 64;
-
 /// One batch query, as the kernels take it.
 struct TraceRequest {
   WideBvhView bvh;
@@ -22,6 +19,7 @@ struct TraceRequest {
   uint8_t* occluded = nullptr;  ///< any-hit queries
   bool any_hit = false;
   int switch_threshold = 0;  ///< hybrid only
+  TraceCounts* counts = nullptr;  ///< single-ray kernel only: where its walks are counted
 };
 
 void RunSingleKernel(const TraceRequest& request);

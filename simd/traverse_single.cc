@@ -15,7 +15,13 @@ HWY_BEFORE_NAMESPACE();
 namespace lanes {
 namespace HWY_NAMESPACE {
 
-void TraceSingleBatch(const simd_detail::TraceRequest& q) { traverse::SingleKernel(q); }
+void TraceSingleBatch(const simd_detail::TraceRequest& q) {
+  if (q.counts != nullptr) {
+    traverse::SingleKernel(q, traverse::CountingWalkStats{q.counts});
+  } else {
+    traverse::SingleKernel(q, traverse::NoWalkStats{});
+  }
+}
 
 }  // namespace HWY_NAMESPACE
 }  // namespace lanes

@@ -1,9 +1,5 @@
 #include "accel/accel.h"
 
-#include <oneapi/tbb/blocked_range.h>
-#include <oneapi/tbb/parallel_for.h>
-#include <oneapi/tbb/parallel_reduce.h>
-
 #include "accel/accel_impl.h"
 #include "accel/binned_sah_builder.h"
 #include "accel/bvh2.h"
@@ -12,7 +8,6 @@
 #include "accel/leaf_triangles.h"
 #include "accel/primitive_bounds.h"
 #include "accel/wide_bvh.h"
-#include "accel/wide_bvh_walk.h"
 #include "core/error.h"
 #include "core/memory_budget.h"
 #include "core/timer.h"
@@ -84,21 +79,5 @@ void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded) const
 }
 
 const BvhStats& Accel::stats() const { return impl_->stats; }
-
-WalkCounts Accel::CountWalks(const RayBatch& rays, bool any_hit) const {
-  const WideBvh& wide = impl_->wide;
-  if (wide.width == 0) throw Error("traversal counts need a wide BVH (width 4, 8 or 16)");
-  // Integer sums: the same totals whatever the split.
-  return tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, rays.size(), 256), WalkCounts{},
-      [&](const tbb::blocked_range<size_t>& range, WalkCounts counts) {
-        for (size_t i = range.begin(); i < range.end(); ++i) {
-          if (any_hit) WalkAny(wide, rays.Get(i), &counts);
-          else WalkClosest(wide, rays.Get(i), &counts);
-        }
-        return counts;
-      },
-      [](WalkCounts a, const WalkCounts& b) { return a += b; });
-}
 
 }  // namespace lanes

@@ -28,8 +28,8 @@ struct BvhStats {
   double build_ms = 0;
 };
 
-/// What scalar nearest-first walks of a wide tree visited, summed over rays (see
-/// accel/wide_bvh_walk.h): the work a tree asks of single-ray traversal, counted, not timed.
+/// What the single-ray kernel's walks of a wide tree visited, summed over rays: the work a
+/// tree asks of single-ray traversal, counted, not timed.
 struct WalkCounts {
   uint64_t rays = 0;       ///< valid rays walked
   uint64_t nodes = 0;      ///< interior nodes whose child boxes were tested
@@ -85,8 +85,9 @@ class Accel {
 
   const BvhStats& stats() const;
 
-  /// What a scalar single-ray walk in the single-ray kernel's order visits for these rays
-  /// (closest hit, or any hit). Wide trees only: throws Error for the binary one.
+  /// What the single-ray kernel's walks visit for these rays (closest hit, or any hit),
+  /// counted through the kernel's statistics hooks. Wide trees only: throws Error for the
+  /// binary one.
   WalkCounts CountWalks(const RayBatch& rays, bool any_hit) const;
 
  private:

@@ -1,8 +1,14 @@
 // Kernel selection for the Accel facade: wide trees go to the SIMD kernels of simd/traverse.h
 // (one dynamic dispatch per batch), the binary tree to the scalar traversal.
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_reduce.h>
+
+#include <vector>
+
 #include "accel/accel.h"
 #include "accel/accel_impl.h"
 #include "accel/bvh_traversal.h"
+#include "core/error.h"
 #include "simd/traverse.h"
 
 namespace lanes {
@@ -31,6 +37,21 @@ const char* TraceKernelName(TraceKernel kernel) {
 }
 
 namespace {
+
+/// Rays [begin, end) of `rays`.
+RaySpans SpansOf(const RayBatch& rays, size_t begin, size_t end) {
+  RaySpans s;
+  s.ox = rays.ox.data() + begin;
+  s.oy = rays.oy.data() + begin;
+  s.oz = rays.oz.data() + begin;
+  s.dx = rays.dx.data() + begin;
+  s.dy = rays.dy.data() + begin;
+  s.dz = rays.dz.data() + begin;
+  s.tnear = rays.tnear.data() + begin;
+  s.tfar = rays.tfar.data() + begin;
+  s.count = end - begin;
+  return s;
+}
 
 RaySpans SpansOf(const RayBatch& rays) {
   RaySpans s;
@@ -106,6 +127,41 @@ void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded,
   for (size_t i = 0; i < n; ++i) {
     (*occluded)[i] = IntersectAny(impl.bvh.nodes, impl.tris, rays.Get(i)) ? 1 : 0;
   }
+}
+
+WalkCounts Accel::CountWalks(const RayBatch& rays, bool any_hit) const {
+  const WideBvh& wide = impl_->wide;
+  if (wide.width == 0) throw Error("traversal counts need a wide BVH (width 4, 8 or 16)");
+  const WideBvhView view = wide.View();
+  // Integer sums: the same totals whatever the split.
+  const TraceCounts total = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, rays.size(), 256), TraceCounts{},
+      [&](const tbb::blocked_range<size_t>& range, TraceCounts counts) {
+        const RaySpans spans = SpansOf(rays, range.begin(), range.end());
+        const size_t n = range.size();
+        if (any_hit) {
+          std::vector<uint8_t> occluded(n);
+          CountAny(view, spans, occluded.data(), &counts);
+        } else {
+          std::vector<float> t(n), u(n), v(n);
+          std::vector<uint32_t> prim(n);
+          CountClosest(view, spans, {t.data(), u.data(), v.data(), prim.data()}, &counts);
+        }
+        return counts;
+      },
+      [](TraceCounts a, const TraceCounts& b) {
+        a.rays += b.rays;
+        a.nodes += b.nodes;
+        a.leaves += b.leaves;
+        a.triangles += b.triangles;
+        return a;
+      });
+  WalkCounts counts;
+  counts.rays = total.rays;
+  counts.nodes = total.nodes;
+  counts.leaves = total.leaves;
+  counts.triangles = total.triangles;
+  return counts;
 }
 
 }  // namespace lanes

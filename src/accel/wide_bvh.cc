@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "core/error.h"
-#include "simd/traverse_internal.h"
+#include "simd/wide_bvh_layout.h"
 
 namespace lanes {
 namespace {
