@@ -48,7 +48,7 @@ HWY_INLINE void PushInOctantOrder(D d, const Slabs& slabs, OctantOrder octant,
   V t0, t1;
   slabs.Interval(d, node, 0, hn::Set(d, tmax), &t0, &t1);
   if constexpr (kAny) {
-    const auto hits = hn::Le(t0, Widen(d, t1));
+    const auto hits = hn::Le(t0, slabs.WidenExit(d, t1));
     const auto refs = hn::Load(du, node.child);
     hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack->ref + stack->size);
     PrefetchLeafChildren(du, node, refs, hn::RebindMask(du, hits), blocks);
@@ -58,7 +58,7 @@ HWY_INLINE void PushInOctantOrder(D d, const Slabs& slabs, OctantOrder octant,
     if (octant.backwards) slots = hn::Reverse(du, slots);
     const auto by_order = hn::IndicesFromVec(d, slots);
     const V entry = hn::TableLookupLanes(t0, by_order);
-    const V exit = Widen(d, t1);
+    const V exit = slabs.WidenExit(d, t1);
     const auto hits = hn::Le(entry, hn::TableLookupLanes(exit, by_order));
     const auto children = hn::Load(du, node.child);
     const auto refs = hn::TableLookupLanes(children, hn::IndicesFromVec(du, slots));
@@ -85,7 +85,7 @@ HWY_INLINE bool DescendNearestFirst(D d, const Slabs& slabs, const WideNode<N>* 
   for (size_t i = 0; i < size_t(N); i += hn::Lanes(d)) {
     V t0, t1;
     slabs.Interval(d, node, i, tmax_v, &t0, &t1);
-    hit_bits |= MaskBits(d, hn::Le(t0, Widen(d, t1))) << i;
+    hit_bits |= MaskBits(d, hn::Le(t0, slabs.WidenExit(d, t1))) << i;
     hn::Store(t0, d, entry + i);
   }
   // The hit children by their bits, not a compressing store: AVX-512's compress to memory
@@ -175,12 +175,12 @@ HWY_NOINLINE bool SingleWalk(const WideNode<N>* nodes, const TriBlock* blocks, u
 
 /// Single-ray traversal of the subtree under `start`: SingleWalk with the fused slab form
 /// where it is tight for the ray and a node fills one vector (the chunked test keeps the
-/// reference's form).
+/// reference's form, and so does a Stats policy that asks for the reference's boxes).
 template <int N, bool kAny, class Stats = NoWalkStats>
 HWY_INLINE bool SingleTraverse(const WideNode<N>* nodes, const TriBlock* blocks, uint32_t start,
                                const PreparedRay& r, SingleHit* hit, Stats stats = {}) {
   const hn::CappedTag<float, N> d;
-  if constexpr (hn::MaxLanes(d) >= size_t(N)) {
+  if constexpr (hn::MaxLanes(d) >= size_t(N) && !Stats::kReferenceBoxes) {
     if (SlabRay<decltype(d), true>::FusedIsTight(r)) {
       return SingleWalk<N, kAny, true>(nodes, blocks, start, r, hit, stats);
     }

@@ -50,7 +50,7 @@ struct SlabRay {
   // the multiply-add is two operations (SSE4), then leave entry distances no later and exit
   // distances no earlier than (plane - o) * (1 / d) exactly, and the rounding left is
   // relative, as in the reference's form, which Widen() covers. One dependent operation
-  // fewer per plane: +3% on diffuse rays (1M blob, AVX-512).
+  // fewer per plane, on the walk's critical path.
   static float OriginTerm(const PreparedRay& r, int axis, int side) {
     const float p = r.org[axis] * r.inv_dir[axis];
     return p + float(side) * (std::fabs(p) * 0x1.0p-22f + std::numeric_limits<float>::min());
@@ -65,6 +65,17 @@ struct SlabRay {
     for (int a = 0; a < 3; ++a)
       if (!(std::fabs(r.inv_dir[a]) < kInf) || !(std::fabs(r.org[a] * r.inv_dir[a]) < 0x1.0p126f)) return false;
     return true;
+  }
+
+  /// `t1` widened to a conservative exit distance: Widen() for the fused form; for the
+  /// reference's form with the reference's own two roundings (WidenDistance() in
+  /// bvh_traversal.h), so that it decides every box as the scalar reference does.
+  HWY_INLINE V WidenExit(D d, V t1) const {
+    if constexpr (kFused) {
+      return Widen(d, t1);
+    } else {
+      return hn::Add(t1, hn::Mul(hn::Abs(t1), hn::Set(d, kWidenRelative)));
+    }
   }
 
   /// Entry (t0) and exit (t1, capped at tmax, not yet widened) distances of the ray into the
