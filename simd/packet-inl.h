@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "simd/traverse_common-inl.h"
@@ -53,6 +54,14 @@ struct alignas(64) Packet {
   float entry_org[3], exit_org[3], inv_lo[3], inv_hi[3];
   float frustum_tnear;
   float frustum_tfar;  // largest best t of a valid ray: shrinks as closest hits are found
+
+  /// Brings frustum_tfar down to the largest best t of a valid ray, once closest hits have
+  /// been found, so that the frustum culls what no ray can reach any more.
+  void ShrinkFrustum() {
+    float far = -kInf;
+    for (uint32_t bits = valid; bits != 0; bits &= bits - 1) far = std::max(far, t[__builtin_ctz(bits)]);
+    frustum_tfar = far;
+  }
 };
 
 inline constexpr uint32_t kMixedOctants = 8;
@@ -150,20 +159,17 @@ HWY_INLINE void LoadPacket(const RaySpans& rays, size_t begin, Packet<K>* p) {
         hn::IfThenElseZero(hn::RebindMask(di, swap), hn::Set(di, 1)),
         hn::IfThenElse(hn::RebindMask(di, kz_x), hn::Zero(di),
                        hn::IfThenElse(hn::RebindMask(di, kz_y), hn::Set(di, 2), hn::Set(di, 4))));
-    // Invalid lanes get harmless stand-ins: NaN t keeps them out of every test.
-    hn::Store(hn::IfThenElse(valid, ox, zero), d, p->ox + c);
-    hn::Store(hn::IfThenElse(valid, oy, zero), d, p->oy + c);
-    hn::Store(hn::IfThenElse(valid, oz, zero), d, p->oz + c);
-    hn::Store(hn::IfThenElse(valid, one / dx, one), d, p->ix + c);
-    hn::Store(hn::IfThenElse(valid, one / dy, one), d, p->iy + c);
-    hn::Store(hn::IfThenElse(valid, one / dz, one), d, p->iz + c);
-    hn::Store(hn::IfThenElse(valid, tnear, zero), d, p->tnear + c);
-    hn::Store(hn::IfThenElse(valid, okx, zero), d, p->px + c);
-    hn::Store(hn::IfThenElse(valid, oky, zero), d, p->py + c);
-    hn::Store(hn::IfThenElse(valid, okz, zero), d, p->pz + c);
-    hn::Store(hn::IfThenElse(valid, dkx / dkz, zero), d, p->sx + c);
-    hn::Store(hn::IfThenElse(valid, dky / dkz, zero), d, p->sy + c);
-    hn::Store(hn::IfThenElse(valid, one / dkz, one), d, p->sz + c);
+    // Invalid lanes get harmless stand-ins (1 for reciprocals, else 0): NaN t keeps them
+    // out of every test.
+    const V values[] = {ox,    oy,  oz,  one / dx,  one / dy,  one / dz, tnear,
+                        okx,   oky, okz, dkx / dkz, dky / dkz, one / dkz};
+    float* const rows[] = {p->ox, p->oy, p->oz, p->ix, p->iy, p->iz, p->tnear,
+                           p->px, p->py, p->pz, p->sx, p->sy, p->sz};
+    constexpr uint32_t kReciprocalRows = 1u << 3 | 1u << 4 | 1u << 5 | 1u << 12;
+    for (size_t k = 0; k < std::size(rows); ++k) {
+      const V stand_in = (kReciprocalRows >> k & 1u) != 0 ? one : zero;
+      hn::Store(hn::IfThenElse(valid, values[k], stand_in), d, rows[k] + c);
+    }
     hn::Store(hn::IfThenElseZero(vi, cls), di, p->shear_class + c);
     hn::Store(hn::IfThenElse(valid, tfar, hn::Set(d, kNaN)), d, p->t + c);
     hn::Store(zero, d, p->u + c);
@@ -188,33 +194,29 @@ HWY_INLINE void LoadPacket(const RaySpans& rays, size_t begin, Packet<K>* p) {
   }
   p->frustum = p->octant != kMixedOctants && p->valid != 0;
   if (!p->frustum) return;
-  // The frustum: extremes over the valid lanes.
-  float org_lo[3] = {kInf, kInf, kInf}, org_hi[3] = {-kInf, -kInf, -kInf};
-  float inv_lo[3] = {kInf, kInf, kInf}, inv_hi[3] = {-kInf, -kInf, -kInf};
-  float tnear_lo = kInf, tfar_hi = -kInf;
-  const float* orgs[3] = {p->ox, p->oy, p->oz};
-  const float* invs[3] = {p->ix, p->iy, p->iz};
+  // The frustum: extremes over the valid lanes of the origins (0-2), the reciprocals (3-5),
+  // tnear (6) and the best t (7).
+  const float* quantities[8] = {p->ox, p->oy, p->oz, p->ix, p->iy, p->iz, p->tnear, p->t};
+  float lo[8], hi[8];
+  for (int q = 0; q < 8; ++q) {
+    lo[q] = kInf;
+    hi[q] = -kInf;
+  }
   for (size_t c = 0; c < size_t(K); c += lanes) {
     const auto valid = hn::RebindMask(
         d, hn::Ne(hn::And(hn::Set(du, p->valid >> c), hn::Set(du, 1u) << hn::Iota(du, 0)),
                   hn::Zero(du)));
-    for (int a = 0; a < 3; ++a) {
-      const V o = hn::Load(d, orgs[a] + c), i = hn::Load(d, invs[a] + c);
-      org_lo[a] =
-          std::min(org_lo[a], hn::GetLane(hn::MinOfLanes(d, hn::IfThenElse(valid, o, inf))));
-      org_hi[a] = std::max(org_hi[a],
-                           hn::GetLane(hn::MaxOfLanes(d, hn::IfThenElse(valid, o, hn::Neg(inf)))));
-      inv_lo[a] =
-          std::min(inv_lo[a], hn::GetLane(hn::MinOfLanes(d, hn::IfThenElse(valid, i, inf))));
-      inv_hi[a] = std::max(inv_hi[a],
-                           hn::GetLane(hn::MaxOfLanes(d, hn::IfThenElse(valid, i, hn::Neg(inf)))));
+    for (int q = 0; q < 8; ++q) {
+      const V x = hn::Load(d, quantities[q] + c);
+      lo[q] = std::min(lo[q], hn::GetLane(hn::MinOfLanes(d, hn::IfThenElse(valid, x, inf))));
+      hi[q] = std::max(hi[q], hn::GetLane(hn::MaxOfLanes(d, hn::IfThenElse(valid, x, hn::Neg(inf)))));
     }
-    tnear_lo = std::min(tnear_lo, hn::GetLane(hn::MinOfLanes(
-                                      d, hn::IfThenElse(valid, hn::Load(d, p->tnear + c), inf))));
-    tfar_hi = std::max(
-        tfar_hi,
-        hn::GetLane(hn::MaxOfLanes(d, hn::IfThenElse(valid, hn::Load(d, p->t + c), hn::Neg(inf)))));
   }
+  const float* org_lo = lo;
+  const float* org_hi = hi;
+  const float* inv_lo = lo + 3;
+  const float* inv_hi = hi + 3;
+  const float tnear_lo = lo[6], tfar_hi = hi[7];
   for (int a = 0; a < 3; ++a) {
     // A zero direction component (infinite reciprocal) would turn the interval products
     // into NaN: such packets skip the pre-test.

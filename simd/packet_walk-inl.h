@@ -28,7 +28,7 @@ namespace traverse {
 /// Packet traversal (after Embree's BVHNIntersectorKHybrid): a stack entry is a node and
 /// every ray's entry distance into it (NaN for rays that miss it), so a ray drops out of a
 /// subtree as soon as its own closest hit is nearer than its entry. At an interior node the
-/// packet's frustum first culls children no ray can enter (FrustumChildren: three in four
+/// packet's frustum first culls children no ray can enter (FrustumChildren: most of them
 /// on primary rays), each remaining child box is tested against all K rays, and the hit
 /// children are pushed farthest first by their nearest ray's entry. A leaf is tested one
 /// triangle against all rays at a time, or one ray against all triangles at a time when few
@@ -106,11 +106,7 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
       if constexpr (kAny) {
         if (p->occluded == p->valid) return;
       } else if (kOneOctant && p->frustum) {
-        float tfar = -kInf;
-        for (uint32_t bits = p->valid; bits != 0; bits &= bits - 1) {
-          tfar = std::max(tfar, p->t[__builtin_ctz(bits)]);
-        }
-        p->frustum_tfar = tfar;
+        p->ShrinkFrustum();
       }
       continue;
     }

@@ -76,11 +76,10 @@ HWY_INLINE void PrefetchChild(const WideNode<N>* nodes, const TriBlock* blocks, 
 
 /// Starts fetching the first line of every leaf among `node`'s children in `hit` (slot
 /// order) as soon as the node is tested: on large meshes a leaf's rows are rarely cached, and
-/// the first load of them was the single-ray walk's longest stall (perf annotate). Diffuse
-/// rays: +2.8% on the 1M blob, +4% on the dragon. Prefetching hit nodes' first line as well
-/// made them 8% slower, a branch-free prefetch of the first two leaves 4% slower, and two
-/// lines a leaf gained nothing.
-/// `children` is the node's child row as loaded.
+/// the first load of them was the single-ray walk's longest stall (perf annotate).
+/// Prefetching hit interior nodes as well, or a fixed two leaves without a branch, costs
+/// more than it saves, and a second line a leaf gains nothing. `children` is the node's
+/// child row as loaded.
 template <int N, class DU>
 HWY_INLINE void PrefetchLeafChildren(DU du, const WideNode<N>& node, hn::Vec<DU> children,
                                      hn::Mask<DU> hit, const TriBlock* blocks) {

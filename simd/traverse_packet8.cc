@@ -1,7 +1,7 @@
 // The packet8 traversal kernel, compiled for every Highway target (see trace_batch-inl.h).
 // Contraction off before anything is included: the triangle test must round exactly as the
-// scalar reference does (triangle_test-inl.h explains why), and every function of this file has
-// to carry the same optimisation options for Highway's always-inline ops to inline.
+// scalar reference does (triangle_test-inl.h explains why), and every function of this file
+// has to carry the same optimisation options for Highway's always-inline ops to inline.
 #pragma GCC optimize("fp-contract=off")
 
 #undef HWY_TARGET_INCLUDE
@@ -9,26 +9,11 @@
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
+#include "simd/kernel_entry.h"
 #include "simd/trace_batch-inl.h"
 
-HWY_BEFORE_NAMESPACE();
-namespace lanes {
-namespace HWY_NAMESPACE {
-
-void TracePacket8Batch(const simd_detail::TraceRequest& q) { traverse::PacketKernel<8, false>(q); }
-
-}  // namespace HWY_NAMESPACE
-}  // namespace lanes
-HWY_AFTER_NAMESPACE();
+LANES_TRAVERSAL_KERNEL(TracePacket8Batch, traverse::PacketKernel<8, false>(q));
 
 #if HWY_ONCE
-namespace lanes {
-
-HWY_EXPORT(TracePacket8Batch);
-
-void simd_detail::RunPacket8Kernel(const TraceRequest& request) {
-  HWY_DYNAMIC_DISPATCH(TracePacket8Batch)(request);
-}
-
-}  // namespace lanes
+LANES_TRAVERSAL_DISPATCH(TracePacket8Batch, RunPacket8Kernel)
 #endif  // HWY_ONCE

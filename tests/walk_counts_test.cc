@@ -8,6 +8,7 @@
 
 #include "accel/accel.h"
 #include "accel/bvh_traversal.h"
+#include "accel/ray_spans.h"
 #include "accel/wide_bvh.h"
 #include "core/error.h"
 #include "simd/traverse.h"
@@ -21,20 +22,6 @@ using namespace wide_testing;
 WideBvh BuildWide(std::span<const MeshSoA* const> meshes, int width) {
   const BinaryScene binary = BuildBinary(meshes);
   return CollapseBvh(binary.bvh, binary.tris, CollapseOptions{width});
-}
-
-RaySpans SpansOf(const RayBatch& rays) {
-  RaySpans s;
-  s.ox = rays.ox.data();
-  s.oy = rays.oy.data();
-  s.oz = rays.oz.data();
-  s.dx = rays.dx.data();
-  s.dy = rays.dy.data();
-  s.dz = rays.dz.data();
-  s.tnear = rays.tnear.data();
-  s.tfar = rays.tfar.data();
-  s.count = rays.size();
-  return s;
 }
 
 /// Closest hits of `rays`, counted into `counts`.
