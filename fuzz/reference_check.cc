@@ -16,7 +16,7 @@ namespace {
 
 constexpr int kWidths[] = {2, 4, 8, 16};
 /// Each kernel, and the automatic one on the rays promised as runs of 32 through one pixel
-/// (RayBatch::coherent_run), which makes it trace 32-ray packets; the hits must not change.
+/// (TraceOptions::coherent_run), which makes it trace 32-ray packets; the hits must not change.
 struct KernelRun {
   TraceKernel kernel;
   uint32_t coherent_run;
@@ -179,16 +179,12 @@ void ReferenceScene::Check(const RayBatch& rays) const {
   for (size_t w = 0; w < accels_.size(); ++w) {
     for (const KernelRun& run : kKernels) {
       const TraceKernel kernel = run.kernel;
-      RayBatch promised;
-      if (run.coherent_run != 0) {
-        promised = rays;
-        promised.coherent_run = run.coherent_run;
-      }
-      const RayBatch& traced = run.coherent_run != 0 ? promised : rays;
+      TraceOptions options;
+      options.coherent_run = run.coherent_run;
       HitBatch hits;
       std::vector<uint8_t> occluded;
-      accels_[w].Intersect(traced, &hits, kernel);
-      accels_[w].Occluded(traced, &occluded, kernel);
+      accels_[w].Intersect(rays, &hits, kernel, options);
+      accels_[w].Occluded(rays, &occluded, kernel, options);
       LANES_CHECK(hits.size() == rays.size() && occluded.size() == rays.size());
       for (size_t i = 0; i < rays.size(); ++i) {
         const ArtefactChain* chain = chains[i] ? &*chains[i] : nullptr;

@@ -28,7 +28,7 @@ enum class SimdKernel {
   kHybrid32,
 };
 
-/// Rays per packet of SimdKernel::kHybrid32, and the shortest coherent run (RayBatch::
+/// Rays per packet of SimdKernel::kHybrid32, and the shortest coherent run (TraceOptions::
 /// coherent_run) for which the automatic kernel picks it.
 inline constexpr uint32_t kHybrid32Rays = 32;
 
@@ -57,12 +57,16 @@ struct HitSpans {
 
 /// Closest hit in [tnear, tfar] of every ray; of hits at exactly the same t the lowest
 /// primitive id wins, so every kernel and target returns the same hits as the scalar
-/// brute-force reference. One dynamic dispatch per call.
+/// brute-force reference. One dynamic dispatch per call. `hybrid_switch_threshold`: active
+/// rays at or below which the hybrid kernels finish a node's subtree with single-ray
+/// traversal of each of them (packets whose rays point into different octants go single
+/// from the root whatever it is); the other kernels ignore it.
 void TraceClosest(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel,
-                  const HitSpans& hits);
+                  int hybrid_switch_threshold, const HitSpans& hits);
 
 /// occluded[i] = 1 if ray i hits anything in [tnear, tfar], else 0.
-void TraceAny(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel, uint8_t* occluded);
+void TraceAny(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel,
+              int hybrid_switch_threshold, uint8_t* occluded);
 
 /// What single-ray walks visited, summed over rays: the work a tree asks of single-ray
 /// traversal, counted rather than timed.
@@ -81,12 +85,5 @@ void CountClosest(const WideBvhView& bvh, const RaySpans& rays, const HitSpans& 
 /// TraceAny through the single-ray kernel, counting as CountClosest does.
 void CountAny(const WideBvhView& bvh, const RaySpans& rays, uint8_t* occluded,
               TraceCounts* counts);
-
-/// Active rays at or below which the hybrid kernel finishes a node's subtree with single-ray
-/// traversal of each of them (packets whose rays point into different octants go single
-/// from the root whatever this is). Default 1, by measurement (traverse.cc); exposed so
-/// tests and benchmarks can sweep it. Process-wide: set it before tracing starts.
-void SetHybridSwitchThreshold(int active_rays);
-int HybridSwitchThreshold();
 
 }  // namespace lanes

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "accel/accel.h"
+#include "accel/ray_spans.h"
 #include "accel/wide_bvh.h"
 #include "simd/simd_targets.h"
 #include "simd/traverse.h"
@@ -238,21 +239,24 @@ TEST(SimdKernelsTest, AutoKernelOnRunsOfCameraRaysThroughOnePixel) {
       rays.push_back(ray);
     }
   rays.resize(rays.size() - 7);
-  Reference ref = MakeReference(list, rays);
-  ref.rays.coherent_run = 32;
+  const Reference ref = MakeReference(list, rays);
+  TraceOptions runs;
+  runs.coherent_run = 32;
   for (int width : kWideWidths) {
     const Accel accel = Accel::Build(list, AccelOptions{width});
     ForEachSimdTarget([&](const std::string&) {
       HitBatch hits;
       std::vector<uint8_t> occluded;
-      accel.Intersect(ref.rays, &hits, TraceKernel::kAuto);
-      accel.Occluded(ref.rays, &occluded, TraceKernel::kAuto);
+      accel.Intersect(ref.rays, &hits, TraceKernel::kAuto, runs);
+      accel.Occluded(ref.rays, &occluded, TraceKernel::kAuto, runs);
       const Agreement a = ExpectSameAnswers(ref, hits, occluded, "runs of 32, width " + std::to_string(width));
       EXPECT_GT(a.hits, 500u);  // the soup fills about a fifth of the view
     });
   }
-  // Refilling a batch drops the promise (a path's bounce rays reuse the camera batch).
+  // Refilling a batch drops the promise the two-argument queries take from it (a path's
+  // bounce rays reuse the camera batch).
   RayBatch reused = ref.rays;
+  reused.coherent_run = 32;
   reused.Resize(reused.size());
   EXPECT_EQ(reused.coherent_run, 0u);
 }
@@ -264,25 +268,25 @@ TEST(SimdKernelsTest, HybridAtEverySwitchThreshold) {
   const std::vector<Reference> refs = {
       MakeReference(list, Pinhole({2.0f, 2.0f, 2.5f}, Vec3(0.5f), {0, 1, 0}, 0.4f, 37, 29)),
       MakeReference(list, WithInvalid(FromInside(b, 500, 25)))};
-  const int saved = HybridSwitchThreshold();
   for (int width : kWideWidths) {
     const Accel accel = Accel::Build(list, AccelOptions{width});
     ForEachSimdTarget([&](const std::string&) {
       for (int threshold : {0, 1, 3, 8, 16, 100}) {
-        SetHybridSwitchThreshold(threshold);
+        TraceOptions options;
+        options.hybrid_switch_threshold = threshold;
         for (const Reference& ref : refs) {
           HitBatch hits;
           std::vector<uint8_t> occluded;
-          accel.Intersect(ref.rays, &hits, TraceKernel::kHybrid);
-          accel.Occluded(ref.rays, &occluded, TraceKernel::kHybrid);
+          accel.Intersect(ref.rays, &hits, TraceKernel::kHybrid, options);
+          accel.Occluded(ref.rays, &occluded, TraceKernel::kHybrid, options);
           ExpectSameAnswers(
               ref, hits, occluded,
               "hybrid width " + std::to_string(width) + " threshold " + std::to_string(threshold));
           // And with 32-ray packets (the automatic kernel on batches promising runs of 32).
-          RayBatch promised = ref.rays;
+          TraceOptions promised = options;
           promised.coherent_run = kHybrid32Rays;
-          accel.Intersect(promised, &hits, TraceKernel::kAuto);
-          accel.Occluded(promised, &occluded, TraceKernel::kAuto);
+          accel.Intersect(ref.rays, &hits, TraceKernel::kAuto, promised);
+          accel.Occluded(ref.rays, &occluded, TraceKernel::kAuto, promised);
           ExpectSameAnswers(
               ref, hits, occluded,
               "hybrid32 width " + std::to_string(width) + " threshold " + std::to_string(threshold));
@@ -290,7 +294,6 @@ TEST(SimdKernelsTest, HybridAtEverySwitchThreshold) {
       }
     });
   }
-  SetHybridSwitchThreshold(saved);
 }
 
 // Leaves beyond one reference's 16 triangles (a builder told to make big leaves) go through
@@ -315,12 +318,11 @@ TEST(SimdKernelsTest, BigLeavesThroughTheKernelApi) {
         HitBatch hits;
         hits.Resize(ref.rays.size());
         std::vector<uint8_t> occluded(ref.rays.size());
-        const RaySpans spans{ref.rays.ox.data(),    ref.rays.oy.data(),   ref.rays.oz.data(),
-                             ref.rays.dx.data(),    ref.rays.dy.data(),   ref.rays.dz.data(),
-                             ref.rays.tnear.data(), ref.rays.tfar.data(), ref.rays.size()};
-        TraceClosest(wide.View(), spans, kernel,
+        const RaySpans spans = SpansOf(ref.rays);
+        const int threshold = TraceOptions{}.hybrid_switch_threshold;
+        TraceClosest(wide.View(), spans, kernel, threshold,
                      {hits.t.data(), hits.u.data(), hits.v.data(), hits.prim.data()});
-        TraceAny(wide.View(), spans, kernel, occluded.data());
+        TraceAny(wide.View(), spans, kernel, threshold, occluded.data());
         ExpectSameAnswers(
             ref, hits, occluded,
             "big leaves width " + std::to_string(width) + " kernel " + std::to_string(int(kernel)));

@@ -402,12 +402,12 @@ inline Agreement ExpectAllKernelsMatch(std::span<const MeshSoA* const> meshes,
       // batches that promise runs of rays through one pixel. These rays do not keep that
       // promise, and the hits must not depend on it.
       for (size_t s = 0; s < refs.size(); ++s) {
-        RayBatch promised = refs[s].rays;
+        TraceOptions promised;
         promised.coherent_run = kHybrid32Rays;
         HitBatch hits;
         std::vector<uint8_t> occluded;
-        accels[w].Intersect(promised, &hits, TraceKernel::kAuto);
-        accels[w].Occluded(promised, &occluded, TraceKernel::kAuto);
+        accels[w].Intersect(refs[s].rays, &hits, TraceKernel::kAuto, promised);
+        accels[w].Occluded(refs[s].rays, &occluded, TraceKernel::kAuto, promised);
         ExpectSameAnswers(refs[s], hits, occluded,
                           Label(what + " set " + std::to_string(s) + " (runs of 32)", widths[w],
                                 TraceKernel::kAuto));

@@ -70,14 +70,6 @@ Accel::Accel(Accel&&) noexcept = default;
 Accel& Accel::operator=(Accel&&) noexcept = default;
 Accel::~Accel() = default;
 
-void Accel::Intersect(const RayBatch& rays, HitBatch* hits) const {
-  Intersect(rays, hits, TraceKernel::kAuto);
-}
-
-void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded) const {
-  Occluded(rays, occluded, TraceKernel::kAuto);
-}
-
 const BvhStats& Accel::stats() const { return impl_->stats; }
 
 }  // namespace lanes

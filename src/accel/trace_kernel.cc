@@ -8,6 +8,7 @@
 #include "accel/accel.h"
 #include "accel/accel_impl.h"
 #include "accel/bvh_traversal.h"
+#include "accel/ray_spans.h"
 #include "core/error.h"
 #include "simd/traverse.h"
 
@@ -38,45 +39,15 @@ const char* TraceKernelName(TraceKernel kernel) {
 
 namespace {
 
-/// Rays [begin, end) of `rays`.
-RaySpans SpansOf(const RayBatch& rays, size_t begin, size_t end) {
-  RaySpans s;
-  s.ox = rays.ox.data() + begin;
-  s.oy = rays.oy.data() + begin;
-  s.oz = rays.oz.data() + begin;
-  s.dx = rays.dx.data() + begin;
-  s.dy = rays.dy.data() + begin;
-  s.dz = rays.dz.data() + begin;
-  s.tnear = rays.tnear.data() + begin;
-  s.tfar = rays.tfar.data() + begin;
-  s.count = end - begin;
-  return s;
-}
-
-RaySpans SpansOf(const RayBatch& rays) {
-  RaySpans s;
-  s.ox = rays.ox.data();
-  s.oy = rays.oy.data();
-  s.oz = rays.oz.data();
-  s.dx = rays.dx.data();
-  s.dy = rays.dy.data();
-  s.dz = rays.dz.data();
-  s.tnear = rays.tnear.data();
-  s.tfar = rays.tfar.data();
-  s.count = rays.size();
-  return s;
-}
-
 // What kAuto runs: the hybrid kernel, for every kind of ray. It adapts per packet and per
 // node, which is what the batches need (a camera tile's rays are coherent, diffuse bounces
-// are not, shadow rays are in between): on the dragon's 1024^2 ray sets at 2 threads
-// (AVX-512, BVH16) it was the fastest kernel for shadow and diffuse rays and within 1.5% of
-// 16-ray packets for primary ones, while packets lost 18% on diffuse rays and single rays
-// half the speed on primary ones. No per-batch coherence guess is needed on top, but a
-// batch's promise is used: runs of at least 32 rays through one pixel (RayBatch::
-// coherent_run, the renderer's camera rays) go in 32-ray packets, which rendered the dragon
-// scene 12% faster than 16-ray ones.
-SimdKernel SimdKernelFor(TraceKernel kernel, const RayBatch& rays) {
+// are not, shadow rays are in between): on the dragon's ray sets it was the fastest kernel
+// for shadow and diffuse rays and about as fast as 16-ray packets for primary ones, while
+// packets fall behind on diffuse rays and single rays on primary ones. No per-batch coherence guess is needed on top, but the
+// caller's promise is used: runs of at least 32 rays through one pixel (TraceOptions::
+// coherent_run, the renderer's camera rays) go in 32-ray packets, which render such
+// batches faster than 16-ray ones.
+SimdKernel SimdKernelFor(TraceKernel kernel, const TraceOptions& options) {
   switch (kernel) {
     case TraceKernel::kSingle:
       return SimdKernel::kSingle;
@@ -91,17 +62,31 @@ SimdKernel SimdKernelFor(TraceKernel kernel, const RayBatch& rays) {
     case TraceKernel::kAuto:
       break;
   }
-  return rays.coherent_run >= kHybrid32Rays ? SimdKernel::kHybrid32 : SimdKernel::kHybrid;
+  return options.coherent_run >= kHybrid32Rays ? SimdKernel::kHybrid32 : SimdKernel::kHybrid;
 }
 
 }  // namespace
 
-void Accel::Intersect(const RayBatch& rays, HitBatch* hits, TraceKernel kernel) const {
+void Accel::Intersect(const RayBatch& rays, HitBatch* hits) const {
+  TraceOptions options;
+  options.coherent_run = rays.coherent_run;
+  Intersect(rays, hits, TraceKernel::kAuto, options);
+}
+
+void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded) const {
+  TraceOptions options;
+  options.coherent_run = rays.coherent_run;
+  Occluded(rays, occluded, TraceKernel::kAuto, options);
+}
+
+void Accel::Intersect(const RayBatch& rays, HitBatch* hits, TraceKernel kernel,
+                      const TraceOptions& options) const {
   const size_t n = rays.size();
   hits->Resize(n);
   const AccelImpl& impl = *impl_;
   if (impl.wide.width != 0) {
-    TraceClosest(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, rays),
+    TraceClosest(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, options),
+                 options.hybrid_switch_threshold,
                  {hits->t.data(), hits->u.data(), hits->v.data(), hits->prim.data()});
     return;
   }
@@ -115,16 +100,16 @@ void Accel::Intersect(const RayBatch& rays, HitBatch* hits, TraceKernel kernel) 
   }
 }
 
-void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded,
-                     TraceKernel kernel) const {
-  const size_t n = rays.size();
-  occluded->resize(n);
+void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, TraceKernel kernel,
+                     const TraceOptions& options) const {
+  occluded->resize(rays.size());
   const AccelImpl& impl = *impl_;
   if (impl.wide.width != 0) {
-    TraceAny(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, rays), occluded->data());
+    TraceAny(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, options),
+             options.hybrid_switch_threshold, occluded->data());
     return;
   }
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i < rays.size(); ++i) {
     (*occluded)[i] = IntersectAny(impl.bvh.nodes, impl.tris, rays.Get(i)) ? 1 : 0;
   }
 }
@@ -134,34 +119,23 @@ WalkCounts Accel::CountWalks(const RayBatch& rays, bool any_hit) const {
   if (wide.width == 0) throw Error("traversal counts need a wide BVH (width 4, 8 or 16)");
   const WideBvhView view = wide.View();
   // Integer sums: the same totals whatever the split.
-  const TraceCounts total = tbb::parallel_reduce(
-      tbb::blocked_range<size_t>(0, rays.size(), 256), TraceCounts{},
-      [&](const tbb::blocked_range<size_t>& range, TraceCounts counts) {
+  return tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, rays.size(), 256), WalkCounts{},
+      [&](const tbb::blocked_range<size_t>& range, WalkCounts sum) {
         const RaySpans spans = SpansOf(rays, range.begin(), range.end());
         const size_t n = range.size();
+        TraceCounts c;
         if (any_hit) {
           std::vector<uint8_t> occluded(n);
-          CountAny(view, spans, occluded.data(), &counts);
+          CountAny(view, spans, occluded.data(), &c);
         } else {
           std::vector<float> t(n), u(n), v(n);
           std::vector<uint32_t> prim(n);
-          CountClosest(view, spans, {t.data(), u.data(), v.data(), prim.data()}, &counts);
+          CountClosest(view, spans, {t.data(), u.data(), v.data(), prim.data()}, &c);
         }
-        return counts;
+        return sum += WalkCounts{c.rays, c.nodes, c.leaves, c.triangles};
       },
-      [](TraceCounts a, const TraceCounts& b) {
-        a.rays += b.rays;
-        a.nodes += b.nodes;
-        a.leaves += b.leaves;
-        a.triangles += b.triangles;
-        return a;
-      });
-  WalkCounts counts;
-  counts.rays = total.rays;
-  counts.nodes = total.nodes;
-  counts.leaves = total.leaves;
-  counts.triangles = total.triangles;
-  return counts;
+      [](WalkCounts a, const WalkCounts& b) { return a += b; });
 }
 
 }  // namespace lanes
