@@ -26,11 +26,12 @@ using simd_detail::NoWalkStats;
 /// The single-ray walk's stack: pending children and the distances at which the ray enters
 /// their boxes (unused by any-hit walks). An ordered descent pushes at most N - 1 siblings
 /// a level, and a push may store a whole vector at the top: StackCapacity() bounds both.
+/// Its size is a local of the walk, passed to the helpers by pointer, which keeps it in a
+/// register once they are inlined (a member of the arrays' struct would go through memory).
 template <int N>
 struct SingleStack {
   alignas(64) uint32_t ref[StackCapacity(N, kWideMaxDepth)];
   alignas(64) float dist[StackCapacity(N, kWideMaxDepth)];
-  size_t size = 0;
 };
 
 /// Pushes the children of `node` that the ray enters, when the node's N boxes fill one
@@ -41,7 +42,7 @@ struct SingleStack {
 template <int N, bool kAny, class D, class Slabs>
 HWY_INLINE void PushInOctantOrder(D d, const Slabs& slabs, OctantOrder octant,
                                   const WideNode<N>& node, const TriBlock* blocks, float tmax,
-                                  SingleStack<N>* stack) {
+                                  SingleStack<N>* stack, size_t* size) {
   const hn::RebindToUnsigned<D> du;
   const hn::Rebind<uint8_t, D> d8;
   using V = hn::Vec<D>;
@@ -50,9 +51,9 @@ HWY_INLINE void PushInOctantOrder(D d, const Slabs& slabs, OctantOrder octant,
   if constexpr (kAny) {
     const auto hits = hn::Le(t0, slabs.WidenExit(d, t1));
     const auto refs = hn::Load(du, node.child);
-    hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack->ref + stack->size);
+    hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack->ref + *size);
     PrefetchLeafChildren(du, node, refs, hn::RebindMask(du, hits), blocks);
-    stack->size += hn::CountTrue(d, hits);
+    *size += hn::CountTrue(d, hits);
   } else {
     auto slots = hn::PromoteTo(du, hn::LoadU(d8, node.order[octant.list]));
     if (octant.backwards) slots = hn::Reverse(du, slots);
@@ -62,11 +63,11 @@ HWY_INLINE void PushInOctantOrder(D d, const Slabs& slabs, OctantOrder octant,
     const auto hits = hn::Le(entry, hn::TableLookupLanes(exit, by_order));
     const auto children = hn::Load(du, node.child);
     const auto refs = hn::TableLookupLanes(children, hn::IndicesFromVec(du, slots));
-    hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack->ref + stack->size);
+    hn::StoreU(hn::Compress(refs, hn::RebindMask(du, hits)), du, stack->ref + *size);
     // The prefetch takes the hits in slot order, as the node stores its children.
     PrefetchLeafChildren(du, node, children, hn::RebindMask(du, hn::Le(t0, exit)), blocks);
-    hn::StoreU(hn::Compress(entry, hits), d, stack->dist + stack->size);
-    stack->size += hn::CountTrue(d, hits);
+    hn::StoreU(hn::Compress(entry, hits), d, stack->dist + *size);
+    *size += hn::CountTrue(d, hits);
   }
 }
 
@@ -77,7 +78,7 @@ HWY_INLINE void PushInOctantOrder(D d, const Slabs& slabs, OctantOrder octant,
 template <int N, bool kAny, class D, class Slabs>
 HWY_INLINE bool DescendNearestFirst(D d, const Slabs& slabs, const WideNode<N>* nodes,
                                     const WideNode<N>& node, const TriBlock* blocks, float tmax,
-                                    SingleStack<N>* stack, uint32_t* next) {
+                                    SingleStack<N>* stack, size_t* size, uint32_t* next) {
   using V = hn::Vec<D>;
   alignas(64) float entry[N];
   const V tmax_v = hn::Set(d, tmax);
@@ -102,21 +103,21 @@ HWY_INLINE bool DescendNearestFirst(D d, const Slabs& slabs, const WideNode<N>* 
     for (; hit_bits != 0; hit_bits &= hit_bits - 1) {
       const int j = __builtin_ctz(hit_bits);
       PrefetchChild(nodes, blocks, node.child[j]);
-      stack->ref[stack->size++] = node.child[j];
+      stack->ref[(*size)++] = node.child[j];
     }
     *next = node.child[first];
   } else {
     // An insertion sort into the stack's top, so the nearest ends up on top.
-    const size_t base = stack->size;
+    const size_t base = *size;
     PrefetchChild(nodes, blocks, node.child[first]);
-    stack->ref[stack->size] = node.child[first];
-    stack->dist[stack->size++] = entry[first];
+    stack->ref[*size] = node.child[first];
+    stack->dist[(*size)++] = entry[first];
     for (; hit_bits != 0; hit_bits &= hit_bits - 1) {
       const int j = __builtin_ctz(hit_bits);
       const uint32_t ref = node.child[j];
       const float dist = entry[j];
       PrefetchChild(nodes, blocks, ref);
-      size_t b = stack->size++;
+      size_t b = (*size)++;
       for (; b > base && stack->dist[b - 1] < dist; --b) {
         stack->ref[b] = stack->ref[b - 1];
         stack->dist[b] = stack->dist[b - 1];
@@ -124,7 +125,7 @@ HWY_INLINE bool DescendNearestFirst(D d, const Slabs& slabs, const WideNode<N>* 
       stack->ref[b] = ref;
       stack->dist[b] = dist;
     }
-    *next = stack->ref[--stack->size];
+    *next = stack->ref[--*size];
   }
   return true;
 }
@@ -143,15 +144,17 @@ HWY_NOINLINE bool SingleWalk(const WideNode<N>* nodes, const TriBlock* blocks, u
   const SlabRay<decltype(d), kFused> slabs(d, r);
   const OctantOrder octant = OctantOrderOf(r.near_is_hi);
   SingleStack<N> stack;
+  size_t size = 0;
   uint32_t current = start;
   while (true) {
     if (!IsLeafRef(current)) {
       stats.Node();
       const WideNode<N>& node = nodes[current];
       if constexpr (kOneVector) {
-        PushInOctantOrder<N, kAny>(d, slabs, octant, node, blocks, hit->t, &stack);
+        PushInOctantOrder<N, kAny>(d, slabs, octant, node, blocks, hit->t, &stack,
+                                   &size);
       } else if (DescendNearestFirst<N, kAny>(d, slabs, nodes, node, blocks, hit->t, &stack,
-                                              &current)) {
+                                              &size, &current)) {
         continue;
       }
     } else {
@@ -159,16 +162,16 @@ HWY_NOINLINE bool SingleWalk(const WideNode<N>* nodes, const TriBlock* blocks, u
       if (SingleLeaf<kAny>(blocks, current, r, hit)) return true;  // any hit
     }
     if constexpr (kAny) {
-      if (stack.size == 0) return false;
-      current = stack.ref[--stack.size];
+      if (size == 0) return false;
+      current = stack.ref[--size];
     } else {
       // Pop the nearest pending child the closest hit has not ruled out since it was pushed.
       const float cull = WidenScalar(hit->t);
       do {
-        if (stack.size == 0) return false;
-        --stack.size;
-      } while (stack.dist[stack.size] > cull);
-      current = stack.ref[stack.size];
+        if (size == 0) return false;
+        --size;
+      } while (stack.dist[size] > cull);
+      current = stack.ref[size];
     }
   }
 }
