@@ -1,7 +1,7 @@
 #pragma once
 // Wide-BVH ray traversal kernels, compiled once per Highway target and chosen at run time.
 // Plain C++: structure-of-arrays rays in, structure-of-arrays hits out; the per-target code
-// lives in traverse-inl.h.
+// lives in the simd/*-inl.h headers (trace_batch-inl.h includes the rest).
 
 #include <cstddef>
 #include <cstdint>
@@ -28,7 +28,7 @@ enum class SimdKernel {
   kHybrid32,
 };
 
-/// Rays per packet of SimdKernel::kHybrid32, and the shortest coherent run (RayBatch::
+/// Rays per packet of SimdKernel::kHybrid32, and the shortest coherent run (TraceOptions::
 /// coherent_run) for which the automatic kernel picks it.
 inline constexpr uint32_t kHybrid32Rays = 32;
 
@@ -57,18 +57,33 @@ struct HitSpans {
 
 /// Closest hit in [tnear, tfar] of every ray; of hits at exactly the same t the lowest
 /// primitive id wins, so every kernel and target returns the same hits as the scalar
-/// brute-force reference. One dynamic dispatch per call.
+/// brute-force reference. One dynamic dispatch per call. `hybrid_switch_threshold`: active
+/// rays at or below which the hybrid kernels finish a node's subtree with single-ray
+/// traversal of each of them (packets whose rays point into different octants go single
+/// from the root whatever it is); the other kernels ignore it.
 void TraceClosest(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel,
-                  const HitSpans& hits);
+                  int hybrid_switch_threshold, const HitSpans& hits);
 
 /// occluded[i] = 1 if ray i hits anything in [tnear, tfar], else 0.
-void TraceAny(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel, uint8_t* occluded);
+void TraceAny(const WideBvhView& bvh, const RaySpans& rays, SimdKernel kernel,
+              int hybrid_switch_threshold, uint8_t* occluded);
 
-/// Active rays at or below which the hybrid kernel finishes a node's subtree with single-ray
-/// traversal of each of them (packets whose rays point into different octants go single
-/// from the root whatever this is). Default 1, by measurement (traverse.cc); exposed so
-/// tests and benchmarks can sweep it. Process-wide: set it before tracing starts.
-void SetHybridSwitchThreshold(int active_rays);
-int HybridSwitchThreshold();
+/// What single-ray walks visited, summed over rays: the work a tree asks of single-ray
+/// traversal, counted rather than timed.
+struct TraceCounts {
+  uint64_t rays = 0;       ///< valid rays walked
+  uint64_t nodes = 0;      ///< interior nodes whose child boxes were tested
+  uint64_t leaves = 0;     ///< leaves whose triangles were tested
+  uint64_t triangles = 0;  ///< triangles tested (padding lanes not counted)
+};
+
+/// TraceClosest through the single-ray kernel (SimdKernel::kSingle), adding what each valid
+/// ray's walk visited to `counts`; an empty tree counts nothing.
+void CountClosest(const WideBvhView& bvh, const RaySpans& rays, const HitSpans& hits,
+                  TraceCounts* counts);
+
+/// TraceAny through the single-ray kernel, counting as CountClosest does.
+void CountAny(const WideBvhView& bvh, const RaySpans& rays, uint8_t* occluded,
+              TraceCounts* counts);
 
 }  // namespace lanes

@@ -15,7 +15,7 @@
 #include "accel/bvh_stats.h"
 #include "accel/leaf_packing.h"
 #include "core/error.h"
-#include "simd/traverse_internal.h"
+#include "simd/wide_bvh_layout.h"
 
 namespace lanes {
 namespace {
