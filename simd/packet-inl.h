@@ -166,8 +166,6 @@ HWY_INLINE void LoadPacket(const RaySpans& rays, size_t begin, Packet<K>* p) {
     float* const rows[] = {p->ox, p->oy, p->oz, p->ix, p->iy, p->iz, p->tnear,
                            p->px, p->py, p->pz, p->sx, p->sy, p->sz};
     constexpr uint32_t kReciprocalRows = 1u << 3 | 1u << 4 | 1u << 5 | 1u << 12;
-    // Unrolled, so that the tables fold away: the set-up costs as much as a short walk.
-#pragma GCC unroll 16
     for (size_t k = 0; k < std::size(rows); ++k) {
       const V stand_in = (kReciprocalRows >> k & 1u) != 0 ? one : zero;
       hn::Store(hn::IfThenElse(valid, values[k], stand_in), d, rows[k] + c);

@@ -28,7 +28,7 @@ namespace HWY_NAMESPACE {
 namespace traverse {
 
 namespace hn = hwy::HWY_NAMESPACE;
-using simd_detail::kWideMaxDepth;
+using lanes::kWideMaxDepth;
 using simd_detail::PreparedRay;
 using simd_detail::StackCapacity;
 

@@ -17,11 +17,6 @@ namespace lanes {
 /// collapse checks it.
 inline constexpr int kWideMaxDepth = 64;
 
-namespace simd_detail {
-// Where the constant was declared before it became public, for code that still names it so.
-using lanes::kWideMaxDepth;
-}  // namespace simd_detail
-
 /// Granularity of leaf storage: a leaf's rows are a multiple of this many lanes (one 128-bit
 /// vector), so a leaf of 4, 8, 12 or 16 triangles wastes at most three lanes to padding.
 inline constexpr int kTriBlockSize = 4;

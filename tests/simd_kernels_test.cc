@@ -253,12 +253,6 @@ TEST(SimdKernelsTest, AutoKernelOnRunsOfCameraRaysThroughOnePixel) {
       EXPECT_GT(a.hits, 500u);  // the soup fills about a fifth of the view
     });
   }
-  // Refilling a batch drops the promise the two-argument queries take from it (a path's
-  // bounce rays reuse the camera batch).
-  RayBatch reused = ref.rays;
-  reused.coherent_run = 32;
-  reused.Resize(reused.size());
-  EXPECT_EQ(reused.coherent_run, 0u);
 }
 
 TEST(SimdKernelsTest, HybridAtEverySwitchThreshold) {

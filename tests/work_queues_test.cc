@@ -53,17 +53,15 @@ TEST(WorkQueues, PathQueuePushWritesEveryFieldAndCloseTrims) {
   EXPECT_EQ(q.rays.size(), 0u);
 }
 
-TEST(WorkQueues, CameraPathsKeepTheBatchsOrderPromise) {
+TEST(WorkQueues, CameraPathsStartFromTheCameraRays) {
   RayBatch camera;
   camera.Resize(5);
   for (int i = 0; i < 5; ++i) camera.Set(i, TestRay(float(i)));
-  camera.coherent_run = 5;
   PathQueue q;
   q.Reset(2);
   q.Push(PathItem{});
   q.StartCamera(camera);
   ASSERT_EQ(q.size(), 5u);
-  EXPECT_EQ(q.rays.coherent_run, 5u);
   for (int i = 0; i < 5; ++i) {
     ExpectSameRay(q.rays.Get(i), TestRay(float(i)));
     EXPECT_EQ(q.owner[i], uint32_t(i));

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "accel/trace_options.h"
 #include "core/ray_batch.h"
 #include "geometry/mesh_soa.h"
 
@@ -50,21 +51,6 @@ class AccelImpl;
 /// How rays are traced. kAuto picks what measures fastest for the query.
 enum class TraceKernel { kAuto, kSingle, kPacket4, kPacket8, kPacket16, kHybrid };
 
-/// Per-call choices of how rays are traced; none of them changes the hits.
-struct TraceOptions {
-  /// A promise about the rays' order: they come in runs of this many from index 0 on that
-  /// start at one point and head through one pixel (a camera's samples of a pixel, next to
-  /// each other, as the renderer batches them); 0 promises nothing. The automatic kernel
-  /// traces runs of 32 or more as 32-ray packets.
-  uint32_t coherent_run = 0;
-  /// Active rays at or below which the hybrid kernel finishes a node's subtree with
-  /// single-ray traversal of each of them. 1 by measurement on the dragon's primary, shadow
-  /// and diffuse rays (0 did as well; larger values lost): with the frustum pre-test and
-  /// per-ray tests of sparsely hit leaves a packet stays cheap down to a couple of rays, and
-  /// a single remaining ray is better off alone. Tests and benchmarks sweep it.
-  int hybrid_switch_threshold = 1;
-};
-
 /// Build-time choices.
 struct AccelOptions {
   /// Children per node: 2 (the binary tree, scalar traversal only) or 4, 8, 16 (collapsed
@@ -90,12 +76,11 @@ class Accel {
   Accel& operator=(Accel&&) noexcept;
   ~Accel();
 
-  /// Closest hit for every valid ray (tfar >= tnear), misses get prim = kInvalidPrim, t = inf.
-  /// The automatic kernel, with the batch's RayBatch::coherent_run as the only option (the
-  /// integrators' camera batches still state their order there).
-  void Intersect(const RayBatch& rays, HitBatch* hits) const;
+  /// Closest hit for every valid ray (tfar >= tnear), misses get prim = kInvalidPrim, t = inf,
+  /// through the automatic kernel.
+  void Intersect(const RayBatch& rays, HitBatch* hits, const TraceOptions& options = {}) const;
   /// Any hit within [tnear, tfar]: occluded[i] = 1 if ray i hits something, else 0.
-  void Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded) const;
+  void Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, const TraceOptions& options = {}) const;
   /// The same queries through a chosen kernel and options (all give the same answers).
   void Intersect(const RayBatch& rays, HitBatch* hits, TraceKernel kernel,
                  const TraceOptions& options = {}) const;

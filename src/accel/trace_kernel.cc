@@ -67,15 +67,11 @@ SimdKernel SimdKernelFor(TraceKernel kernel, const TraceOptions& options) {
 
 }  // namespace
 
-void Accel::Intersect(const RayBatch& rays, HitBatch* hits) const {
-  TraceOptions options;
-  options.coherent_run = rays.coherent_run;
+void Accel::Intersect(const RayBatch& rays, HitBatch* hits, const TraceOptions& options) const {
   Intersect(rays, hits, TraceKernel::kAuto, options);
 }
 
-void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded) const {
-  TraceOptions options;
-  options.coherent_run = rays.coherent_run;
+void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, const TraceOptions& options) const {
   Occluded(rays, occluded, TraceKernel::kAuto, options);
 }
 

@@ -22,7 +22,7 @@ namespace {
 
 constexpr float kInf = std::numeric_limits<float>::infinity();
 
-static_assert(simd_detail::kWideMaxDepth >= kBvhMaxDepth,
+static_assert(kWideMaxDepth >= kBvhMaxDepth,
               "a collapsed tree is never deeper than its binary tree");
 
 // Fills node.order from the child boxes (the first n slots used): for each octant list p,
@@ -327,8 +327,8 @@ WideBvh Collapse(const Bvh2& bvh, const LeafSource& source, const CollapseOption
       });
   WideBvh wide = std::move(tree.bvh);
   MeasureWideBvh(bvh, &wide);
-  if (wide.max_depth > simd_detail::kWideMaxDepth) {
-    throw Error("wide BVH deeper than " + std::to_string(simd_detail::kWideMaxDepth) + " levels");
+  if (wide.max_depth > kWideMaxDepth) {
+    throw Error("wide BVH deeper than " + std::to_string(kWideMaxDepth) + " levels");
   }
   wide.blocks = PackLeafBlocks(tree.leaves, tree.block_count, source);
   return wide;

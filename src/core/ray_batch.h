@@ -23,17 +23,9 @@ struct Ray {
 /// Rays as separate arrays. A ray is valid if tfar >= tnear; others are skipped (no hit).
 struct RayBatch {
   std::vector<float> ox, oy, oz, dx, dy, dz, tnear, tfar;
-  /// A promise about the order: rays come in runs of this many from index 0 on that start
-  /// at one point and head through one pixel (a camera's samples of a pixel, next to each
-  /// other, as the renderer batches them); 0 promises nothing. The automatic kernel traces
-  /// runs of 32 or more as 32-ray packets. It never changes the hits. Resize() drops it:
-  /// whoever fills a batch states its order again (a path's bounce rays are not coherent).
-  uint32_t coherent_run = 0;
-
   size_t size() const { return ox.size(); }
   void Resize(size_t n) {
     for (auto* a : {&ox, &oy, &oz, &dx, &dy, &dz, &tnear, &tfar}) a->resize(n);
-    coherent_run = 0;
   }
   void Set(size_t i, const Ray& r) {
     ox[i] = r.origin.x; oy[i] = r.origin.y; oz[i] = r.origin.z;

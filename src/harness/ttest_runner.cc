@@ -41,7 +41,7 @@ RunningStats SampleScene(const Scene& scene, uint64_t sample_count, uint64_t see
     }
     std::vector<Vec3> radiance(n);
     const std::unique_ptr<IntegratorScratch> scratch = scene.integrator->NewScratch();
-    scene.integrator->Li(scene, rays, rngs, *scratch, radiance);
+    scene.integrator->Li(scene, rays, TraceOptions{}, rngs, *scratch, radiance);
     for (const Vec3& l : radiance) per_chunk[c].Add(Luminance(l));
   });
   RunningStats total;

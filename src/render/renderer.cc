@@ -111,15 +111,16 @@ uint64_t RenderTile(const Scene& scene, const RenderOptions& options, int spp, i
       // within the pixel.
       GenerateCameraSamples(request, positions.data(), rngs.data());
       scene.camera.GenerateRays(positions, &rays);
-      rays.coherent_run = uint32_t(s1 - s0);  // a pixel's samples, next to each other
+      TraceOptions camera_trace;
+      camera_trace.coherent_run = uint32_t(s1 - s0);  // a pixel's samples, next to each other
       const std::span<Pcg32> batch_rngs(rngs.data(), n);
-      traced += scene.integrator->Li(scene, rays, batch_rngs, scratch, radiance);
+      traced += scene.integrator->Li(scene, rays, camera_trace, batch_rngs, scratch, radiance);
       blocks.image->PutBatch(positions, radiance);
       if (options.aovs.any()) {
         albedo.resize(n);
         normal.resize(n);
         depth.resize(n);
-        ComputeAovs(scene, rays, &aov_hits, albedo, normal, depth);
+        ComputeAovs(scene, rays, camera_trace, &aov_hits, albedo, normal, depth);
         if (blocks.albedo) blocks.albedo->PutBatch(positions, albedo);
         if (blocks.normal) blocks.normal->PutBatch(positions, normal);
         if (blocks.depth) blocks.depth->PutBatch(positions, depth);

@@ -23,9 +23,9 @@ bool ParseAovList(const std::string& text, AovRequest* out, std::string* error) 
   return true;
 }
 
-void ComputeAovs(const Scene& scene, const RayBatch& camera_rays, HitBatch* hits, std::span<Vec3> albedo,
-                 std::span<Vec3> normal, std::span<Vec3> depth) {
-  scene.accel->Intersect(camera_rays, hits);
+void ComputeAovs(const Scene& scene, const RayBatch& camera_rays, const TraceOptions& camera_trace, HitBatch* hits,
+                 std::span<Vec3> albedo, std::span<Vec3> normal, std::span<Vec3> depth) {
+  scene.accel->Intersect(camera_rays, hits, camera_trace);
   for (size_t i = 0; i < camera_rays.size(); ++i) {
     if (hits->prim[i] == kInvalidPrim) {
       albedo[i] = normal[i] = depth[i] = Vec3(0.0f);

@@ -8,6 +8,7 @@
 #include <span>
 #include <string>
 
+#include "accel/trace_options.h"
 #include "core/ray_batch.h"
 #include "core/vec.h"
 
@@ -24,7 +25,7 @@ struct AovRequest {
 bool ParseAovList(const std::string& text, AovRequest* out, std::string* error);
 
 /// The passes of each camera ray; `hits` is scratch space for a closest-hit trace of them.
-void ComputeAovs(const Scene& scene, const RayBatch& camera_rays, HitBatch* hits, std::span<Vec3> albedo,
-                 std::span<Vec3> normal, std::span<Vec3> depth);
+void ComputeAovs(const Scene& scene, const RayBatch& camera_rays, const TraceOptions& camera_trace, HitBatch* hits,
+                 std::span<Vec3> albedo, std::span<Vec3> normal, std::span<Vec3> depth);
 
 }  // namespace lanes

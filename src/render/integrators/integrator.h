@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "accel/trace_options.h"
 #include "core/ray_batch.h"
 #include "core/error.h"
 #include "core/rng.h"
@@ -34,10 +35,11 @@ class Integrator {
   /// Empty buffers of the kind Li needs; one per thread, kept from batch to batch.
   virtual std::unique_ptr<IntegratorScratch> NewScratch() const = 0;
   /// radiance[i] = Li for camera ray i; rngs[i] is that sample's own generator. scratch
-  /// comes from this integrator's NewScratch. Returns the number of rays traced (camera
-  /// rays included).
-  virtual uint64_t Li(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs,
-                      IntegratorScratch& scratch, std::span<Vec3> radiance) const = 0;
+  /// comes from this integrator's NewScratch. camera_trace is how the camera rays are traced
+  /// (the renderer states their order there); later segments use the defaults. Returns the
+  /// number of rays traced (camera rays included).
+  virtual uint64_t Li(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace,
+                      std::span<Pcg32> rngs, IntegratorScratch& scratch, std::span<Vec3> radiance) const = 0;
 };
 
 /// An integrator whose buffers are a Buffers (default-constructible): it implements
@@ -46,17 +48,17 @@ template <typename Buffers>
 class IntegratorWith : public Integrator {
  public:
   std::unique_ptr<IntegratorScratch> NewScratch() const final { return std::make_unique<Holder>(); }
-  uint64_t Li(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs, IntegratorScratch& scratch,
-              std::span<Vec3> radiance) const final {
+  uint64_t Li(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32> rngs,
+              IntegratorScratch& scratch, std::span<Vec3> radiance) const final {
     Holder* holder = dynamic_cast<Holder*>(&scratch);
     LANES_CHECK(holder && "scratch from another kind of integrator");
-    return Radiance(scene, rays, rngs, holder->buffers, radiance);
+    return Radiance(scene, rays, camera_trace, rngs, holder->buffers, radiance);
   }
 
  protected:
   /// Li with this integrator's own buffers.
-  virtual uint64_t Radiance(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs, Buffers& buffers,
-                            std::span<Vec3> radiance) const = 0;
+  virtual uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace,
+                            std::span<Pcg32> rngs, Buffers& buffers, std::span<Vec3> radiance) const = 0;
 
  private:
   struct Holder final : IntegratorScratch {

@@ -15,9 +15,9 @@ class NormalsIntegrator final : public IntegratorWith<NormalsBuffers> {
   const char* name() const override { return "normals"; }
 
  protected:
-  uint64_t Radiance(const Scene& scene, const RayBatch& rays, std::span<Pcg32>, NormalsBuffers& buffers,
-                    std::span<Vec3> radiance) const override {
-    scene.accel->Intersect(rays, &buffers.hits);
+  uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32>,
+                    NormalsBuffers& buffers, std::span<Vec3> radiance) const override {
+    scene.accel->Intersect(rays, &buffers.hits, camera_trace);
     const HitBatch& h = buffers.hits;
     for (size_t i = 0; i < rays.size(); ++i)
       radiance[i] = h.prim[i] == kInvalidPrim ? Vec3(0.0f) : Abs(scene.ShadingNormal(h.prim[i], h.u[i], h.v[i]));

@@ -64,25 +64,25 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
   const char* name() const override { return s_.name.c_str(); }
 
  protected:
-  uint64_t Radiance(const Scene& scene, const RayBatch& camera_rays, std::span<Pcg32> rngs, PathBuffers& b,
-                    std::span<Vec3> radiance) const override {
+  uint64_t Radiance(const Scene& scene, const RayBatch& camera_rays, const TraceOptions& camera_trace,
+                    std::span<Pcg32> rngs, PathBuffers& b, std::span<Vec3> radiance) const override {
     std::fill(radiance.begin(), radiance.end(), Vec3(0.0f));
     b.paths.StartCamera(camera_rays);
     uint64_t traced = 0;
     for (int depth = 0; b.paths.size() > 0; ++depth) {
-      traced += Bounce(scene, depth, rngs, b, radiance);
+      traced += Bounce(scene, depth, depth == 0 ? camera_trace : TraceOptions{}, rngs, b, radiance);
       std::swap(b.paths, b.next_paths);
     }
     return traced;
   }
 
  private:
-  /// Traces the live paths' current segment (the depth-th, from 0), runs the stages, and
-  /// leaves the paths that continue in b.next_paths. Returns the rays traced.
-  uint64_t Bounce(const Scene& scene, int depth, std::span<Pcg32> rngs, PathBuffers& b,
+  /// Traces the live paths' current segment (the depth-th, from 0) with `trace`, runs the
+  /// stages, and leaves the paths that continue in b.next_paths. Returns the rays traced.
+  uint64_t Bounce(const Scene& scene, int depth, const TraceOptions& trace, std::span<Pcg32> rngs, PathBuffers& b,
                   std::span<Vec3> radiance) const {
     const PathQueue& paths = b.paths;
-    scene.accel->Intersect(paths.rays, &b.hits);
+    scene.accel->Intersect(paths.rays, &b.hits, trace);
     SortHits(scene, paths, b.hits, &b.escaped, &b.surfaces);
     AddEscapedEmission(scene.lights, paths, b.escaped, radiance);
     AddSurfaceEmission(scene.lights, paths, b.surfaces, radiance);

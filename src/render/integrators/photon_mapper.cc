@@ -123,8 +123,8 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
   }
 
  protected:
-  uint64_t Radiance(const Scene& scene, const RayBatch& camera_rays, std::span<Pcg32> rngs, PhotonMapperBuffers& b,
-                    std::span<Vec3> radiance) const override {
+  uint64_t Radiance(const Scene& scene, const RayBatch& camera_rays, const TraceOptions& camera_trace,
+                    std::span<Pcg32> rngs, PhotonMapperBuffers& b, std::span<Vec3> radiance) const override {
     std::fill(radiance.begin(), radiance.end(), Vec3(0.0f));
     b.paths.StartCamera(camera_rays);
     const double density_scale = map_ && emitted_ > 0 ? 1.0 / (kPi * double(map_->radius()) * map_->radius() * double(emitted_)) : 0.0;
@@ -132,7 +132,7 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
     for (int depth = 0; b.paths.size() > 0; ++depth) {
       const PathQueue& cur = b.paths;
       PathQueue& next = b.next_paths;
-      scene.accel->Intersect(cur.rays, &b.hits);
+      scene.accel->Intersect(cur.rays, &b.hits, depth == 0 ? camera_trace : TraceOptions{});
       traced += cur.size();
       next.Reset(cur.size());
       for (size_t k = 0; k < cur.size(); ++k) {

@@ -22,9 +22,9 @@ class SimpleIntegrator final : public IntegratorWith<SimpleBuffers> {
   const char* name() const override { return "simple"; }
 
  protected:
-  uint64_t Radiance(const Scene& scene, const RayBatch& rays, std::span<Pcg32>, SimpleBuffers& s,
-                    std::span<Vec3> radiance) const override {
-    scene.accel->Intersect(rays, &s.hits);
+  uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32>,
+                    SimpleBuffers& s, std::span<Vec3> radiance) const override {
+    scene.accel->Intersect(rays, &s.hits, camera_trace);
     s.shadow.Reset(rays.size());
     for (size_t i = 0; i < rays.size(); ++i) {
       radiance[i] = Vec3(0.0f);

@@ -26,9 +26,9 @@ class VisibilityIntegrator final : public IntegratorWith<VisibilityBuffers> {
   const char* name() const override { return name_; }
 
  protected:
-  uint64_t Radiance(const Scene& scene, const RayBatch& rays, std::span<Pcg32> rngs, VisibilityBuffers& s,
-                    std::span<Vec3> radiance) const override {
-    scene.accel->Intersect(rays, &s.hits);
+  uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32> rngs,
+                    VisibilityBuffers& s, std::span<Vec3> radiance) const override {
+    scene.accel->Intersect(rays, &s.hits, camera_trace);
     s.shadow.Reset(rays.size());
     for (size_t i = 0; i < rays.size(); ++i) {
       if (s.hits.prim[i] == kInvalidPrim) {

@@ -35,8 +35,7 @@ struct PathQueue {
   std::vector<float> eta_scale;
 
   size_t size() const { return count_; }
-  /// One path per camera ray, path i owned by sample i. The rays are copied as a batch, so
-  /// what the batch says about its order (coherent_run) reaches the first trace.
+  /// One path per camera ray, path i owned by sample i.
   void StartCamera(const RayBatch& camera_rays) {
     Resize(camera_rays.size());
     rays = camera_rays;
