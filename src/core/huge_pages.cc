@@ -1,6 +1,7 @@
 #include "core/huge_pages.h"
 
 #if defined(__linux__)
+#include <malloc.h>
 #include <sys/mman.h>
 #endif
 
@@ -57,6 +58,15 @@ void* GlobalNew(size_t bytes) {
     handler();
   }
 }
+
+// glibc raises its mmap threshold each time a large mapped block is freed (up to 32 MiB), so
+// once the OBJ loader's big temporaries are gone, later large blocks come from the brk heap
+// instead of fresh mappings; the build and render phases of the yardstick scene then ran
+// slower. Setting the threshold explicitly (its default value) turns that adjustment off
+// (mallopt(3)), so every large block stays a mapping the policy above governs.
+#if defined(__GLIBC__)
+[[maybe_unused]] const bool kFixedMmapThreshold = mallopt(M_MMAP_THRESHOLD, 128 * 1024) != 0;
+#endif
 
 }  // namespace
 
