@@ -226,10 +226,12 @@ def main():
             mesh_arg = [dragon_mesh] if have_dragon else []
             run([lanes, "bench-simd"] + mesh_arg + ["--threads", "2", "--bvh-width", "16", "--out-dir",
                                                     os.path.join(ROOT, "docs")])
+            run([sys.executable, os.path.join(ROOT, "tools", "plot_simd.py"), os.path.join(ROOT, "docs", "simd.csv")])
             shown_mesh = " ../shared/scenes/dragon/dragon_vrip.obj" if have_dragon else ""
             md += ["## SIMD width", "",
-                   f"`build/lanes bench-simd{shown_mesh} --threads 2 --bvh-width 16 --out-dir docs`: every SIMD "
-                   "target forced in turn, Mrays/s per ray kind and kernel (`docs/simd.csv`).", "",
+                   f"`build/lanes bench-simd{shown_mesh} --threads 2 --bvh-width 16 --out-dir docs`, then "
+                   "`/usr/bin/python3 tools/plot_simd.py docs/simd.csv`: every SIMD target forced in turn, "
+                   "Mrays/s per ray kind and kernel (`docs/simd.csv`, `simd.png`, `simd.svg`).", "",
                    "![Mrays/s by SIMD target, ray kind and kernel](simd.png)", ""]
 
         with open(args.out, "w") as f:
