@@ -5,8 +5,8 @@ Usage: tools/perf_report.py [--build DIR] [--shared DIR] [--runs N] [--quick] [-
 
 Every figure in docs/performance.md comes from a command this script runs, named beside its
 table, so the page can be regenerated rather than retyped. Run it on a quiet machine: it times
-real work, and the machines it was written for change speed by 10% within minutes, so each
-comparison with Embree is taken inside one process, interleaved (see bench/trace_bench.cc).
+real work, and a shared machine's speed drifts within minutes, so each comparison with Embree
+is taken inside one process, interleaved (see bench/trace_bench.cc).
 
 Only the standard library: Debian's /usr/bin/python3 runs it as it is.
 """

@@ -27,17 +27,21 @@ inline bool LeafTriangle(const LeafTriangles& tris, uint32_t j, const PreparedRa
 
 }  // namespace
 
-TriangleHit IntersectClosest(std::span<const Bvh2Node> nodes, const LeafTriangles& tris,
-                             const Ray& ray) {
-  TriangleHit hit;
+namespace {
+
+/// The one walk of the binary tree. Closest hit (kAny false) descends into the nearer child
+/// first and skips pending nodes the best hit has ruled out; any hit ends at the first hit,
+/// so order does not pay for itself there: always left first.
+template <bool kAny>
+bool Walk(std::span<const Bvh2Node> nodes, const LeafTriangles& tris, const Ray& ray, TriangleHit* hit) {
   PreparedRay r;
-  if (nodes.empty() || !PrepareRay(ray, &r)) return hit;
+  if (nodes.empty() || !PrepareRay(ray, &r)) return false;
   float best_t = r.tfar;  // inclusive bound: the prim tie-break lets the first hit at tfar in
   float entry;
-  if (!IntersectBox(r, nodes[0], best_t, &entry)) return hit;
+  if (!IntersectBox(r, nodes[0], best_t, &entry)) return false;
 
-  // Ordered descent pushes at most one sibling per level, and no leaf is deeper than
-  // kBvhMaxDepth, so the stack cannot overflow.
+  // Descent pushes at most one sibling per level, and no leaf is deeper than kBvhMaxDepth,
+  // so the stack cannot overflow.
   StackEntry stack[kBvhMaxDepth];
   int size = 0;
   uint32_t current = 0;
@@ -49,7 +53,7 @@ TriangleHit IntersectClosest(std::span<const Bvh2Node> nodes, const LeafTriangle
       const bool hit_left = IntersectBox(r, nodes[left], best_t, &t_left);
       const bool hit_right = IntersectBox(r, nodes[right], best_t, &t_right);
       if (hit_left && hit_right) {
-        const bool left_first = t_left <= t_right;
+        const bool left_first = kAny || t_left <= t_right;
         stack[size++] = left_first ? StackEntry{right, t_right} : StackEntry{left, t_left};
         current = left_first ? left : right;
         continue;
@@ -62,56 +66,35 @@ TriangleHit IntersectClosest(std::span<const Bvh2Node> nodes, const LeafTriangle
       for (uint32_t j = node.offset, end = node.offset + node.count; j < end; ++j) {
         float t, u, v;
         if (!LeafTriangle(tris, j, r, &t, &u, &v) || !(t >= r.tnear && t <= best_t)) continue;
+        if constexpr (kAny) return true;
         const uint32_t prim = tris.prim[j];
-        if (t < best_t || prim < hit.prim) {
+        if (t < best_t || prim < hit->prim) {
           best_t = t;
-          hit = {t, u, v, prim};
+          *hit = {t, u, v, prim};
         }
       }
     }
     // Pop the nearest pending node the closest hit has not already ruled out.
     do {
-      if (size == 0) return hit;
+      if (size == 0) return !kAny && hit->Hit();
       --size;
-    } while (stack[size].entry > WidenDistance(best_t));
+    } while (!kAny && stack[size].entry > WidenDistance(best_t));
     current = stack[size].node;
   }
 }
 
+}  // namespace
+
+TriangleHit IntersectClosest(std::span<const Bvh2Node> nodes, const LeafTriangles& tris,
+                             const Ray& ray) {
+  TriangleHit hit;
+  Walk<false>(nodes, tris, ray, &hit);
+  return hit;
+}
+
 bool IntersectAny(std::span<const Bvh2Node> nodes, const LeafTriangles& tris, const Ray& ray) {
-  PreparedRay r;
-  if (nodes.empty() || !PrepareRay(ray, &r)) return false;
-  float entry;
-  if (!IntersectBox(r, nodes[0], r.tfar, &entry)) return false;
-  // Any hit ends the walk, so order does not pay for itself: always left first.
-  uint32_t stack[kBvhMaxDepth];
-  int size = 0;
-  uint32_t current = 0;
-  while (true) {
-    const Bvh2Node& node = nodes[current];
-    if (!node.IsLeaf()) {
-      const uint32_t left = current + 1, right = node.offset;
-      float t_left, t_right;
-      const bool hit_left = IntersectBox(r, nodes[left], r.tfar, &t_left);
-      const bool hit_right = IntersectBox(r, nodes[right], r.tfar, &t_right);
-      if (hit_left) {
-        if (hit_right) stack[size++] = right;
-        current = left;
-        continue;
-      }
-      if (hit_right) {
-        current = right;
-        continue;
-      }
-    } else {
-      for (uint32_t j = node.offset, end = node.offset + node.count; j < end; ++j) {
-        float t, u, v;
-        if (LeafTriangle(tris, j, r, &t, &u, &v) && t >= r.tnear && t <= r.tfar) return true;
-      }
-    }
-    if (size == 0) return false;
-    current = stack[--size];
-  }
+  TriangleHit unused;
+  return Walk<true>(nodes, tris, ray, &unused);
 }
 
 }  // namespace lanes
