@@ -233,14 +233,18 @@ RayVerdict BruteForceJudge(std::span<const MeshSoA* const> meshes, const Ray& ra
   // Watertightness: a ray within rounding of edges, each shared with another triangle it may
   // meet there, meets one of them for certain, though rounding decides which. The triangle
   // double precision says is hit stands for that surface: a miss, or a hit certainly behind
-  // it, is wrong; its neighbours at the same t stay right answers.
-  auto has_edge = [](const EdgeCase& x, const Vec3d& p, const Vec3d& q) {
+  // it, is wrong; its neighbours at the same t stay right answers. A neighbour closes an edge
+  // only if, seen along the ray, it lies on the edge's other side: a coincident duplicate or
+  // a fold seen edge-on leaves a gap the ray may pass through.
+  const Vec3d d = {double(ray.direction.x), double(ray.direction.y), double(ray.direction.z)};
+  auto side = [&](const Vec3d& p, const Vec3d& q, const Vec3d& r) { return Dot(Cross(Sub(q, p), Sub(r, p)), d); };
+  auto opposite_corner = [](const EdgeCase& x, const Vec3d& p, const Vec3d& q) -> const Vec3d* {
     for (int i = 0; i < 3; ++i) {
       const Vec3d& a = x.corner[(i + 1) % 3];
       const Vec3d& b = x.corner[(i + 2) % 3];
-      if ((a == p && b == q) || (a == q && b == p)) return true;
+      if ((a == p && b == q) || (a == q && b == p)) return &x.corner[i];
     }
-    return false;
+    return nullptr;
   };
   for (const EdgeCase& x : edge_cases) {
     if (!x.answer.hit) continue;
@@ -249,8 +253,10 @@ RayVerdict BruteForceJudge(std::span<const MeshSoA* const> meshes, const Ray& ra
       if (!x.answer.edge_unresolved[i]) continue;
       const Vec3d& p = x.corner[(i + 1) % 3];
       const Vec3d& q = x.corner[(i + 2) % 3];
+      const double own_side = side(p, q, x.corner[i]);
       closed = std::any_of(edge_cases.begin(), edge_cases.end(), [&](const EdgeCase& y) {
-        return &y != &x && has_edge(y, p, q) &&
+        const Vec3d* other = &y != &x ? opposite_corner(y, p, q) : nullptr;
+        return other != nullptr && own_side * side(p, q, *other) < 0.0 &&
                std::fabs(y.answer.t - x.answer.t) <= y.answer.t_error + x.answer.t_error;
       });
     }
