@@ -58,9 +58,9 @@ TEST(Film, ConstantRadianceResolvesToItselfForEveryFilter) {
   // Σ w L / Σ w = L wherever any weight landed, including pixels fed by neighbouring tiles.
   for (auto f : {ReconstructionFilter::Gaussian(), ReconstructionFilter::Box(), ReconstructionFilter::Tent(),
                  ReconstructionFilter::Mitchell()}) {
-    Film film(8, 4, 2);
+    Film film(8, 4, 2, f);
     for (int b = 0; b < 2; ++b) {
-      auto block = std::make_unique<ImageBlock>(4 * b, 0, 4, 4, f);
+      auto block = film.NewBlock(4 * b, 0, 4, 4);
       for (int y = 0; y < 4; ++y)
         for (int x = 4 * b; x < 4 * b + 4; ++x)
           for (int s = 0; s < 9; ++s) block->Put(Vec2(x + (s % 3 + 0.5f) / 3, y + (s / 3 + 0.5f) / 3), Vec3(0.25f, 0.5f, 2.0f));
@@ -76,16 +76,37 @@ TEST(Film, ConstantRadianceResolvesToItselfForEveryFilter) {
 }
 
 TEST(Film, BoxFilterSampleLandsInItsPixelOnly) {
-  Film film(4, 4, 1);
-  // The block keeps a pointer to its filter, so the filter must outlive it (a temporary here
-  // was a stack-use-after-scope that ASan caught).
+  // The film and its blocks keep a pointer to the filter, so the filter must outlive them (a
+  // temporary here was a stack-use-after-scope that ASan caught).
   const ReconstructionFilter box = ReconstructionFilter::Box();
-  auto block = std::make_unique<ImageBlock>(0, 0, 4, 4, box);
+  Film film(4, 4, 1, box);
+  auto block = film.NewBlock(0, 0, 4, 4);
   block->Put(Vec2(2.3f, 1.7f), Vec3(1, 1, 1));
   film.MergeInOrder(0, std::move(block));
   std::vector<float> rgb = film.Resolve();
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 4; ++x) EXPECT_EQ(rgb[3 * (y * 4 + x)], (x == 2 && y == 1) ? 1.0f : 0.0f);
+}
+
+TEST(Film, ReusedBlockStartsEmptyAtItsNewTile) {
+  const ReconstructionFilter box = ReconstructionFilter::Box();
+  Film film(8, 4, 2, box);
+  auto first = film.NewBlock(0, 0, 4, 4);
+  first->Put(Vec2(1.5f, 1.5f), Vec3(1, 1, 1));
+  const ImageBlock* storage = first.get();
+  film.MergeInOrder(0, std::move(first));
+  auto second = film.NewBlock(4, 0, 4, 4);
+  EXPECT_EQ(second.get(), storage);  // the merged block's storage, not a fresh one
+  EXPECT_EQ(second->x0(), 4);
+  for (int y = 0; y < second->stored_height(); ++y)
+    for (int x = 0; x < second->stored_width(); ++x)
+      for (int c = 0; c < 4; ++c) EXPECT_EQ(second->Pixel(x, y)[c], 0.0f);
+  second->Put(Vec2(5.5f, 2.5f), Vec3(2, 2, 2));
+  film.MergeInOrder(1, std::move(second));
+  const std::vector<float> rgb = film.Resolve();
+  EXPECT_EQ(rgb[3 * (1 * 8 + 1)], 1.0f);
+  EXPECT_EQ(rgb[3 * (2 * 8 + 5)], 2.0f);
+  EXPECT_EQ(rgb[3 * (1 * 8 + 5)], 0.0f);
 }
 
 }  // namespace

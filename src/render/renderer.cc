@@ -141,12 +141,12 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   const int tiles_x = (result.width + kTileSize - 1) / kTileSize;
   const int tiles_y = (result.height + kTileSize - 1) / kTileSize;
   const int tile_count = tiles_x * tiles_y;
-  Film film(result.width, result.height, tile_count);
+  Film film(result.width, result.height, tile_count, scene.filter);
   const AovRequest& aovs = options.aovs;
   std::unique_ptr<Film> albedo_film, normal_film, depth_film;
-  if (aovs.albedo) albedo_film = std::make_unique<Film>(result.width, result.height, tile_count);
-  if (aovs.normal) normal_film = std::make_unique<Film>(result.width, result.height, tile_count);
-  if (aovs.depth) depth_film = std::make_unique<Film>(result.width, result.height, tile_count);
+  if (aovs.albedo) albedo_film = std::make_unique<Film>(result.width, result.height, tile_count, scene.filter);
+  if (aovs.normal) normal_film = std::make_unique<Film>(result.width, result.height, tile_count, scene.filter);
+  if (aovs.depth) depth_film = std::make_unique<Film>(result.width, result.height, tile_count, scene.filter);
   std::atomic<uint64_t> rays{0};
   std::atomic<int> done{0}, complete_tiles{0};
   std::atomic<bool> cancelled{false};
@@ -157,10 +157,10 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
     const int x0 = (t % tiles_x) * kTileSize, y0 = (t / tiles_x) * kTileSize;
     const int tw = std::min(kTileSize, result.width - x0), th = std::min(kTileSize, result.height - y0);
     TileBlocks blocks;
-    blocks.image = film.NewBlock(x0, y0, tw, th, scene.filter);
-    if (aovs.albedo) blocks.albedo = albedo_film->NewBlock(x0, y0, tw, th, scene.filter);
-    if (aovs.normal) blocks.normal = normal_film->NewBlock(x0, y0, tw, th, scene.filter);
-    if (aovs.depth) blocks.depth = depth_film->NewBlock(x0, y0, tw, th, scene.filter);
+    blocks.image = film.NewBlock(x0, y0, tw, th);
+    if (aovs.albedo) blocks.albedo = albedo_film->NewBlock(x0, y0, tw, th);
+    if (aovs.normal) blocks.normal = normal_film->NewBlock(x0, y0, tw, th);
+    if (aovs.depth) blocks.depth = depth_film->NewBlock(x0, y0, tw, th);
     // After a cancel, tiles not yet started are skipped (left black); tiles in flight stop
     // at their next batch.
     if (CancelRequested(options)) {

@@ -14,13 +14,12 @@ uint64_t RenderImageBytes(int width, int height) {
   return film + blocks + resolved + png;
 }
 
-Film::Film(int width, int height, int block_count)
-    : width_(width), height_(height), pending_(block_count) {
+Film::Film(int width, int height, int block_count, const ReconstructionFilter& filter)
+    : width_(width), height_(height), filter_(&filter), pending_(block_count) {
   sums_.assign(4 * size_t(width) * height, 0.0f);
 }
 
-std::unique_ptr<ImageBlock> Film::NewBlock(int x0, int y0, int width, int height,
-                                           const ReconstructionFilter& filter) {
+std::unique_ptr<ImageBlock> Film::NewBlock(int x0, int y0, int width, int height) {
   std::unique_ptr<ImageBlock> block;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -29,7 +28,7 @@ std::unique_ptr<ImageBlock> Film::NewBlock(int x0, int y0, int width, int height
       free_.pop_back();
     }
   }
-  if (!block) return std::make_unique<ImageBlock>(x0, y0, width, height, filter);
+  if (!block) return std::make_unique<ImageBlock>(x0, y0, width, height, *filter_);
   block->Reset(x0, y0, width, height);
   return block;
 }

@@ -20,14 +20,15 @@ uint64_t RenderImageBytes(int width, int height);
 /// their index order, so floating-point sums (and the image) do not depend on scheduling.
 class Film {
  public:
-  Film(int width, int height, int block_count);
+  /// Blocks come from NewBlock and splat through `filter`, which must outlive the film.
+  Film(int width, int height, int block_count, const ReconstructionFilter& filter);
 
   int width() const { return width_; }
   int height() const { return height_; }
 
   /// An empty block for the tile at (x0, y0) of width x height: a merged block's storage when
   /// one is free, so a render touches fresh memory only for the blocks in flight.
-  std::unique_ptr<ImageBlock> NewBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter);
+  std::unique_ptr<ImageBlock> NewBlock(int x0, int y0, int width, int height);
 
   /// Hands over block `index`; it and any later blocks already handed over are merged once
   /// every block before them has been.
@@ -40,6 +41,7 @@ class Film {
   void Accumulate(const ImageBlock& block);
 
   int width_, height_;
+  const ReconstructionFilter* filter_;  // every block's, so a reused block keeps the right one
   HugePageVector<float> sums_;  // r, g, b, weight per pixel
   std::mutex mutex_;
   std::vector<std::unique_ptr<ImageBlock>> pending_;
