@@ -12,7 +12,7 @@
 #include "core/rng.h"
 #include "render/camera/filter.h"
 #include "render/camera/image_block.h"
-#include "render/renderer.h"
+#include "render/tile_grid.h"
 #include "simd/simd_targets.h"
 
 namespace lanes::bench {

@@ -28,6 +28,9 @@ int RunTraceCommand(const std::vector<std::string>& args);
 ///                  [--bvh-width W] [--triangles N] [--min-time S]
 int RunBenchSimdCommand(const std::vector<std::string>& args);
 
+/// lanes render SCENE.xml [options]: renders the scene to EXR and PNG (exit 130 when interrupted).
+int RunRenderCommand(const std::vector<std::string>& args);
+
 /// lanes warptest WARP [--alpha A] [--kd K] [--theta DEG] [--pdf WARP] [--samples N]
 ///                [--resolution R] [--seed S] [--level L] [--json]
 /// Exit status 0 when the χ² test passes, 1 when it fails.

@@ -6,6 +6,7 @@
 #include <functional>
 #include <vector>
 
+#include "render/camera/pixel_window.h"
 #include "render/integrators/aov.h"
 
 namespace lanes {
@@ -26,24 +27,27 @@ struct RenderOptions {
   /// Camera samples traced together (the wavefront's width). 1 makes every path a plain
   /// single-ray loop, which the path benchmark compares against.
   int batch_samples = 4096;
+  /// The pixels to render and return; empty means the whole frame. The crop's pixels come out
+  /// bit for bit as in the whole frame's render (render/tile_grid.h).
+  PixelWindow crop;
 };
 
 struct RenderResult {
-  int width = 0, height = 0, spp = 0;
-  std::vector<float> rgb;  ///< linear RGB, row-major, top row first
+  int width = 0, height = 0, spp = 0;  ///< the frame's size
+  PixelWindow window;      ///< the pixels rendered: the crop, or the whole frame
+  std::vector<float> rgb;  ///< linear RGB of the window's pixels, row-major, top row first
   /// The requested AOVs, laid out like rgb (depth: 1 float per pixel); empty if not requested.
   std::vector<float> albedo, normal, depth;
   uint64_t rays = 0;       ///< all rays traced, camera and shadow
   double render_ms = 0;
   bool cancelled = false;
-  int tiles = 0;           ///< tiles in the image
+  int tiles = 0;           ///< tiles rendered for the window (all of the frame's without a crop)
   int complete_tiles = 0;  ///< tiles rendered with every sample (all of them unless cancelled)
 };
 
-inline constexpr int kTileSize = 32;
-
-/// Renders the scene (its accel must be built). The image depends only on the scene, spp and
-/// seed, never on the number of threads or the order tiles finish in.
+/// Renders the scene (its accel must be built) on this process's threads. The image depends only
+/// on the scene, spp and seed, never on the number of threads or the order tiles finish in.
+/// Throws Error when the crop does not lie in the frame.
 RenderResult Render(const Scene& scene, const RenderOptions& options);
 
 }  // namespace lanes

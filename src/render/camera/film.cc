@@ -15,9 +15,7 @@ uint64_t RenderImageBytes(int width, int height) {
 }
 
 Film::Film(int width, int height, int block_count, const ReconstructionFilter& filter)
-    : width_(width), height_(height), filter_(&filter), pending_(block_count) {
-  sums_.assign(4 * size_t(width) * height, 0.0f);
-}
+    : width_(width), height_(height), filter_(&filter), pending_(block_count) {}
 
 std::unique_ptr<ImageBlock> Film::NewBlock(int x0, int y0, int width, int height) {
   std::unique_ptr<ImageBlock> block;
@@ -43,7 +41,25 @@ void Film::MergeInOrder(int index, std::unique_ptr<ImageBlock> block) {
   }
 }
 
+void Film::MergeWhatCame() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (; next_ < int(pending_.size()); ++next_) {
+    if (!pending_[next_]) continue;
+    Accumulate(*pending_[next_]);
+    free_.push_back(std::move(pending_[next_]));
+  }
+}
+
+void Film::Recycle(std::unique_ptr<ImageBlock> block) {
+  if (!block) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  free_.push_back(std::move(block));
+}
+
 void Film::Accumulate(const ImageBlock& block) {
+  // A film that only hands out blocks (a render process whose tiles merge elsewhere) never
+  // holds the frame's sums.
+  if (sums_.empty()) sums_.assign(4 * size_t(width_) * height_, 0.0f);
   for (int y = 0; y < block.stored_height(); ++y) {
     const int iy = block.y0() + y;
     if (iy < 0 || iy >= height_) continue;
@@ -57,15 +73,20 @@ void Film::Accumulate(const ImageBlock& block) {
   }
 }
 
-std::vector<float> Film::Resolve() const {
+std::vector<float> Film::Resolve() const { return Resolve(PixelWindow{0, 0, width_, height_}); }
+
+std::vector<float> Film::Resolve(const PixelWindow& window) const {
   // A plain vector for the callers; its storage still lies on huge pages through the global
   // operator new (core/huge_pages.h).
-  std::vector<float> rgb(3 * size_t(width_) * height_, 0.0f);
-  for (size_t i = 0; i < size_t(width_) * height_; ++i) {
-    const float w = sums_[4 * i + 3];
-    if (w != 0)
-      for (int c = 0; c < 3; ++c) rgb[3 * i + c] = sums_[4 * i + c] / w;
-  }
+  std::vector<float> rgb(3 * size_t(window.width()) * window.height(), 0.0f);
+  if (sums_.empty()) return rgb;
+  for (int y = 0; y < window.height(); ++y)
+    for (int x = 0; x < window.width(); ++x) {
+      const float* s = &sums_[4 * (size_t(window.y0 + y) * width_ + window.x0 + x)];
+      float* out = &rgb[3 * (size_t(y) * window.width() + x)];
+      if (s[3] != 0)
+        for (int c = 0; c < 3; ++c) out[c] = s[c] / s[3];
+    }
   return rgb;
 }
 

@@ -8,6 +8,7 @@
 
 #include "core/huge_pages.h"
 #include "render/camera/image_block.h"
+#include "render/camera/pixel_window.h"
 
 namespace lanes {
 
@@ -33,16 +34,23 @@ class Film {
   /// Hands over block `index`; it and any later blocks already handed over are merged once
   /// every block before them has been.
   void MergeInOrder(int index, std::unique_ptr<ImageBlock> block);
+  /// Merges, still in index order, every block handed over and not yet merged, passing over
+  /// the indices that never came (an interrupted render's missing tiles).
+  void MergeWhatCame();
+  /// Takes back a block without merging it (its tile went to another process's film).
+  void Recycle(std::unique_ptr<ImageBlock> block);
 
   /// The normalised image, RGB interleaved, row-major, top row first (Σ w·L / Σ w; 0 where Σ w = 0).
   std::vector<float> Resolve() const;
+  /// The same for the pixels of `window` alone (which must lie in the frame).
+  std::vector<float> Resolve(const PixelWindow& window) const;
 
  private:
   void Accumulate(const ImageBlock& block);
 
   int width_, height_;
   const ReconstructionFilter* filter_;  // every block's, so a reused block keeps the right one
-  HugePageVector<float> sums_;  // r, g, b, weight per pixel
+  HugePageVector<float> sums_;  // r, g, b, weight per pixel; allocated by the first merge
   std::mutex mutex_;
   std::vector<std::unique_ptr<ImageBlock>> pending_;
   std::vector<std::unique_ptr<ImageBlock>> free_;  // merged blocks, for NewBlock to reuse

@@ -23,9 +23,11 @@ inline int CeilToInt(float x) {
 }  // namespace
 
 ImageBlock::ImageBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter)
-    : border_(int(std::ceil(filter.radius() - 0.5f))), filter_(&filter) {
+    : border_(BorderFor(filter)), filter_(&filter) {
   Reset(x0, y0, width, height);
 }
+
+int ImageBlock::BorderFor(const ReconstructionFilter& filter) { return int(std::ceil(filter.radius() - 0.5f)); }
 
 void ImageBlock::Reset(int x0, int y0, int width, int height) {
   x0_ = x0, y0_ = y0, width_ = width, height_ = height;

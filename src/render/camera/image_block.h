@@ -16,6 +16,9 @@ class ImageBlock {
   /// (x0, y0) is the tile's first pixel in the image, (width, height) its size.
   ImageBlock(int x0, int y0, int width, int height, const ReconstructionFilter& filter);
 
+  /// The border, in pixels, that a block keeps around its tile for this filter.
+  static int BorderFor(const ReconstructionFilter& filter);
+
   /// Makes this block the empty block of another tile (same filter), reusing its storage:
   /// pages already touched are not faulted in again.
   void Reset(int x0, int y0, int width, int height);
@@ -34,6 +37,10 @@ class ImageBlock {
   int stored_height() const { return height_ + 2 * border_; }
   /// (r, g, b, weight) sums of stored pixel (x, y), stored coordinates.
   const float* Pixel(int x, int y) const { return &data_[4 * (size_t(y) * stored_width() + x)]; }
+  /// Every stored pixel's (r, g, b, weight), row-major: what a block sent to another process
+  /// carries, written back into an empty block of the same tile on arrival.
+  std::span<const float> sums() const { return {data_.data(), 4 * size_t(stored_width()) * stored_height()}; }
+  std::span<float> sums() { return {data_.data(), 4 * size_t(stored_width()) * stored_height()}; }
 
  private:
   int x0_, y0_, width_, height_, border_;

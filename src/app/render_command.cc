@@ -1,0 +1,210 @@
+// `lanes render`: load, build, render, write the EXR/PNG pair and the statistics.
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "app/arguments.h"
+#include "app/commands.h"
+#include "app/json_writer.h"
+#include "app/progress_bar.h"
+#include "app/stats_report.h"
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "core/group_digits.h"
+#include "core/log.h"
+#include "core/timer.h"
+#include "harness/ttest_runner.h"
+#include "io/image_io.h"
+#include "render/assembly/scene_loader.h"
+#include "render/integrators/integrator.h"
+#include "render/renderer.h"
+#include "scene/scene_node.h"
+#include "scene/xml_reader.h"
+#include "simd/simd_targets.h"
+
+namespace lanes {
+namespace {
+
+// Ctrl-C during a render: the first asks the renderer to stop (the partial image is then
+// written under its own name), a second one quits at once. Only async-signal-safe calls
+// here: a lock-free atomic, write(2) and _exit(2).
+static_assert(std::atomic<bool>::is_always_lock_free);
+std::atomic<bool> g_interrupted{false};
+extern "C" void OnInterrupt(int) {
+  if (g_interrupted.exchange(true)) ::_exit(130);
+  static const char kMessage[] =
+      "\nlanes: interrupted; stopping (the partial image will be written; Ctrl-C again quits now)\n";
+  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+}
+
+/// Installs OnInterrupt for SIGINT for the lifetime of the object, then restores the default.
+class InterruptHandler {
+ public:
+  InterruptHandler() {
+    g_interrupted.store(false);
+    struct sigaction action {};
+    action.sa_handler = OnInterrupt;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;  // file writes in progress go on rather than fail with EINTR
+    ::sigaction(SIGINT, &action, &previous_);
+  }
+  ~InterruptHandler() { ::sigaction(SIGINT, &previous_, nullptr); }
+  InterruptHandler(const InterruptHandler&) = delete;
+  InterruptHandler& operator=(const InterruptHandler&) = delete;
+
+ private:
+  struct sigaction previous_ {};
+};
+
+struct RenderArgs {
+  std::string scene, output, stats_json;
+  int spp = 0, threads = 0;
+  uint64_t seed = 0;
+  bool quiet = false;
+  AovRequest aovs;
+};
+
+RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
+  RenderArgs r;
+  for (size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    if (a == "-o" || a == "--output") r.output = TakeArgValue(args, i);
+    else if (a == "--spp") r.spp = int(ParseIntegerOption(a, TakeArgValue(args, i), 1, kMaxSampleCount));
+    else if (a == "--threads") r.threads = int(ParseIntegerOption(a, TakeArgValue(args, i), 1, 4096));
+    else if (a == "--seed") r.seed = ParseSeedOption(a, TakeArgValue(args, i));
+    else if (a == "--stats-json") r.stats_json = TakeArgValue(args, i);
+    else if (a == "--aov") {
+      std::string error;
+      if (!ParseAovList(TakeArgValue(args, i), &r.aovs, &error)) throw UsageError{"--aov: " + error};
+    }
+    else if (a == "--quiet" || a == "-q") r.quiet = true;
+    else if (a == "--no-gui") {}  // Nori's flag: lanes never opens a window
+    else if (!a.empty() && a[0] == '-') throw UsageError{"unknown option '" + a + "'"};
+    else if (r.scene.empty()) r.scene = a;
+    else throw UsageError{"more than one scene given ('" + r.scene + "' and '" + a + "')"};
+  }
+  if (r.scene.empty()) throw UsageError{"no scene file given"};
+  return r;
+}
+
+/// The EXR and PNG paths: next to the scene (name.xml -> name.exr, name.png), or -o's stem.
+/// An interrupted render's pair is name.partial.exr and name.partial.png instead, so a partial
+/// image never takes (or replaces) the final names.
+std::pair<std::string, std::string> OutputPaths(const RenderArgs& args, bool partial = false) {
+  std::filesystem::path base = args.output.empty() ? std::filesystem::path(args.scene) : std::filesystem::path(args.output);
+  const std::string ext = base.extension().string();
+  if (args.output.empty() || ext == ".exr" || ext == ".png" || ext == ".EXR" || ext == ".PNG") base.replace_extension();
+  const std::string stem = base.string() + (partial ? ".partial" : "");
+  return {stem + ".exr", stem + ".png"};
+}
+
+void WriteTextFile(const std::string& path, const std::string& text) {
+  WriteFileAtomically(path, [&](std::ostream& out) { return bool(out << text << "\n"); });
+}
+
+}  // namespace
+
+int RunRenderCommand(const std::vector<std::string>& argv_rest) {
+  const RenderArgs args = ParseRenderArgs(argv_rest);
+  if (args.quiet) SetWarningsEnabled(false);
+  auto thread_limit = LimitThreadCount(args.threads);
+  const auto [exr_path, png_path] = OutputPaths(args);
+
+  Timer load_timer;
+  std::unique_ptr<SceneNode> root = ReadSceneFile(args.scene);
+  if (root->tag == "test") {
+    // Nori's statistical tests: exit status 1 when any test fails.
+    return RunStatisticalTest(*root, args.scene, args.seed, args.quiet) == 0 ? 0 : 1;
+  }
+  Scene scene = AssembleScene(*root, args.scene);
+  const double load_ms = load_timer.Milliseconds();
+  uint64_t dropped = 0;
+  for (const MeshSoA& m : scene.meshes) dropped += m.dropped_degenerate;
+
+  scene.BuildAccel();
+  const BvhStats& bvh = scene.accel->stats();
+
+  // Held until the image is written, so that a second Ctrl-C while the partial image is
+  // being saved still quits at once (leaving at most the writer's temporaries).
+  InterruptHandler interrupt_handler;
+  ProgressBar bar("rendering", !args.quiet);
+  RenderOptions options;
+  options.spp = args.spp;
+  options.seed = args.seed;
+  options.cancel = &g_interrupted;
+  options.aovs = args.aovs;
+  options.progress = [&bar](double f) { bar.Update(f); };
+  RenderResult result = Render(scene, options);
+  if (!result.cancelled) bar.Finish();  // a cancelled bar stays where it stopped, not at 100%
+  // The requested AOVs go into the EXR, the partial one included.
+  std::vector<ImageLayer> layers;
+  if (args.aovs.albedo) layers.push_back({"albedo", {"R", "G", "B"}, std::move(result.albedo)});
+  if (args.aovs.normal) layers.push_back({"normal", {"X", "Y", "Z"}, std::move(result.normal)});
+  if (args.aovs.depth) layers.push_back({"depth", {"Z"}, std::move(result.depth)});
+  if (result.cancelled) {
+    const auto [partial_exr, partial_png] = OutputPaths(args, /*partial=*/true);
+    RgbImage partial{result.window.width(), result.window.height(), std::move(result.rgb)};
+    try {
+      WriteImagePair(partial_exr, partial_png, partial, layers);
+    } catch (const Error& e) {
+      // Still an interruption (130), not bad input: say why the partial image is missing.
+      std::fprintf(stderr, "lanes: interrupted; the partial image could not be written: %s\n", e.what());
+      return 130;
+    }
+    std::fprintf(stderr,
+                 "lanes: interrupted after %d of %d tiles; partial image written to %s and %s "
+                 "(unrendered tiles are black); %s was not written\n",
+                 result.complete_tiles, result.tiles, partial_exr.c_str(), partial_png.c_str(),
+                 exr_path.c_str());
+    return 130;
+  }
+
+  RgbImage image{result.window.width(), result.window.height(), std::move(result.rgb)};
+  WriteImagePair(exr_path, png_path, image, layers);
+
+  const SimdTarget simd = ActiveSimdTarget();
+  const double mrays = result.render_ms > 0 ? double(result.rays) / (result.render_ms * 1e3) : 0.0;
+  JsonObject json;
+  json.Add("scene", args.scene);
+  json.Add("load_ms", load_ms);
+  json.Add("render_ms", result.render_ms);
+  AddBvhStats(bvh, &json);
+  json.Add("meshes", uint64_t(scene.meshes.size()));
+  json.Add("degenerate_dropped", dropped);
+  json.Add("width", result.width);
+  json.Add("height", result.height);
+  json.Add("spp", result.spp);
+  json.Add("seed", args.seed);
+  json.Add("integrator", scene.integrator->name());
+  json.Add("filter", scene.filter.name());
+  json.Add("rays", result.rays);
+  json.Add("mrays_per_s", mrays);
+  json.Add("threads", ActiveThreadCount());
+  json.Add("simd", simd.name);
+  json.Add("lanes", simd.float_lanes);
+  json.Add("exr", exr_path);
+  json.Add("png", png_path);
+  if (!args.stats_json.empty()) WriteTextFile(args.stats_json, json.ToString());
+
+  if (!args.quiet) {
+    std::printf("scene    %s\n", args.scene.c_str());
+    std::printf("load     %9.1f ms  %zu mesh%s, %s triangles (%s degenerate dropped)\n", load_ms,
+                scene.meshes.size(), scene.meshes.size() == 1 ? "" : "es",
+                GroupDigits(scene.TriangleCount()).c_str(), GroupDigits(dropped).c_str());
+    std::printf("build    %9.1f ms  %s\n", bvh.build_ms, FormatBvhStats(bvh).c_str());
+    std::printf("render   %9.1f ms  %dx%d, %d spp, %s, %s filter, %d threads, SIMD %s (%d float lanes)\n",
+                result.render_ms, result.width, result.height, result.spp, scene.integrator->name(),
+                scene.filter.name(), ActiveThreadCount(), simd.name.c_str(), simd.float_lanes);
+    std::printf("rays     %s rays, %.2f Mrays/s\n", GroupDigits(result.rays).c_str(), mrays);
+    std::printf("output   %s, %s\n", exr_path.c_str(), png_path.c_str());
+  }
+  return 0;
+}
+
+}  // namespace lanes
