@@ -29,6 +29,10 @@ struct SurfacePoint {
 /// Everything a render needs. Meshes are in world space.
 struct Scene {
   std::string path;  ///< the scene file
+  /// A hash of the content of every file the load read (the scene XML, meshes, images),
+  /// whatever their order or paths: two processes (or two farm jobs) that loaded the same
+  /// bytes agree on it, and a different copy anywhere disagrees. 0 until the loader sets it.
+  uint64_t input_hash = 0;
   PerspectiveCamera camera;
   ReconstructionFilter filter = ReconstructionFilter::Gaussian();
   int sample_count = 1;
