@@ -48,6 +48,15 @@ find_package(PNG REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 find_package(embree 3 QUIET)  # benchmarks' yardstick only, never linked into the renderer
+# Distributed rendering (src/distributed) when MPI is there. Not in the sanitizer builds: Open
+# MPI's own allocations at exit would fail LeakSanitizer, and its shared-memory transport
+# confuses ASan; those builds run the single-process renderer, and the MPI tests skip.
+option(LANES_MPI "Build distributed rendering on MPI when MPI is found" ON)
+if(LANES_MPI AND NOT LANES_SANITIZE)
+  # The C API through the C++ component (no C compiler needed); not the deprecated C++ bindings.
+  set(MPI_CXX_SKIP_MPICXX ON)
+  find_package(MPI COMPONENTS CXX)
+endif()
 
 # One static library per layer (see docs/architecture.md); sources are every .cc in the layer's
 # folder and its family subfolders.
@@ -72,7 +81,14 @@ lanes_layer(lanes_render src/render lanes_scene lanes_geometry lanes_accel lanes
 # Measuring and checking: benchmarks' support, ray sets, brute-force references, the
 # statistical test runners. Above render, below app, bench, tests and fuzz.
 lanes_layer(lanes_harness src/harness lanes_render)
-lanes_layer(lanes_app src/app lanes_harness)
+if(MPI_CXX_FOUND)
+  # One rank's view of an MPI job: tile dispatch, tile transfer, collective checks.
+  lanes_layer(lanes_distributed src/distributed lanes_render MPI::MPI_CXX)
+  lanes_layer(lanes_app src/app lanes_harness lanes_distributed)
+  target_compile_definitions(lanes_app PUBLIC LANES_HAVE_MPI=1)
+else()
+  lanes_layer(lanes_app src/app lanes_harness)
+endif()
 if(LANES_FUZZ)
   # Coverage feedback for libFuzzer on the parsers and everything they feed. Not on simd/:
   # comparison tracing in the hot kernels slows the sanitizer test suite for little gain
@@ -117,6 +133,9 @@ target_compile_definitions(lanes_tests PRIVATE
   LANES_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   LANES_BINARY="$<TARGET_FILE:lanes>")
 add_dependencies(lanes_tests lanes)
+if(MPI_CXX_FOUND)
+  target_compile_definitions(lanes_tests PRIVATE LANES_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
 include(GoogleTest)
 gtest_discover_tests(lanes_tests DISCOVERY_TIMEOUT 60)
 

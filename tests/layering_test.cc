@@ -42,8 +42,11 @@ const std::map<std::string, std::set<std::string>>& Allowed() {
     a["render"] = {"core", "simd", "geometry", "accel", "io", "scene"};
     a["harness"] = a["render"];
     a["harness"].insert("render");
+    // One rank's side of an MPI job: above render, beside harness, below app.
+    a["distributed"] = a["render"];
+    a["distributed"].insert("render");
     a["app"] = a["harness"];
-    a["app"].insert("harness");
+    a["app"].insert({"harness", "distributed"});
     for (const char* top : {"bench", "fuzz"}) a[top] = a["harness"], a[top].insert("harness");
     a["tests"] = a["app"];
     a["tests"].insert({"app", "fuzz"});

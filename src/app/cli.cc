@@ -18,6 +18,7 @@
 #include "app/commands.h"
 #include "app/json_writer.h"
 #include "app/progress_bar.h"
+#include "app/render_team.h"
 #include "app/stats_report.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -124,6 +125,8 @@ int RunLanes(int argc, char** argv) {
     for (const std::string& a : args)
       if (a.size() > 4 && a.compare(a.size() - 4, 4, ".xml") == 0) return RunRenderCommand(args);
     throw UsageError{"unknown command '" + command + "'"};
+  } catch (const QuietExit& e) {
+    return e.status;  // an MPI rank whose failure rank 0 reports
   } catch (const UsageError& e) {
     std::fprintf(stderr, "lanes: %s\n%s", e.message.c_str(), kUsage);
     return 2;

@@ -31,6 +31,12 @@ void JsonObject::Add(const std::string& key, double value) {
 void JsonObject::Add(const std::string& key, uint64_t value) { fields_.emplace_back(key, std::to_string(value)); }
 void JsonObject::Add(const std::string& key, const std::string& value) { fields_.emplace_back(key, Quote(value)); }
 
+void JsonObject::Add(const std::string& key, const std::vector<JsonObject>& objects) {
+  std::string array = "[";
+  for (size_t i = 0; i < objects.size(); ++i) array += (i ? ", " : "") + objects[i].ToString();
+  fields_.emplace_back(key, array + "]");
+}
+
 std::string JsonObject::ToString() const {
   std::string out = "{";
   for (size_t i = 0; i < fields_.size(); ++i)

@@ -1,5 +1,5 @@
 #pragma once
-// A flat JSON object of named numbers and strings, in insertion order.
+// A JSON object of named numbers, strings and arrays of objects, in insertion order.
 
 #include <cstdint>
 #include <string>
@@ -15,6 +15,8 @@ class JsonObject {
   void Add(const std::string& key, int value) { Add(key, uint64_t(value < 0 ? 0 : value)); }
   void Add(const std::string& key, const std::string& value);
   void Add(const std::string& key, const char* value) { Add(key, std::string(value)); }
+  /// An array of objects (one per rank, say).
+  void Add(const std::string& key, const std::vector<JsonObject>& objects);
   /// One line: {"key": value, ...}
   std::string ToString() const;
 

@@ -13,6 +13,7 @@
 #include "app/commands.h"
 #include "app/json_writer.h"
 #include "app/progress_bar.h"
+#include "app/render_team.h"
 #include "app/stats_report.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
@@ -31,19 +32,22 @@
 namespace lanes {
 namespace {
 
-// Ctrl-C during a render: the first asks the renderer to stop (the partial image is then
-// written under its own name), a second one quits at once. Only async-signal-safe calls
-// here: a lock-free atomic, write(2) and _exit(2).
+// Ctrl-C or SIGTERM during a render: the first asks the renderer to stop (the partial image
+// is then written under its own name), a second one quits at once. mpirun turns a Ctrl-C into
+// SIGTERM for every rank, so both signals mean the same. Only async-signal-safe calls here:
+// lock-free atomics, write(2) and _exit(2).
 static_assert(std::atomic<bool>::is_always_lock_free);
 std::atomic<bool> g_interrupted{false};
+std::atomic<bool> g_announce_interrupt{true};  // false on MPI ranks other than 0: one message a job
 extern "C" void OnInterrupt(int) {
   if (g_interrupted.exchange(true)) ::_exit(130);
   static const char kMessage[] =
       "\nlanes: interrupted; stopping (the partial image will be written; Ctrl-C again quits now)\n";
-  [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+  if (g_announce_interrupt.load()) [[maybe_unused]] const ssize_t n = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
 }
 
-/// Installs OnInterrupt for SIGINT for the lifetime of the object, then restores the default.
+/// Installs OnInterrupt for SIGINT and SIGTERM for the lifetime of the object, then restores
+/// what was there.
 class InterruptHandler {
  public:
   InterruptHandler() {
@@ -52,14 +56,18 @@ class InterruptHandler {
     action.sa_handler = OnInterrupt;
     sigemptyset(&action.sa_mask);
     action.sa_flags = SA_RESTART;  // file writes in progress go on rather than fail with EINTR
-    ::sigaction(SIGINT, &action, &previous_);
+    ::sigaction(SIGINT, &action, &previous_int_);
+    ::sigaction(SIGTERM, &action, &previous_term_);
   }
-  ~InterruptHandler() { ::sigaction(SIGINT, &previous_, nullptr); }
+  ~InterruptHandler() {
+    ::sigaction(SIGINT, &previous_int_, nullptr);
+    ::sigaction(SIGTERM, &previous_term_, nullptr);
+  }
   InterruptHandler(const InterruptHandler&) = delete;
   InterruptHandler& operator=(const InterruptHandler&) = delete;
 
  private:
-  struct sigaction previous_ {};
+  struct sigaction previous_int_ {}, previous_term_ {};
 };
 
 struct RenderArgs {
@@ -112,35 +120,43 @@ void WriteTextFile(const std::string& path, const std::string& text) {
 
 int RunRenderCommand(const std::vector<std::string>& argv_rest) {
   const RenderArgs args = ParseRenderArgs(argv_rest);
-  if (args.quiet) SetWarningsEnabled(false);
+  // Under mpirun: every rank loads and renders, rank 0 alone prints and writes.
+  RenderTeam team;
+  if (args.quiet || !team.is_root()) SetWarningsEnabled(false);
+  g_announce_interrupt = team.is_root();
   auto thread_limit = LimitThreadCount(args.threads);
   const auto [exr_path, png_path] = OutputPaths(args);
 
   Timer load_timer;
-  std::unique_ptr<SceneNode> root = ReadSceneFile(args.scene);
+  std::unique_ptr<SceneNode> root;
+  Scene scene;
+  team.Load([&] {
+    root = ReadSceneFile(args.scene);
+    if (root->tag != "test") scene = AssembleScene(*root, args.scene);
+  }, [&] { return scene.input_hash; });
   if (root->tag == "test") {
-    // Nori's statistical tests: exit status 1 when any test fails.
+    // Nori's statistical tests: exit status 1 when any test fails. Under MPI, rank 0 runs them.
+    if (!team.is_root()) return 0;
     return RunStatisticalTest(*root, args.scene, args.seed, args.quiet) == 0 ? 0 : 1;
   }
-  Scene scene = AssembleScene(*root, args.scene);
   const double load_ms = load_timer.Milliseconds();
   uint64_t dropped = 0;
   for (const MeshSoA& m : scene.meshes) dropped += m.dropped_degenerate;
 
-  scene.BuildAccel();
+  team.Build(scene);
   const BvhStats& bvh = scene.accel->stats();
 
   // Held until the image is written, so that a second Ctrl-C while the partial image is
   // being saved still quits at once (leaving at most the writer's temporaries).
   InterruptHandler interrupt_handler;
-  ProgressBar bar("rendering", !args.quiet);
+  ProgressBar bar("rendering", !args.quiet && team.is_root());
   RenderOptions options;
   options.spp = args.spp;
   options.seed = args.seed;
   options.cancel = &g_interrupted;
   options.aovs = args.aovs;
   options.progress = [&bar](double f) { bar.Update(f); };
-  RenderResult result = Render(scene, options);
+  RenderResult result = team.Render(scene, options, ActiveThreadCount());
   if (!result.cancelled) bar.Finish();  // a cancelled bar stays where it stopped, not at 100%
   // The requested AOVs go into the EXR, the partial one included.
   std::vector<ImageLayer> layers;
@@ -155,14 +171,15 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
     } catch (const Error& e) {
       // Still an interruption (130), not bad input: say why the partial image is missing.
       std::fprintf(stderr, "lanes: interrupted; the partial image could not be written: %s\n", e.what());
-      return 130;
+      return team.Finish(130);
     }
+    const std::string note = team.StopNote();
     std::fprintf(stderr,
                  "lanes: interrupted after %d of %d tiles; partial image written to %s and %s "
-                 "(unrendered tiles are black); %s was not written\n",
+                 "(unrendered tiles are black); %s was not written%s%s\n",
                  result.complete_tiles, result.tiles, partial_exr.c_str(), partial_png.c_str(),
-                 exr_path.c_str());
-    return 130;
+                 exr_path.c_str(), note.empty() ? "" : "; ", note.c_str());
+    return team.Finish(130);
   }
 
   RgbImage image{result.window.width(), result.window.height(), std::move(result.rgb)};
@@ -186,6 +203,7 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
   json.Add("rays", result.rays);
   json.Add("mrays_per_s", mrays);
   json.Add("threads", ActiveThreadCount());
+  team.AddStats(&json);
   json.Add("simd", simd.name);
   json.Add("lanes", simd.float_lanes);
   json.Add("exr", exr_path);
@@ -202,9 +220,10 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
                 result.render_ms, result.width, result.height, result.spp, scene.integrator->name(),
                 scene.filter.name(), ActiveThreadCount(), simd.name.c_str(), simd.float_lanes);
     std::printf("rays     %s rays, %.2f Mrays/s\n", GroupDigits(result.rays).c_str(), mrays);
+    if (team.distributed()) std::printf("ranks    %s\n", team.Summary().c_str());
     std::printf("output   %s, %s\n", exr_path.c_str(), png_path.c_str());
   }
-  return 0;
+  return team.Finish(0);
 }
 
 }  // namespace lanes

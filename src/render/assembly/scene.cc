@@ -12,7 +12,7 @@ Scene::~Scene() = default;
 Scene::Scene(Scene&&) noexcept = default;
 Scene& Scene::operator=(Scene&&) noexcept = default;
 
-void Scene::BuildAccel() {
+void Scene::BuildAccel(const RankGroup& ranks) {
   std::vector<const MeshSoA*> list;
   BBox bounds;
   for (const MeshSoA& m : meshes) {
@@ -22,7 +22,7 @@ void Scene::BuildAccel() {
   scale_ = bounds.Empty() ? 1.0f : std::max(Length(bounds.Extent()), 1e-30f);
   accel.emplace(Accel::Build(list));
   lights = LightSet::Build(emitters, meshes, bounds);
-  if (integrator) integrator->Preprocess(*this);
+  if (integrator) integrator->Preprocess(*this, ranks);
 }
 
 namespace {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "accel/accel.h"
+#include "core/rank_group.h"
 #include "geometry/mesh_soa.h"
 #include "render/camera/camera.h"
 #include "render/camera/filter.h"
@@ -50,8 +51,9 @@ struct Scene {
   Scene& operator=(Scene&&) noexcept;
 
   uint64_t TriangleCount() const { return triangle_offsets.empty() ? 0 : triangle_offsets.back(); }
-  /// Builds the BVH over all meshes and the light sampling tables (in the current oneTBB arena).
-  void BuildAccel();
+  /// Builds the BVH over all meshes and the light sampling tables (in the current oneTBB arena),
+  /// then the integrator's preprocess, shared across `ranks` (a collective under MPI).
+  void BuildAccel(const RankGroup& ranks = LoneProcess());
   /// The surface at barycentrics (u, v) of global triangle prim.
   SurfacePoint Surface(uint32_t prim, float u, float v) const;
   /// Surface(prim, u, v).ns alone, bit for bit, without the rest (the normals integrator's

@@ -10,6 +10,7 @@
 #include "accel/trace_options.h"
 #include "core/ray_batch.h"
 #include "core/error.h"
+#include "core/rank_group.h"
 #include "core/rng.h"
 #include "core/vec.h"
 
@@ -30,8 +31,9 @@ class Integrator {
   virtual ~Integrator() = default;
   /// Nori's type name.
   virtual const char* name() const = 0;
-  /// Work that needs the built scene (the photon map); Scene::BuildAccel calls it last.
-  virtual void Preprocess(const Scene& scene) { (void)scene; }
+  /// Work that needs the built scene (the photon map); Scene::BuildAccel calls it last. Work
+  /// shared out across `ranks` must leave every rank with what one process would compute.
+  virtual void Preprocess(const Scene& scene, const RankGroup& ranks) { (void)scene, (void)ranks; }
   /// Empty buffers of the kind Li needs; one per thread, kept from batch to batch.
   virtual std::unique_ptr<IntegratorScratch> NewScratch() const = 0;
   /// radiance[i] = Li for camera ray i; rngs[i] is that sample's own generator. scratch

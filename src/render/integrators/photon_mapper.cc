@@ -6,6 +6,8 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cstring>
+#include <type_traits>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -88,6 +90,46 @@ std::vector<Photon> TraceChunk(const Scene& scene, uint64_t chunk) {
   return stored;
 }
 
+/// Traces wave chunks first .. first + kChunksPerWave − 1 and appends their photons to *all in
+/// chunk order: this rank traces chunk k of the wave when k % ranks.size() == ranks.rank(), and
+/// the ranks exchange what they stored.
+void AppendWave(const Scene& scene, const RankGroup& ranks, uint64_t first, std::vector<Photon>* all) {
+  const uint32_t size = uint32_t(ranks.size()), rank = uint32_t(ranks.rank());
+  std::vector<uint32_t> mine;
+  for (uint32_t k = rank; k < kChunksPerWave; k += size) mine.push_back(k);
+  std::vector<std::vector<Photon>> traced(mine.size());
+  tbb::parallel_for(size_t(0), mine.size(), [&](size_t i) { traced[i] = TraceChunk(scene, first + mine[i]); });
+  if (size == 1) {
+    for (const auto& chunk : traced) all->insert(all->end(), chunk.begin(), chunk.end());
+    return;
+  }
+  // This rank's chunks as [count, photons...] in increasing k.
+  static_assert(std::is_trivially_copyable_v<Photon>);
+  std::vector<std::byte> packed;
+  for (const auto& chunk : traced) {
+    const uint64_t count = chunk.size();
+    const auto* c = reinterpret_cast<const std::byte*>(&count);
+    packed.insert(packed.end(), c, c + sizeof count);
+    const auto* p = reinterpret_cast<const std::byte*>(chunk.data());
+    packed.insert(packed.end(), p, p + chunk.size() * sizeof(Photon));
+  }
+  const std::vector<std::vector<std::byte>> gathered = ranks.AllGather(packed);
+  std::vector<size_t> cursor(size, 0);
+  for (uint32_t k = 0; k < kChunksPerWave; ++k) {
+    const std::vector<std::byte>& from = gathered[k % size];
+    size_t& at = cursor[k % size];
+    uint64_t count = 0;
+    LANES_CHECK(at + sizeof count <= from.size());
+    std::memcpy(&count, from.data() + at, sizeof count);
+    at += sizeof count;
+    LANES_CHECK(count <= (from.size() - at) / sizeof(Photon));
+    const size_t old = all->size();
+    all->resize(old + count);
+    std::memcpy(all->data() + old, from.data() + at, count * sizeof(Photon));
+    at += count * sizeof(Photon);
+  }
+}
+
 /// A thread's buffers for the camera paths: they follow delta lobes to a photon lookup.
 struct PhotonMapperBuffers {
   HitBatch hits;                ///< closest hits of `paths`
@@ -99,23 +141,24 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
   PhotonMapper(uint64_t photon_count, float radius) : photon_count_(photon_count), requested_radius_(radius) {}
   const char* name() const override { return "photonmapper"; }
 
-  void Preprocess(const Scene& scene) override {
+  void Preprocess(const Scene& scene, const RankGroup& ranks) override {
     const float radius = requested_radius_ > 0 ? requested_radius_ : scene.scale() / 500.0f;  // Nori's default
     std::vector<Photon> all;
     emitted_ = 0;
     // Emit whole waves of chunks until enough photons are stored; which chunks run depends
-    // only on the counts, so the map is the same for any thread count.
+    // only on the counts, so the map is the same for any thread count. Across ranks, each
+    // rank traces every size()-th chunk of a wave and all ranks gather the wave in chunk
+    // order, so the map is also the same for any rank count.
     for (uint64_t first = 0; !scene.lights.empty() && all.size() < photon_count_; first += kChunksPerWave) {
-      std::vector<std::vector<Photon>> wave(kChunksPerWave);
-      tbb::parallel_for(uint32_t(0), kChunksPerWave, [&](uint32_t c) { wave[c] = TraceChunk(scene, first + c); });
-      for (auto& w : wave) all.insert(all.end(), w.begin(), w.end());
+      AppendWave(scene, ranks, first, &all);
       emitted_ += uint64_t(kChunksPerWave) * kPhotonsPerChunk;
       // A scene where few or no photons land (lights facing away, a tiny object) must not
       // loop for ever: give up after 64 photons emitted per one asked for, or a million
       // emitted with none stored.
       if (all.size() < photon_count_ && (emitted_ >= 64 * photon_count_ || (all.empty() && emitted_ >= (1u << 20)))) {
-        Warn("photonmapper: stored " + std::to_string(all.size()) + " of " + std::to_string(photon_count_) +
-             " photons after emitting " + std::to_string(emitted_) + "; rendering with those");
+        if (ranks.rank() == 0)
+          Warn("photonmapper: stored " + std::to_string(all.size()) + " of " + std::to_string(photon_count_) +
+               " photons after emitting " + std::to_string(emitted_) + "; rendering with those");
         break;
       }
     }

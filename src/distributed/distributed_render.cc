@@ -1,0 +1,363 @@
+#include "distributed/distributed_render.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <functional>
+#include <thread>
+
+#include "core/timer.h"
+#include "distributed/tile_mailbox.h"
+#include "distributed/tile_message.h"
+#include "render/frame_render.h"
+
+namespace lanes {
+namespace {
+
+// Message tags on the world's private communicator.
+enum Tag : int {
+  kRequest = 1,      ///< rank -> 0: one more tile, please (no payload)
+  kGrant = 2,        ///< 0 -> rank: int32 tile index, or kNoMoreTiles / kAbortRender
+  kTile = 3,         ///< rank -> 0: a rendered tile (tile_message.h)
+  kInterrupted = 4,  ///< rank -> 0: it caught a signal; the job stops and writes what it has
+  kFailure = 5,      ///< rank -> 0: rendering failed there; the text of the error
+  kDone = 6,         ///< rank -> 0: its RankFigures; it sends nothing more
+};
+constexpr int32_t kNoMoreTiles = -1;
+constexpr int32_t kAbortRender = -2;
+
+// How long rank 0 waits for the others to report after an interrupt: mpirun sends SIGKILL a
+// second after the SIGTERM it forwards (Open MPI's odls_base_sigkill_timeout), and the partial
+// image must be written before that.
+constexpr double kInterruptGraceMs = 300;
+// After a failure nothing needs writing, so the others get longer to stop cleanly.
+constexpr double kFailureGraceMs = 5000;
+// The MPI thread's nap when nothing happened: short next to a tile, long enough that polling
+// costs the render threads nothing measurable.
+constexpr auto kIdleNap = std::chrono::microseconds(200);
+
+/// A rank's render threads: they take tiles from the mailbox until it closes.
+class RenderThreads {
+ public:
+  RenderThreads(FrameRender& frame, TileMailbox& mailbox, int count, bool merge_here, const Timer& clock)
+      : figures_(count) {
+    for (int t = 0; t < count; ++t)
+      threads_.emplace_back([&frame, &mailbox, &clock, merge_here, t, this] { Loop(frame, mailbox, merge_here, clock, figures_[t]); });
+  }
+  ~RenderThreads() { Join(); }
+  void Join() {
+    for (std::thread& t : threads_)
+      if (t.joinable()) t.join();
+  }
+  /// Tiles merged into this rank's own film (rank 0), for the progress bar.
+  int merged() const { return merged_.load(); }
+  int complete_merged() const { return complete_merged_.load(); }
+  /// The rank's figures once joined.
+  RankFigures Sum(int rank) const {
+    RankFigures f;
+    f.rank = rank;
+    f.threads = int32_t(figures_.size());
+    for (const PerThread& t : figures_) {
+      f.tiles += t.tiles;
+      f.rays += t.rays;
+      f.busy_ms += t.busy_ms / double(figures_.size());
+      f.finish_ms = std::max(f.finish_ms, t.finish_ms);
+    }
+    return f;
+  }
+
+ private:
+  struct PerThread {
+    int tiles = 0;
+    uint64_t rays = 0;
+    double busy_ms = 0, finish_ms = 0;
+  };
+
+  void Loop(FrameRender& frame, TileMailbox& mailbox, bool merge_here, const Timer& clock, PerThread& mine) {
+    for (int index; (index = mailbox.Take()) >= 0;) {
+      try {
+        const double start = clock.Milliseconds();
+        RenderedTile tile = frame.RenderTile(index);
+        const double end = clock.Milliseconds();
+        // A tile skipped after a cancel carries nothing worth sending or counting.
+        const bool rendered = tile.complete || tile.rays > 0;
+        if (rendered) {
+          ++mine.tiles;
+          mine.rays += tile.rays;
+          mine.busy_ms += end - start;
+          mine.finish_ms = end;
+        }
+        if (merge_here) {
+          const bool complete = tile.complete;
+          frame.Merge(index, std::move(tile));
+          if (rendered) ++merged_;
+          if (complete) ++complete_merged_;
+          mailbox.Done({});
+        } else {
+          std::vector<std::byte> bytes = rendered ? PackTile(index, tile) : std::vector<std::byte>{};
+          frame.Recycle(std::move(tile));
+          mailbox.Done(std::move(bytes));
+        }
+      } catch (const std::bad_alloc&) {
+        mailbox.Fail("out of memory");
+        mailbox.Done({});
+      } catch (const std::exception& e) {
+        mailbox.Fail(e.what());
+        mailbox.Done({});
+      }
+    }
+  }
+
+  std::vector<PerThread> figures_;
+  std::vector<std::thread> threads_;
+  std::atomic<int> merged_{0}, complete_merged_{0};
+};
+
+void SendBytes(const MpiWorld& world, const void* data, size_t size, int tag) {
+  MPI_Send(data, int(size), MPI_BYTE, 0, tag, world.comm());
+}
+
+/// Receives the probed message, giving up when `give_up()` says so: a rank killed halfway
+/// through sending a tile would otherwise hold rank 0 in MPI_Recv for ever, and with it the
+/// partial image. False when it gave up; the request is then left to MPI_Abort.
+bool ReceiveBytes(const MpiWorld& world, const MPI_Status& probed, const std::function<bool()>& give_up,
+                  std::vector<std::byte>* bytes) {
+  int count = 0;
+  MPI_Get_count(&probed, MPI_BYTE, &count);
+  bytes->assign(size_t(std::max(count, 0)), std::byte(0));
+  MPI_Request request;
+  MPI_Irecv(bytes->data(), count, MPI_BYTE, probed.MPI_SOURCE, probed.MPI_TAG, world.comm(), &request);
+  for (int done = 0;;) {
+    MPI_Test(&request, &done, MPI_STATUS_IGNORE);
+    if (done) return true;
+    if (give_up()) return false;
+    std::this_thread::sleep_for(kIdleNap);
+  }
+}
+
+/// Grants rank 0 has sent and MPI may still be sending: each int must outlive its send, and
+/// rank 0 must never wait on a send to a rank that may be dead.
+class PendingGrants {
+ public:
+  void Send(const MpiWorld& world, int32_t grant, int to) {
+    sends_.push_back({grant, MPI_REQUEST_NULL});
+    MPI_Isend(&sends_.back().grant, 1, MPI_INT32_T, to, kGrant, world.comm(), &sends_.back().request);
+  }
+  /// Forgets the sends that completed.
+  void Reap() {
+    while (!sends_.empty()) {
+      int done = 0;
+      MPI_Test(&sends_.front().request, &done, MPI_STATUS_IGNORE);
+      if (!done) break;
+      sends_.pop_front();
+    }
+  }
+
+ private:
+  struct Send_ {
+    int32_t grant;
+    MPI_Request request;
+  };
+  std::deque<Send_> sends_;  // a deque: pushing keeps the earlier elements where they are
+};
+
+/// Tiles a rank keeps asked for or in hand: one per thread and one more, so a thread never
+/// waits for the round trip to rank 0, yet the frame's last tiles still go to whoever is free.
+int TilesToHold(int threads) { return threads + 1; }
+
+bool Interrupted(const RenderOptions& options) {
+  return options.cancel && options.cancel->load(std::memory_order_relaxed);
+}
+
+/// Every rank but 0: ask for tiles, render them, send them, report.
+DistributedRender RenderAsWorker(const Scene& scene, const RenderOptions& given, const MpiWorld& world,
+                                 int threads) {
+  std::atomic<bool> stop{false};
+  RenderOptions options = given;
+  options.cancel = &stop;
+  options.progress = nullptr;
+  Timer clock;
+  FrameRender frame(scene, options);
+  TileMailbox mailbox;
+  RenderThreads pool(frame, mailbox, threads, /*merge_here=*/false, clock);
+  DistributedRender out;
+  int asked = 0;
+  bool no_more = false, told_interrupt = false, told_failure = false, aborted = false;
+  while (true) {
+    bool busy = false;
+    if (Interrupted(given) && !told_interrupt) {
+      stop = true, told_interrupt = true, no_more = true, busy = true;
+      MPI_Send(nullptr, 0, MPI_BYTE, 0, kInterrupted, world.comm());
+    }
+    const std::string failure = mailbox.failure();
+    if (!failure.empty() && !told_failure) {
+      stop = true, told_failure = true, no_more = true, busy = true;
+      SendBytes(world, failure.data(), failure.size(), kFailure);
+    }
+    for (; !no_more && mailbox.held() + asked < TilesToHold(threads); ++asked, busy = true)
+      MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, world.comm());
+    for (int flag = 1; asked > 0;) {
+      MPI_Iprobe(0, kGrant, world.comm(), &flag, MPI_STATUS_IGNORE);
+      if (!flag) break;
+      int32_t grant = 0;
+      MPI_Recv(&grant, 1, MPI_INT32_T, 0, kGrant, world.comm(), MPI_STATUS_IGNORE);
+      --asked, busy = true;
+      if (grant >= 0 && !no_more) mailbox.Give(grant);
+      else if (grant >= 0) {}  // granted before we stopped asking: rank 0 no longer counts on it
+      else no_more = true;
+      if (grant == kAbortRender) stop = true, aborted = true;
+    }
+    for (const std::vector<std::byte>& bytes : mailbox.TakeOutgoing()) {
+      SendBytes(world, bytes.data(), bytes.size(), kTile);
+      busy = true;
+    }
+    if (no_more && asked == 0 && mailbox.idle()) break;
+    if (!busy) std::this_thread::sleep_for(kIdleNap);
+  }
+  mailbox.Close();
+  pool.Join();
+  for (const std::vector<std::byte>& bytes : mailbox.TakeOutgoing()) SendBytes(world, bytes.data(), bytes.size(), kTile);
+  RankFigures mine = pool.Sum(world.rank());
+  mine.interrupted = told_interrupt ? 1 : 0;
+  MPI_Send(&mine, int(sizeof mine), MPI_BYTE, 0, kDone, world.comm());
+  out.end = (told_failure || aborted) ? DistributedRender::End::kFailed
+            : told_interrupt            ? DistributedRender::End::kInterrupted
+                                        : DistributedRender::End::kComplete;
+  out.message = mailbox.failure();
+  out.result.rays = mine.rays;
+  return out;
+}
+
+/// Rank 0: hand out tiles, render its own share, merge everything, collect the figures.
+DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, const MpiWorld& world, int threads) {
+  enum class Stop { kNo, kInterrupt, kFailure };
+  std::atomic<bool> cancel{false};
+  RenderOptions options = given;
+  options.cancel = &cancel;
+  options.progress = nullptr;
+  Timer clock;
+  FrameRender frame(scene, options);
+  const int tile_count = frame.tile_count();
+  TileMailbox mailbox;
+  RenderThreads pool(frame, mailbox, threads, /*merge_here=*/true, clock);
+  DistributedRender out;
+  std::vector<bool> reported(world.size(), false);
+  reported[0] = true;
+  int remote_merged = 0, remote_complete = 0, next = 0, silent = world.size() - 1;
+  Stop stop = Stop::kNo;
+  double deadline = 0;
+  auto stop_now = [&](Stop why, const std::string& message) {
+    if (stop == Stop::kFailure || (stop == Stop::kInterrupt && why == Stop::kInterrupt)) return;
+    stop = why;
+    cancel = true;
+    deadline = clock.Milliseconds() + (why == Stop::kFailure ? kFailureGraceMs : kInterruptGraceMs);
+    if (!message.empty()) out.message = message;
+  };
+  double last_progress = -1;
+  PendingGrants grants;
+  // A message is waited for in full unless the job is stopping and its deadline has passed.
+  const std::function<bool()> give_up = [&] {
+    if (Interrupted(given)) stop_now(Stop::kInterrupt, "");
+    return stop != Stop::kNo && clock.Milliseconds() > deadline;
+  };
+  while (true) {
+    grants.Reap();
+    bool busy = false;
+    if (Interrupted(given)) stop_now(Stop::kInterrupt, "");
+    const std::string failure = mailbox.failure();
+    if (!failure.empty()) stop_now(Stop::kFailure, "rank 0: " + failure);
+    for (; stop == Stop::kNo && next < tile_count && mailbox.held() < TilesToHold(threads); ++next, busy = true)
+      mailbox.Give(next);
+    for (int flag = 1;;) {
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, world.comm(), &flag, &status);
+      if (!flag) break;
+      busy = true;
+      const int from = status.MPI_SOURCE;
+      std::vector<std::byte> bytes;
+      if (!ReceiveBytes(world, status, give_up, &bytes)) break;
+      switch (status.MPI_TAG) {
+        case kRequest: {
+          int32_t grant = stop == Stop::kFailure ? kAbortRender : kNoMoreTiles;
+          if (stop == Stop::kNo && next < tile_count) grant = next++;
+          grants.Send(world, grant, from);
+          break;
+        }
+        case kTile: {
+          int index = -1;
+          try {
+            RenderedTile tile = UnpackTile(bytes, frame, &index);
+            ++remote_merged;
+            if (tile.complete) ++remote_complete;
+            frame.Merge(index, std::move(tile));
+          } catch (const std::exception& e) {
+            stop_now(Stop::kFailure, "rank " + std::to_string(from) + ": " + e.what());
+          }
+          break;
+        }
+        case kInterrupted:
+          stop_now(Stop::kInterrupt, "");
+          break;
+        case kFailure:
+          stop_now(Stop::kFailure, "rank " + std::to_string(from) + ": " +
+                                       std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+          break;
+        case kDone:
+          if (!reported[from] && bytes.size() == sizeof(RankFigures)) {
+            RankFigures figures;
+            std::memcpy(&figures, bytes.data(), sizeof figures);
+            out.ranks.push_back(figures);
+            reported[from] = true;
+            --silent;
+          }
+          break;
+        default:
+          break;
+      }
+    }
+    const double fraction = double(pool.merged() + remote_merged) / std::max(tile_count, 1);
+    if (given.progress && stop == Stop::kNo && fraction != last_progress) {
+      given.progress(fraction);
+      last_progress = fraction;
+    }
+    const bool all_given = next == tile_count || stop != Stop::kNo;
+    if (all_given && silent == 0 && mailbox.idle()) break;
+    if (stop != Stop::kNo && clock.Milliseconds() > deadline && mailbox.idle()) break;
+    if (!busy) std::this_thread::sleep_for(kIdleNap);
+  }
+  mailbox.Close();
+  pool.Join();
+  RankFigures mine = pool.Sum(0);
+  mine.interrupted = Interrupted(given) ? 1 : 0;
+  out.ranks.insert(out.ranks.begin(), mine);
+  std::sort(out.ranks.begin(), out.ranks.end(), [](const RankFigures& a, const RankFigures& b) { return a.rank < b.rank; });
+  uint64_t rays = 0;
+  for (const RankFigures& f : out.ranks) rays += f.rays;
+  out.all_reported = silent == 0;
+  if (!out.all_reported) {
+    std::string list;
+    for (int r = 1; r < world.size(); ++r)
+      if (!reported[r]) list += (list.empty() ? "" : ", ") + std::to_string(r);
+    const std::string note = "rank" + std::string(silent > 1 ? "s " : " ") + list +
+                             " did not report back (failed, killed, or still busy)";
+    out.message = out.message.empty() ? note : out.message + "; " + note;
+  }
+  out.end = stop == Stop::kFailure ? DistributedRender::End::kFailed
+            : stop == Stop::kInterrupt ? DistributedRender::End::kInterrupted
+                                       : DistributedRender::End::kComplete;
+  const int complete = pool.complete_merged() + remote_complete;
+  out.result = frame.Resolve(complete, out.end != DistributedRender::End::kComplete, rays, clock.Milliseconds());
+  return out;
+}
+
+}  // namespace
+
+DistributedRender RenderOnRanks(const Scene& scene, const RenderOptions& options, const MpiWorld& world,
+                                int threads) {
+  threads = std::max(threads, 1);
+  return world.rank() == 0 ? RenderAsRoot(scene, options, world, threads)
+                           : RenderAsWorker(scene, options, world, threads);
+}
+
+}  // namespace lanes

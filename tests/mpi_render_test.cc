@@ -1,0 +1,198 @@
+// `mpirun -np N lanes render` on loopback, end to end on the real binary: the image is bit for
+// bit the single-process one for any rank and thread count (AO with AOVs, the path tracer, the
+// photon mapper), and the job ends cleanly on every rank when one rank fails to load, loads
+// another scene, is killed, or the job is interrupted. Skipped in builds without MPI.
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "running_process.h"
+#include "test_util.h"
+
+namespace lanes {
+namespace {
+
+using testing::CommandResult;
+using testing::ReadFile;
+using testing::Running;
+using testing::RunLanesBinary;
+using testing::TempDir;
+using testing::WriteFile;
+
+#ifdef LANES_MPIEXEC
+constexpr const char* kMpiexec = LANES_MPIEXEC;
+#else
+constexpr const char* kMpiexec = "";
+#endif
+
+#define SKIP_WITHOUT_MPI() \
+  if (std::string(kMpiexec).empty()) GTEST_SKIP() << "lanes was built without MPI"
+
+// Tests and CI run as root in containers; Open MPI refuses that unless told twice.
+const std::string kAllowRoot = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 ";
+
+/// The environment and mpirun line for `ranks` ranks on this machine (more ranks than cores).
+std::string Mpirun(int ranks) {
+  return kAllowRoot + "'" + kMpiexec + "' -np " + std::to_string(ranks) + " --oversubscribe ";
+}
+
+/// Runs a shell command line, capturing stdout and stderr.
+CommandResult RunShell(const std::string& command) {
+  CommandResult r;
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
+  if (!p) return r;
+  char buf[4096];
+  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
+  const int raw = ::pclose(p);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+  return r;
+}
+
+/// The bundled Cornell box in `dir` as `name`, at width x height, with `integrator` (an XML
+/// element) instead of its own.
+std::string WriteCornell(const TempDir& dir, const std::string& name, const std::string& integrator, int width,
+                         int height) {
+  const std::filesystem::path source = std::filesystem::path(LANES_SOURCE_DIR) / "scenes" / "cornell";
+  for (const char* mesh : {"floor.obj", "left.obj", "right.obj", "short_block.obj", "tall_block.obj", "light.obj"})
+    std::filesystem::copy_file(source / mesh, dir.path() / mesh, std::filesystem::copy_options::overwrite_existing);
+  std::string xml = ReadFile((source / "cornell.xml").string());
+  auto replace = [&](const std::string& from, const std::string& to) {
+    const size_t at = xml.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    xml.replace(at, from.size(), to);
+  };
+  replace(R"(<integrator type="path_mis"/>)", integrator);
+  replace(R"(<integer name="width" value="512"/>)", R"(<integer name="width" value=")" + std::to_string(width) + R"("/>)");
+  replace(R"(<integer name="height" value="512"/>)", R"(<integer name="height" value=")" + std::to_string(height) + R"("/>)");
+  WriteFile(dir.File(name), xml);
+  return dir.File(name);
+}
+
+/// Renders `scene` alone and under mpirun for each (ranks, threads), and expects every EXR to
+/// be the single-process one byte for byte.
+void ExpectSameImageOnRanks(const TempDir& dir, const std::string& scene, const std::string& options) {
+  const CommandResult one = RunLanesBinary("render '" + scene + "' -o '" + dir.File("one.exr") + "' --quiet " + options);
+  ASSERT_EQ(one.status, 0) << one.output;
+  const std::string reference = ReadFile(dir.File("one.exr"));
+  ASSERT_FALSE(reference.empty());
+  for (const auto& [ranks, threads] : std::vector<std::pair<int, int>>{{2, 1}, {3, 1}, {2, 2}}) {
+    const std::string out = dir.File("r" + std::to_string(ranks) + "t" + std::to_string(threads) + ".exr");
+    const CommandResult r = RunLanesBinary(
+        "render '" + scene + "' -o '" + out + "' --quiet --threads " + std::to_string(threads) + " " + options,
+        Mpirun(ranks));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_TRUE(ReadFile(out) == reference) << ranks << " ranks x " << threads << " threads differ from one process";
+  }
+}
+
+TEST(MpiRender, AmbientOcclusionWithAovsIsBitIdenticalOnAnyRankCount) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  const std::string scene = WriteCornell(dir, "ao.xml", R"(<integrator type="ao"/>)", 200, 136);
+  ExpectSameImageOnRanks(dir, scene, "--spp 4 --seed 5 --aov albedo,normal,depth");
+}
+
+TEST(MpiRender, PathTracerIsBitIdenticalOnAnyRankCount) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  const std::string scene = WriteCornell(dir, "path.xml", R"(<integrator type="path_mis"/>)", 200, 136);
+  ExpectSameImageOnRanks(dir, scene, "--spp 4");
+}
+
+TEST(MpiRender, PhotonMapperBuildsTheSameMapOnAnyRankCount) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  // Enough photons for several waves, so the ranks exchange more than one.
+  const std::string scene = WriteCornell(
+      dir, "pm.xml", R"(<integrator type="photonmapper"><integer name="photonCount" value="150000"/></integrator>)", 128,
+      96);
+  ExpectSameImageOnRanks(dir, scene, "--spp 2");
+}
+
+TEST(MpiRender, StatisticsReportEveryRank) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  const std::string scene = WriteCornell(dir, "ao.xml", R"(<integrator type="ao"/>)", 200, 136);
+  const CommandResult r = RunLanesBinary(
+      "render '" + scene + "' -o '" + dir.File("out.exr") + "' --quiet --spp 2 --stats-json '" + dir.File("s.json") + "'",
+      Mpirun(3));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string json = ReadFile(dir.File("s.json"));
+  EXPECT_NE(json.find(R"("ranks": 3)"), std::string::npos) << json;
+  for (const char* rank : {R"("rank": 0)", R"("rank": 1)", R"("rank": 2)"})
+    EXPECT_NE(json.find(rank), std::string::npos) << json;
+  EXPECT_NE(json.find(R"("load_balance": )"), std::string::npos) << json;
+  // The tiles of the per-rank figures add up to the frame's 7 x 5.
+  int tiles = 0;
+  for (size_t at = 0; (at = json.find(R"("tiles": )", at)) != std::string::npos; at += 9) tiles += std::stoi(json.substr(at + 9));
+  EXPECT_EQ(tiles, 35) << json;
+}
+
+TEST(MpiRender, ABadSceneOnOneRankEndsTheJobWithRankZerosMessage) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  const std::string good = WriteCornell(dir, "good.xml", R"(<integrator type="ao"/>)", 64, 64);
+  std::string xml = ReadFile(good);
+  xml.replace(xml.find(R"(value="64"/>)"), 12, R"(value="-3"/>)");  // the sampler's sampleCount
+  WriteFile(dir.File("bad.xml"), xml);
+  // Rank 1 reads another file, as a node with a broken copy of the scene would.
+  const std::string lanes = std::string("'") + LANES_BINARY + "'";
+  const CommandResult r = RunShell(Mpirun(2) + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then s=bad; else s=good; fi; exec " +
+                                   lanes + " render " + dir.path().string() + "/$s.xml -o " + dir.File("out.exr") + " --quiet'");
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("lanes: error: rank 1 of 2 failed to load the scene: " + dir.File("bad.xml") + ":9:"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out.exr")));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out.png")));
+}
+
+/// An AO render of the Cornell box long enough (hundreds of tiles at 256 spp) to be stopped.
+std::string WriteSlowScene(const TempDir& dir) {
+  return WriteCornell(dir, "slow.xml", R"(<integrator type="ao"/>)", 640, 480);
+}
+
+TEST(MpiRender, InterruptingTheJobWritesThePartialImageFromRankZero) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  const std::string scene = WriteSlowScene(dir);
+  const std::string out = dir.File("out.exr");
+  Running job({"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1", kMpiexec, "-np", "2", "--oversubscribe",
+               LANES_BINARY, "render", scene, "-o", out, "--spp", "256"},
+              "env");
+  ASSERT_TRUE(job.started());
+  ASSERT_TRUE(job.WaitFor("rendering: 10%", 60)) << job.output();
+  job.Signal(SIGINT);  // what Ctrl-C in mpirun's terminal does; mpirun sends SIGTERM to every rank
+  EXPECT_NE(job.Wait(), 0) << job.output();
+  EXPECT_NE(job.output().find("partial image written to " + dir.File("out.partial.exr")), std::string::npos)
+      << job.output();
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out.png")));
+  EXPECT_TRUE(std::filesystem::exists(dir.File("out.partial.exr")));
+  EXPECT_TRUE(std::filesystem::exists(dir.File("out.partial.png")));
+}
+
+TEST(MpiRender, AKilledRankEndsTheJobWithoutAFinalImage) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  const std::string scene = WriteSlowScene(dir);
+  const std::string out = dir.File("out.exr");
+  // Rank 1 renders in the background of its shell and is killed with SIGKILL a second in.
+  const std::string lanes = std::string("'") + LANES_BINARY + "' render " + scene + " -o " + out + " --spp 256 --quiet";
+  const std::string script = "if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then " + lanes +
+                             " & p=$!; sleep 1; kill -9 $p; wait $p; exit 137; else exec " + lanes + "; fi";
+  const CommandResult r = RunShell(Mpirun(2) + "sh -c '" + script + "'");
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("rank 1 did not report back"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out.png")));
+}
+
+}  // namespace
+}  // namespace lanes
