@@ -140,6 +140,12 @@ include(GoogleTest)
 gtest_discover_tests(lanes_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB bench_srcs CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cc)
+list(FILTER bench_srcs EXCLUDE REGEX "mpi_pingpong\\.cc$")
+# The point-to-point costs the distributed render's model is checked against (bench/mpi_scaling.py).
+if(MPI_CXX_FOUND)
+  add_executable(lanes_mpi_pingpong bench/mpi_pingpong.cc)
+  target_link_libraries(lanes_mpi_pingpong PRIVATE MPI::MPI_CXX)
+endif()
 # The benchmark binary is a timing tool: a sanitizer build skips it (its checks run in the
 # test suite as BenchChecks anyway).
 if(bench_srcs AND NOT LANES_SANITIZE)

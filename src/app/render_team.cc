@@ -133,6 +133,9 @@ void RenderTeam::AddStats(JsonObject* json) const {
   }
   json->Add("per_rank", per_rank);
   json->Add("load_balance", LoadBalance(ranks));
+  json->Add("gathered_tiles", mpi_->last.gathered_tiles);
+  json->Add("gathered_bytes", mpi_->last.gathered_bytes);
+  json->Add("gather_ms", mpi_->last.gather_ms);
 }
 
 std::string RenderTeam::Summary() const {

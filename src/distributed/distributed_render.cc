@@ -33,9 +33,21 @@ constexpr int32_t kAbortRender = -2;
 constexpr double kInterruptGraceMs = 300;
 // After a failure nothing needs writing, so the others get longer to stop cleanly.
 constexpr double kFailureGraceMs = 5000;
-// The MPI thread's nap when nothing happened: short next to a tile, long enough that polling
-// costs the render threads nothing measurable.
-constexpr auto kIdleNap = std::chrono::microseconds(200);
+// The MPI thread's nap when nothing happened. It starts short, so that a rank whose tiles take
+// a millisecond is never left without one, and doubles while nothing happens, so that a long
+// render's polling costs its render threads nothing.
+class IdleNap {
+ public:
+  void Reset() { nap_ = kShortest; }
+  void Take() {
+    std::this_thread::sleep_for(nap_);
+    nap_ = std::min(nap_ * 2, kLongest);
+  }
+
+ private:
+  static constexpr std::chrono::microseconds kShortest{25}, kLongest{800};
+  std::chrono::microseconds nap_ = kShortest;
+};
 
 /// A rank's render threads: they take tiles from the mailbox until it closes.
 class RenderThreads {
@@ -128,11 +140,14 @@ bool ReceiveBytes(const MpiWorld& world, const MPI_Status& probed, const std::fu
   bytes->assign(size_t(std::max(count, 0)), std::byte(0));
   MPI_Request request;
   MPI_Irecv(bytes->data(), count, MPI_BYTE, probed.MPI_SOURCE, probed.MPI_TAG, world.comm(), &request);
-  for (int done = 0;;) {
+  // A tile arrives in microseconds once matched: poll hard at first, then nap so that a slow
+  // sender costs the render threads nothing.
+  for (int done = 0, polls = 0;; ++polls) {
     MPI_Test(&request, &done, MPI_STATUS_IGNORE);
     if (done) return true;
     if (give_up()) return false;
-    std::this_thread::sleep_for(kIdleNap);
+    if (polls < 1000) std::this_thread::yield();
+    else std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
 }
 
@@ -162,9 +177,10 @@ class PendingGrants {
   std::deque<Send_> sends_;  // a deque: pushing keeps the earlier elements where they are
 };
 
-/// Tiles a rank keeps asked for or in hand: one per thread and one more, so a thread never
-/// waits for the round trip to rank 0, yet the frame's last tiles still go to whoever is free.
-int TilesToHold(int threads) { return threads + 1; }
+/// Tiles a rank keeps asked for or in hand: one per thread and two more, so a thread never
+/// waits for the round trip to rank 0 (nor for a napping MPI thread), yet the frame's last
+/// tiles still go to whoever is free.
+int TilesToHold(int threads) { return threads + 2; }
 
 bool Interrupted(const RenderOptions& options) {
   return options.cancel && options.cancel->load(std::memory_order_relaxed);
@@ -183,6 +199,7 @@ DistributedRender RenderAsWorker(const Scene& scene, const RenderOptions& given,
   RenderThreads pool(frame, mailbox, threads, /*merge_here=*/false, clock);
   DistributedRender out;
   int asked = 0;
+  IdleNap nap;
   bool no_more = false, told_interrupt = false, told_failure = false, aborted = false;
   while (true) {
     bool busy = false;
@@ -213,7 +230,8 @@ DistributedRender RenderAsWorker(const Scene& scene, const RenderOptions& given,
       busy = true;
     }
     if (no_more && asked == 0 && mailbox.idle()) break;
-    if (!busy) std::this_thread::sleep_for(kIdleNap);
+    if (busy) nap.Reset();
+    else nap.Take();
   }
   mailbox.Close();
   pool.Join();
@@ -256,6 +274,7 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
   };
   double last_progress = -1;
   PendingGrants grants;
+  IdleNap nap;
   // A message is waited for in full unless the job is stopping and its deadline has passed.
   const std::function<bool()> give_up = [&] {
     if (Interrupted(given)) stop_now(Stop::kInterrupt, "");
@@ -276,7 +295,13 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
       busy = true;
       const int from = status.MPI_SOURCE;
       std::vector<std::byte> bytes;
+      const double receive_start = clock.Milliseconds();
       if (!ReceiveBytes(world, status, give_up, &bytes)) break;
+      if (status.MPI_TAG == kTile) {
+        out.gather_ms += clock.Milliseconds() - receive_start;
+        out.gathered_bytes += bytes.size();
+        ++out.gathered_tiles;
+      }
       switch (status.MPI_TAG) {
         case kRequest: {
           int32_t grant = stop == Stop::kFailure ? kAbortRender : kNoMoreTiles;
@@ -324,7 +349,8 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
     const bool all_given = next == tile_count || stop != Stop::kNo;
     if (all_given && silent == 0 && mailbox.idle()) break;
     if (stop != Stop::kNo && clock.Milliseconds() > deadline && mailbox.idle()) break;
-    if (!busy) std::this_thread::sleep_for(kIdleNap);
+    if (busy) nap.Reset();
+    else nap.Take();
   }
   mailbox.Close();
   pool.Join();

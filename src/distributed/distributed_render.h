@@ -40,6 +40,11 @@ struct DistributedRender {
   /// On rank 0: whether every rank reported back. When one did not, the caller must end the
   /// job with MpiWorld::Abort after writing what it has, or the silent rank may wait for ever.
   bool all_reported = true;
+  /// On rank 0: the tiles that came from other ranks, their bytes, and the time rank 0's MPI
+  /// thread spent receiving them (the per-tile cost docs/distributed.md models).
+  int gathered_tiles = 0;
+  uint64_t gathered_bytes = 0;
+  double gather_ms = 0;
 };
 
 /// Renders on every rank (a collective: all ranks call it with the same scene and options).
