@@ -15,6 +15,7 @@ Only the standard library: Debian's /usr/bin/python3 runs it as it is.
 """
 import argparse
 import json
+import math
 import os
 import shutil
 import statistics
@@ -131,6 +132,10 @@ def scene_section(name, scene, results, point_to_point, startup_ms):
     model_gather = tiles * tile_us / 1000
     model_wall = startup_ms + process + load1 + build1 + render1 / 2 + model_gather
     measured_wall = median(two["wall"])
+    scene_bytes = sum(os.path.getsize(os.path.join(os.path.dirname(scene), f))
+                      for f in os.listdir(os.path.dirname(scene)) if f.endswith((".obj", ".xml")))
+    width, height = one["stats"][0]["width"], one["stats"][0]["height"]
+    inputs = (render1, load1, build1, startup_ms, process, tile_bytes, scene_bytes, 2)
     check = [
         (name, "one tile to rank 0", f"{tile_us:.1f} µs ({tile_bytes:.0f} B, ping-pong)", f"{measured_tile_us:.1f} µs"),
         (name, "frame gather at rank 0", f"{model_gather:.2f} ms ({tiles:.0f} tiles)", f"{measured_gather:.2f} ms"),
@@ -141,7 +146,46 @@ def scene_section(name, scene, results, point_to_point, startup_ms):
     ]
     summary = (f"{name}: 2 ranks x 1 thread against 1 process x 2 threads",
                f"{base / median(two['wall']):.2f} efficiency")
-    return rows, check, summary, shown(results["2 ranks x 1 thread"]["cmd"])
+    return rows, check, summary, shown(results["2 ranks x 1 thread"]["cmd"]), (width, height, inputs)
+
+
+# Links for the projection (docs/distributed.md): payload bandwidth in MB/s and one-way latency in
+# µs, the usual figures for TCP over Gigabit and 10-Gigabit Ethernet.
+LINKS = [("1 GbE", 117.0, 50.0), ("10 GbE", 1170.0, 10.0)]
+FRAME_4K = (3840, 2160)
+TILE = 32
+
+
+def projection(name, width, height, inputs):
+    """docs/distributed.md's model for a 4k frame of the scene on N nodes of this machine."""
+    render1, load1, build1, startup, process, tile_bytes, scene_bytes, threads = inputs
+    pixels = FRAME_4K[0] * FRAME_4K[1]
+    work = render1 * pixels / (width * height)  # one thread's render of the 4k frame, ms
+    tiles = ((FRAME_4K[0] + TILE - 1) // TILE) * ((FRAME_4K[1] + TILE - 1) // TILE)
+    frame_bytes = tiles * tile_bytes
+    md = [f"Projected for a 3840x2160 frame of the {name} scene ({tiles} tiles of {tile_bytes:.0f} B: "
+          f"{frame_bytes / 1e6:.0f} MB to gather at rank 0) on N nodes of this machine ({threads} threads each). "
+          f"One thread renders the frame in {work / 1000:.1f} s (the measured 1-thread render phase, scaled by "
+          f"pixels). The scene's {scene_bytes / 1e6:.0f} MB reach the nodes from one file server on the same "
+          "link (what lanes does: N·S/β), or would by a tree broadcast from rank 0 (⌈log₂N⌉·S/β). "
+          "T(N) = start + spread + load + build + max(work/(N·threads), tiles·(α + tile/β)) + process; "
+          "efficiency = T(1) / (N·T(N)).", "",
+          "| nodes | " + " | ".join(f"{l}: T(N) | {l}: efficiency | {l}: efficiency with a broadcast"
+                                   for l, *_ in LINKS) + " |",
+          "|---|" + "---|---|---|" * len(LINKS)]
+    for n in (1, 2, 4, 8, 16, 32, 64):
+        cells = []
+        for _, mb_per_s, alpha_us in LINKS:
+            def t(nodes, broadcast):
+                # One node alone reads its own disk and gathers nothing over the network.
+                hops = max(1, math.ceil(math.log2(nodes))) if broadcast else nodes
+                spread = hops * scene_bytes / (mb_per_s * 1e3) if nodes > 1 else 0.0
+                gather = tiles * (alpha_us / 1e3 + tile_bytes / (mb_per_s * 1e3)) if nodes > 1 else 0.0
+                return startup + spread + load1 + build1 + max(work / (nodes * threads), gather) + process
+            cells += [f"{t(n, False) / 1000:.2f} s", f"{t(1, False) / (n * t(n, False)):.2f}",
+                      f"{t(1, True) / (n * t(n, True)):.2f}"]
+        md.append(f"| {n} | " + " | ".join(cells) + " |")
+    return md + [""]
 
 
 def scaling_section(build, shared, runs):
@@ -164,7 +208,7 @@ def scaling_section(build, shared, runs):
           "Efficiency is the 1-process, 2-thread wall over the configuration's (both use the machine's 2 cores; "
           "2 ranks x 2 threads oversubscribe them). Every configuration's EXR was checked to be the "
           "single-process one byte for byte. The command of a 2-rank run, e.g.: ", ""]
-    rows, checks, summary = [], [], []
+    rows, checks, summary, projections = [], [], [], []
     try:
         _, startup_ms = pingpong_startup(pingpong_exe, mpirun)
         first_cmd = None
@@ -173,7 +217,8 @@ def scaling_section(build, shared, runs):
             two = results["2 ranks x 1 thread"]["stats"]
             tile_bytes = int(median([x["gathered_bytes"] / max(x["gathered_tiles"], 1) for x in two]))
             latency_us, tile_us, _ = pingpong(pingpong_exe, mpirun, tile_bytes)
-            r, c, s, cmd = scene_section(name, scene, results, (latency_us, tile_us), startup_ms)
+            r, c, s, cmd, model = scene_section(name, scene, results, (latency_us, tile_us), startup_ms)
+            projections.append((name.split(",")[0], model))
             rows += r
             checks += c
             summary.append((s[0], s[1], "[distributed](docs/performance.md#distributed-rendering)"))
@@ -188,6 +233,9 @@ def scaling_section(build, shared, runs):
                "measured (rank 0's time receiving tiles, in --stats-json).", "",
                "| scene | term | model | measured |", "|---|---|---|---|"]
         md += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in checks] + [""]
+        md += ["### Projected to N nodes", ""]
+        for name, (width, height, inputs) in projections:
+            md += projection(name, width, height, inputs)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return md, summary
