@@ -47,6 +47,9 @@ find_package(pugixml REQUIRED)
 find_package(PNG REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
+# xxHash (Debian's libxxhash-dev) hashes the scene's input files; it ships pkg-config only.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(embree 3 QUIET)  # benchmarks' yardstick only, never linked into the renderer
 
 # One static library per layer (see docs/architecture.md); sources are every .cc in the layer's
@@ -59,7 +62,7 @@ function(lanes_layer name dir)
   target_link_libraries(${name} PUBLIC ${ARGN})
 endfunction()
 
-lanes_layer(lanes_core src/core TBB::tbb)
+lanes_layer(lanes_core src/core TBB::tbb PkgConfig::XXHASH)
 lanes_layer(lanes_simd simd lanes_core hwy::hwy)
 # The kernels must round exactly like the scalar reference (bit-identical hits, watertight
 # edges): no fused multiply-adds behind our back.

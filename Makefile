@@ -8,7 +8,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 PACKAGES := cmake g++ make pkg-config libtbb-dev libhwy-dev libopenexr-dev \
             libtinyobjloader-dev libgtest-dev libbenchmark-dev libpugixml-dev libpng-dev \
-            libembree-dev python3-matplotlib
+            libembree-dev libxxhash-dev python3-matplotlib
 # Only the sanitizer and fuzz builds need these (libFuzzer and the clang sanitizer runtimes).
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 DEFAULT_SCENE := scenes/default/default.xml

@@ -40,6 +40,8 @@ constexpr const char* kUsage =
     "usage:\n"
     "  lanes render SCENE.xml [-o OUT.exr] [--spp N] [--threads N] [--seed N] [--quiet]\n"
     "                         [--stats-json FILE] [--aov albedo,normal,depth]\n"
+    "                         [--crop X0,Y0,X1,Y1]   (pixels [X0,X1) x [Y0,Y1): X1, Y1 exclusive)\n"
+    "  lanes merge OUT.exr PART.exr... [--quiet]   (crops of one render into OUT.exr, OUT.png)\n"
     "  lanes SCENE.xml [--no-gui] [options as for render]   (Nori-style shorthand)\n"
     "  lanes bvh MESH.obj [--threads N] [--bvh-width 2|4|8|16] [--simd TARGET] [--json]\n"
     "  lanes rays MESH.obj --kind primary|shadow|diffuse [--width W] [--height H] [--seed N]\n"
@@ -115,6 +117,7 @@ int RunLanes(int argc, char** argv) {
     }
     std::vector<std::string> rest(args.begin() + 1, args.end());
     if (command == "render") return RunRenderCommand(rest);
+    if (command == "merge") return RunMergeCommand(rest);
     if (command == "bvh") return RunBvh(rest);
     if (command == "rays") return RunRaysCommand(rest);
     if (command == "trace") return RunTraceCommand(rest);

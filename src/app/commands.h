@@ -31,6 +31,10 @@ int RunBenchSimdCommand(const std::vector<std::string>& args);
 /// lanes render SCENE.xml [options]: renders the scene to EXR and PNG (exit 130 when interrupted).
 int RunRenderCommand(const std::vector<std::string>& args);
 
+/// lanes merge OUT.exr PART.exr... [--quiet]: assembles crops of one render into the frame
+/// (OUT.exr and OUT.png); exit 1, nothing written, when the parts do not fit together.
+int RunMergeCommand(const std::vector<std::string>& args);
+
 /// lanes warptest WARP [--alpha A] [--kd K] [--theta DEG] [--pdf WARP] [--samples N]
 ///                [--resolution R] [--seed S] [--level L] [--json]
 /// Exit status 0 when the χ² test passes, 1 when it fails.

@@ -17,6 +17,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/group_digits.h"
+#include "core/input_recorder.h"
 #include "core/log.h"
 #include "core/timer.h"
 #include "harness/ttest_runner.h"
@@ -68,6 +69,7 @@ struct RenderArgs {
   uint64_t seed = 0;
   bool quiet = false;
   AovRequest aovs;
+  PixelWindow crop;  ///< empty: the whole frame
 };
 
 RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
@@ -79,6 +81,7 @@ RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
     else if (a == "--threads") r.threads = int(ParseIntegerOption(a, TakeArgValue(args, i), 1, 4096));
     else if (a == "--seed") r.seed = ParseSeedOption(a, TakeArgValue(args, i));
     else if (a == "--stats-json") r.stats_json = TakeArgValue(args, i);
+    else if (a == "--crop") r.crop = ParseCropOption(a, TakeArgValue(args, i));
     else if (a == "--aov") {
       std::string error;
       if (!ParseAovList(TakeArgValue(args, i), &r.aovs, &error)) throw UsageError{"--aov: " + error};
@@ -117,12 +120,16 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
   const auto [exr_path, png_path] = OutputPaths(args);
 
   Timer load_timer;
+  InputRecorder inputs;  // every file the load reads, for the scene's input hash
   std::unique_ptr<SceneNode> root = ReadSceneFile(args.scene);
   if (root->tag == "test") {
     // Nori's statistical tests: exit status 1 when any test fails.
     return RunStatisticalTest(*root, args.scene, args.seed, args.quiet) == 0 ? 0 : 1;
   }
   Scene scene = AssembleScene(*root, args.scene);
+  scene.input_hash = inputs.Hash();
+  // The frame's size is known only now.
+  if (!args.crop.empty()) CheckCropInFrame("--crop", args.crop, scene.camera.width(), scene.camera.height());
   const double load_ms = load_timer.Milliseconds();
   uint64_t dropped = 0;
   for (const MeshSoA& m : scene.meshes) dropped += m.dropped_degenerate;
@@ -139,6 +146,7 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
   options.seed = args.seed;
   options.cancel = &g_interrupted;
   options.aovs = args.aovs;
+  options.crop = args.crop;
   options.progress = [&bar](double f) { bar.Update(f); };
   RenderResult result = Render(scene, options);
   if (!result.cancelled) bar.Finish();  // a cancelled bar stays where it stopped, not at 100%
@@ -147,11 +155,14 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
   if (args.aovs.albedo) layers.push_back({"albedo", {"R", "G", "B"}, std::move(result.albedo)});
   if (args.aovs.normal) layers.push_back({"normal", {"X", "Y", "Z"}, std::move(result.normal)});
   if (args.aovs.depth) layers.push_back({"depth", {"Z"}, std::move(result.depth)});
+  // What `lanes merge` checks: the crop's place in the frame and the render it belongs to.
+  const ExrHeader header{PixelWindow{0, 0, result.width, result.height}, result.window,
+                         RenderStamp{scene.input_hash, result.spp, args.seed, result.cancelled}};
   if (result.cancelled) {
     const auto [partial_exr, partial_png] = OutputPaths(args, /*partial=*/true);
     RgbImage partial{result.window.width(), result.window.height(), std::move(result.rgb)};
     try {
-      WriteImagePair(partial_exr, partial_png, partial, layers);
+      WriteImagePair(partial_exr, partial_png, partial, layers, header);
     } catch (const Error& e) {
       // Still an interruption (130), not bad input: say why the partial image is missing.
       std::fprintf(stderr, "lanes: interrupted; the partial image could not be written: %s\n", e.what());
@@ -166,7 +177,7 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
   }
 
   RgbImage image{result.window.width(), result.window.height(), std::move(result.rgb)};
-  WriteImagePair(exr_path, png_path, image, layers);
+  WriteImagePair(exr_path, png_path, image, layers, header);
 
   const SimdTarget simd = ActiveSimdTarget();
   const double mrays = result.render_ms > 0 ? double(result.rays) / (result.render_ms * 1e3) : 0.0;

@@ -16,6 +16,7 @@
 
 #include "core/error.h"
 #include "core/huge_pages.h"
+#include "core/input_recorder.h"
 #include "core/mapped_file.h"
 #include "core/memory_budget.h"
 #include "core/log.h"
@@ -160,6 +161,7 @@ ParsedObj ParseWithTinyObj(std::string_view text, const std::string& path, bool 
 
 MeshSoA LoadObj(const std::string& path, const Transform& to_world) {
   const MappedFile file(path, kMaxObjBytes, "mesh file");
+  InputRecorder::RecordBytes(file.text());  // for the scene's input hash, when one is taken
   return LoadObjText(file.text(), path, to_world);
 }
 

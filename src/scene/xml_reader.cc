@@ -12,6 +12,7 @@
 #include <span>
 #include <vector>
 
+#include "core/input_recorder.h"
 #include "core/log.h"
 #include "core/transform.h"
 #include "scene/value_parsing.h"
@@ -471,6 +472,7 @@ std::unique_ptr<SceneNode> ReadSceneFile(const std::string& path) {
   in.read(text.data(), static_cast<std::streamsize>(size));
   if (in.bad()) throw Error(file, "error while reading scene file");
   text.resize(static_cast<size_t>(in.gcount()));
+  InputRecorder::RecordBytes(text);  // for the scene's input hash, when one is taken
   return ParseSceneText(text, path);
 }
 

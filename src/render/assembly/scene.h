@@ -31,7 +31,8 @@ struct Scene {
   std::string path;  ///< the scene file
   /// A hash of the content of every file the load read (the scene XML, meshes, images),
   /// whatever their order or paths: two processes (or two farm jobs) that loaded the same
-  /// bytes agree on it, and a different copy anywhere disagrees. 0 until the loader sets it.
+  /// bytes agree on it, and a different copy anywhere disagrees. 0 until the loader sets it
+  /// (LoadScene, or a caller holding an InputRecorder across the load).
   uint64_t input_hash = 0;
   PerspectiveCamera camera;
   ReconstructionFilter filter = ReconstructionFilter::Gaussian();

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "core/input_recorder.h"
 #include "core/log.h"
 #include "core/memory_budget.h"
 #include "geometry/obj_loader.h"
@@ -202,8 +203,11 @@ Scene AssembleScene(const SceneNode& root, const std::string& path) {
 }
 
 Scene LoadScene(const std::string& path) {
+  InputRecorder inputs;
   std::unique_ptr<SceneNode> root = ReadSceneFile(path);
-  return AssembleScene(*root, path);
+  Scene scene = AssembleScene(*root, path);
+  scene.input_hash = inputs.Hash();
+  return scene;
 }
 
 }  // namespace lanes

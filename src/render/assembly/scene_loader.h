@@ -10,10 +10,12 @@ namespace lanes {
 
 struct SceneNode;
 
-/// Reads and assembles the scene at path (meshes loaded, accel not yet built).
-/// Throws Error naming file, line and column for anything wrong.
+/// Reads and assembles the scene at path (meshes loaded, accel not yet built), with its
+/// input_hash. Throws Error naming file, line and column for anything wrong.
 Scene LoadScene(const std::string& path);
-/// Assembles an already parsed tree (its root must be a <scene>).
+/// Assembles an already parsed tree (its root must be a <scene>). Leaves input_hash 0: a
+/// caller that wants it holds an InputRecorder (core/input_recorder.h) across ReadSceneFile
+/// and this call, as LoadScene does.
 Scene AssembleScene(const SceneNode& root, const std::string& path);
 
 // Limits that keep a typo from asking for an image or a run that cannot complete.

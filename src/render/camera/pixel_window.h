@@ -1,15 +1,5 @@
 #pragma once
-// A rectangle of a frame's pixels: the whole frame, or the crop a render farm hands one job.
+// PixelWindow lives in core (core/pixel_window.h) since the image files place crops with it
+// too; this header keeps the render layer's includes as they were.
 
-namespace lanes {
-
-/// Pixels [x0, x1) x [y0, y1) of the frame.
-struct PixelWindow {
-  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
-  int width() const { return x1 - x0; }
-  int height() const { return y1 - y0; }
-  bool empty() const { return x1 <= x0 || y1 <= y0; }
-  bool operator==(const PixelWindow&) const = default;
-};
-
-}  // namespace lanes
+#include "core/pixel_window.h"
