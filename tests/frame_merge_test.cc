@@ -64,5 +64,17 @@ TEST(FrameMerge, GapsAndOverlapsAreNamed) {
   EXPECT_EQ(ErrorMessage([&] { CheckFrameParts(std::vector<FramePart>{MakePart("a", kFrame, 1)}); }), "");
 }
 
+TEST(FrameMerge, ManySmallPartsAndOneMissing) {
+  // A farm's worth of parts: every pixel of the frame its own part, but (3, 2).
+  std::vector<FramePart> parts;
+  for (int y = 0; y < kFrame.y1; ++y)
+    for (int x = 0; x < kFrame.x1; ++x)
+      if (x != 3 || y != 2) parts.push_back(MakePart(std::to_string(x) + "_" + std::to_string(y), {x, y, x + 1, y + 1}, 1));
+  EXPECT_NE(testing::ErrorMessage([&] { CheckFrameParts(parts); }).find("pixels [3,4) x [2,3) uncovered"),
+            std::string::npos);
+  parts.push_back(MakePart("3_2", {3, 2, 4, 3}, 1));
+  EXPECT_EQ(MergeFrameParts(parts).image.rgb[3 * (2 * 5 + 3)], 3.0f);
+}
+
 }  // namespace
 }  // namespace lanes

@@ -40,9 +40,9 @@ void CheckSame(const FramePart& first, const FramePart& other, const char* what,
 }
 
 /// A rectangle of the frame that no part covers, or an empty window when they cover it all.
-/// The parts' edges cut the frame into cells that each part covers wholly or not at all, so
-/// checking one pixel per cell checks every pixel (a few parts make few cells, whatever the
-/// frame's size).
+/// The parts' edges cut the frame into cells that each part covers wholly or not at all; each
+/// part marks its cells, so the cost is the number of cells (at most (2n + 2)^2 for n parts,
+/// whatever the frame's size), not the number of pixels.
 PixelWindow FindGap(const PixelWindow& frame, std::span<const FramePart> parts) {
   std::vector<int> xs{frame.x0, frame.x1}, ys{frame.y0, frame.y1};
   for (const FramePart& p : parts) {
@@ -53,23 +53,24 @@ PixelWindow FindGap(const PixelWindow& frame, std::span<const FramePart> parts) 
     std::sort(v->begin(), v->end());
     v->erase(std::unique(v->begin(), v->end()), v->end());
   }
+  const auto index = [](const std::vector<int>& v, int value) {
+    return size_t(std::lower_bound(v.begin(), v.end(), value) - v.begin());
+  };
+  const size_t columns = xs.size() - 1;
+  std::vector<char> covered(columns * (ys.size() - 1), 0);
+  for (const FramePart& p : parts) {
+    const PixelWindow& w = p.exr.header.data;
+    for (size_t j = index(ys, w.y0); j < index(ys, w.y1); ++j)
+      for (size_t i = index(xs, w.x0); i < index(xs, w.x1); ++i) covered[j * columns + i] = 1;
+  }
   for (size_t j = 0; j + 1 < ys.size(); ++j)
-    for (size_t i = 0; i + 1 < xs.size(); ++i) {
-      const PixelWindow cell{xs[i], ys[j], xs[i + 1], ys[j + 1]};
-      const bool covered = std::any_of(parts.begin(), parts.end(),
-                                       [&](const FramePart& p) { return Contains(p.exr.header.data, cell); });
-      if (covered) continue;
+    for (size_t i = 0; i < columns; ++i) {
+      if (covered[j * columns + i]) continue;
       // Grow the cell along its row while the next cells are uncovered too: a whole missing
       // crop reads as one rectangle rather than as its first sliver.
-      PixelWindow gap = cell;
-      for (size_t k = i + 1; k + 1 < xs.size(); ++k) {
-        const PixelWindow next{xs[k], ys[j], xs[k + 1], ys[j + 1]};
-        if (std::any_of(parts.begin(), parts.end(),
-                        [&](const FramePart& p) { return Contains(p.exr.header.data, next); }))
-          break;
-        gap.x1 = next.x1;
-      }
-      return gap;
+      size_t end = i + 1;
+      while (end < columns && !covered[j * columns + end]) ++end;
+      return {xs[i], ys[j], xs[end], ys[j + 1]};
     }
   return {};
 }
