@@ -3,6 +3,9 @@
 // reader, the OBJ loader, the image readers) report what they read through the static
 // Record* calls; whoever wants the hash (the scene loader) holds an InputRecorder for the
 // duration of the load. With no recorder alive the calls cost one atomic load and hash nothing.
+// Only what is read from a file is reported (ReadSceneFile, LoadObj, ReadExr, ReadPng), not
+// text handed to a parser (ParseSceneText, LoadObjText): whoever got those bytes from a file,
+// or from another process, reports them with RecordBytes.
 
 #include <cstdint>
 #include <mutex>
