@@ -105,6 +105,13 @@ TEST(MpiRender, PathTracerIsBitIdenticalOnAnyRankCount) {
   ExpectSameImageOnRanks(dir, scene, "--spp 4");
 }
 
+TEST(MpiRender, ACropIsBitIdenticalOnAnyRankCount) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  const std::string scene = WriteCornell(dir, "path.xml", R"(<integrator type="path_mis"/>)", 200, 136);
+  ExpectSameImageOnRanks(dir, scene, "--spp 2 --crop 17,9,151,101");
+}
+
 TEST(MpiRender, PhotonMapperBuildsTheSameMapOnAnyRankCount) {
   SKIP_WITHOUT_MPI();
   TempDir dir;
