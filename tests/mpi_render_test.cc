@@ -160,6 +160,28 @@ TEST(MpiRender, ABadSceneOnOneRankEndsTheJobWithRankZerosMessage) {
   EXPECT_FALSE(std::filesystem::exists(dir.File("out.png")));
 }
 
+TEST(MpiRender, ARankWithAnotherCopyOfTheSceneEndsTheJob) {
+  SKIP_WITHOUT_MPI();
+  TempDir dir;
+  WriteCornell(dir, "s.xml", R"(<integrator type="ao"/>)", 64, 64);
+  // Rank 2's copy of the scene, where a mesh differs by a comment: the same image, but not the
+  // same scene files.
+  const std::filesystem::path other = dir.path() / "node2";
+  std::filesystem::create_directory(other);
+  for (const auto& e : std::filesystem::directory_iterator(dir.path()))
+    if (e.is_regular_file()) std::filesystem::copy_file(e.path(), other / e.path().filename());
+  WriteFile((other / "floor.obj").string(), ReadFile((other / "floor.obj").string()) + "# edited on one node\n");
+  const std::string lanes = std::string("'") + LANES_BINARY + "'";
+  const CommandResult r = RunShell(Mpirun(3) + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 2 ]; then d=" +
+                                    other.string() + "; else d=" + dir.path().string() + "; fi; exec " + lanes +
+                                   " render $d/s.xml -o " + dir.File("out.exr") + " --quiet'");
+  EXPECT_NE(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("lanes: error: the ranks loaded different scenes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ranks 0, 1: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("rank 2: "), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out.exr")));
+}
+
 /// An AO render of the Cornell box long enough (hundreds of tiles at 256 spp) to be stopped.
 std::string WriteSlowScene(const TempDir& dir) {
   return WriteCornell(dir, "slow.xml", R"(<integrator type="ao"/>)", 640, 480);
