@@ -234,6 +234,13 @@ def main():
                    "Mrays/s per ray kind and kernel (`docs/simd.csv`, `simd.png`, `simd.svg`).", "",
                    "![Mrays/s by SIMD target, ray kind and kernel](simd.png)", ""]
 
+        # Distributed rendering on this machine's loopback (tools/mpi_scaling.py).
+        sys.path.insert(0, os.path.join(ROOT, "tools"))
+        import mpi_scaling
+        mpi_md, mpi_summary = mpi_scaling.scaling_section(args.build, args.shared, 1 if args.quick else 3)
+        md += mpi_md
+        summary += mpi_summary
+
         with open(args.out, "w") as f:
             f.write("\n".join(md))
         write_summary(args.readme, summary)
