@@ -1,6 +1,6 @@
-// Ctrl-C during `lanes render`, end to end on the real binary: the first SIGINT stops the
-// render and writes the partial image as name.partial.exr/.png (whole files, never the final
-// names), exit status 130; a second SIGINT quits at once.
+// Ctrl-C (or SIGTERM) during `lanes render`, end to end on the real binary: the first signal
+// stops the render and writes the partial image as name.partial.exr/.png (whole files, never
+// the final names), exit status 130; a second SIGINT quits at once.
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -87,6 +87,21 @@ TEST(Interrupt, FirstCtrlCWritesThePartialImageUnderItsOwnName) {
   for (float v : partial.rgb) lit += v > 0;
   EXPECT_GT(lit, 0u);
   EXPECT_LT(lit, partial.rgb.size() / 2) << "the render should have been stopped early";
+}
+
+TEST(Interrupt, SigtermStopsLikeCtrlC) {
+  // What mpirun sends every rank on a Ctrl-C, and what a batch system sends at the end of a job.
+  TempDir dir;
+  WriteSlowScene(dir);
+  Running lanes({"render", dir.File("slow.xml"), "--threads", "2"});
+  ASSERT_TRUE(lanes.started());
+  ASSERT_TRUE(lanes.WaitFor("rendering: ", 120)) << lanes.output();
+  lanes.Signal(SIGTERM);
+  EXPECT_EQ(lanes.Wait(), 130) << lanes.output();
+  EXPECT_FALSE(std::filesystem::exists(dir.File("slow.exr")));
+  std::vector<std::string> left = Leftovers(dir);
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, (std::vector<std::string>{"slow.partial.exr", "slow.partial.png"}));
 }
 
 TEST(Interrupt, SecondCtrlCQuitsAtOnceWithoutAFinalImage) {
