@@ -1,7 +1,8 @@
 // `mpirun -np N lanes render` on loopback, end to end on the real binary: the image is bit for
 // bit the single-process one for any rank and thread count (AO with AOVs, the path tracer, the
 // photon mapper), and the job ends cleanly on every rank when one rank fails to load, loads
-// another scene, is killed, or the job is interrupted. Skipped in builds without MPI.
+// another scene, is killed, or the job is interrupted; with either tile dispatch (rank 0's
+// messages or the shared counter). Skipped in builds without MPI.
 
 #include <gtest/gtest.h>
 
@@ -115,16 +116,37 @@ TEST(MpiRender, PhotonMapperBuildsTheSameMapOnAnyRankCount) {
   ExpectSameImageOnRanks(dir, scene, "--spp 2");
 }
 
-TEST(MpiRender, StatisticsReportEveryRank) {
+TEST(MpiRender, TheCounterDispatchIsBitIdenticalOnAnyRankCount) {
   SKIP_WITHOUT_MPI();
   TempDir dir;
+  const std::string scene = WriteCornell(dir, "path.xml", R"(<integrator type="path_mis"/>)", 200, 136);
+  // Alone the option changes nothing, so the reference is the plain single-process image.
+  ExpectSameImageOnRanks(dir, scene, "--spp 4 --tile-dispatch counter");
+}
+
+TEST(MpiRender, AnUnknownTileDispatchIsAUsageError) {
+  TempDir dir;
+  const std::string scene = WriteCornell(dir, "ao.xml", R"(<integrator type="ao"/>)", 32, 32);
+  const CommandResult r = RunLanesBinary("render '" + scene + "' -o '" + dir.File("out.exr") + "' --tile-dispatch rma");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--tile-dispatch: 'rma' is neither rank0 nor counter"), std::string::npos) << r.output;
+  EXPECT_FALSE(std::filesystem::exists(dir.File("out.exr")));
+}
+
+/// Renders a 7 x 5 tile AO frame on 3 ranks with `dispatch` and checks the statistics: every
+/// rank reported, the dispatch is named, and the ranks' tiles add up to the frame (none lost
+/// or rendered twice).
+void ExpectStatisticsOfEveryRank(const std::string& dispatch) {
+  TempDir dir;
   const std::string scene = WriteCornell(dir, "ao.xml", R"(<integrator type="ao"/>)", 200, 136);
-  const CommandResult r = RunLanesBinary(
-      "render '" + scene + "' -o '" + dir.File("out.exr") + "' --quiet --spp 2 --stats-json '" + dir.File("s.json") + "'",
-      Mpirun(3));
+  const CommandResult r = RunLanesBinary("render '" + scene + "' -o '" + dir.File("out.exr") +
+                                             "' --quiet --spp 2 --tile-dispatch " + dispatch + " --stats-json '" +
+                                             dir.File("s.json") + "'",
+                                         Mpirun(3));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string json = ReadFile(dir.File("s.json"));
   EXPECT_NE(json.find(R"("ranks": 3)"), std::string::npos) << json;
+  EXPECT_NE(json.find(R"("tile_dispatch": ")" + dispatch + R"(")"), std::string::npos) << json;
   for (const char* rank : {R"("rank": 0)", R"("rank": 1)", R"("rank": 2)"})
     EXPECT_NE(json.find(rank), std::string::npos) << json;
   EXPECT_NE(json.find(R"("load_balance": )"), std::string::npos) << json;
@@ -132,6 +154,16 @@ TEST(MpiRender, StatisticsReportEveryRank) {
   int tiles = 0;
   for (size_t at = 0; (at = json.find(R"("tiles": )", at)) != std::string::npos; at += 9) tiles += std::stoi(json.substr(at + 9));
   EXPECT_EQ(tiles, 35) << json;
+}
+
+TEST(MpiRender, StatisticsReportEveryRank) {
+  SKIP_WITHOUT_MPI();
+  ExpectStatisticsOfEveryRank("rank0");
+}
+
+TEST(MpiRender, StatisticsReportEveryRankWithTheCounterDispatch) {
+  SKIP_WITHOUT_MPI();
+  ExpectStatisticsOfEveryRank("counter");
 }
 
 TEST(MpiRender, ABadSceneOnOneRankEndsTheJobWithRankZerosMessage) {
@@ -158,13 +190,13 @@ std::string WriteSlowScene(const TempDir& dir) {
   return WriteCornell(dir, "slow.xml", R"(<integrator type="ao"/>)", 640, 480);
 }
 
-TEST(MpiRender, InterruptingTheJobWritesThePartialImageFromRankZero) {
-  SKIP_WITHOUT_MPI();
+/// Interrupts a 2-rank render with `dispatch` at 10% and expects the partial image from rank 0.
+void ExpectInterruptWritesThePartialImage(const std::string& dispatch) {
   TempDir dir;
   const std::string scene = WriteSlowScene(dir);
   const std::string out = dir.File("out.exr");
   Running job({"OMPI_ALLOW_RUN_AS_ROOT=1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1", kMpiexec, "-np", "2", "--oversubscribe",
-               LANES_BINARY, "render", scene, "-o", out, "--spp", "256"},
+               LANES_BINARY, "render", scene, "-o", out, "--spp", "256", "--tile-dispatch", dispatch},
               "env");
   ASSERT_TRUE(job.started());
   ASSERT_TRUE(job.WaitFor("rendering: 10%", 60)) << job.output();
@@ -178,13 +210,25 @@ TEST(MpiRender, InterruptingTheJobWritesThePartialImageFromRankZero) {
   EXPECT_TRUE(std::filesystem::exists(dir.File("out.partial.png")));
 }
 
-TEST(MpiRender, AKilledRankEndsTheJobWithoutAFinalImage) {
+TEST(MpiRender, InterruptingTheJobWritesThePartialImageFromRankZero) {
   SKIP_WITHOUT_MPI();
+  ExpectInterruptWritesThePartialImage("rank0");
+}
+
+TEST(MpiRender, InterruptingACounterDispatchedJobWritesThePartialImage) {
+  SKIP_WITHOUT_MPI();
+  ExpectInterruptWritesThePartialImage("counter");
+}
+
+/// Kills rank 1 of a 2-rank render with `dispatch` a second in; rank 0 must end the job (with
+/// the counter, without waiting in the window's collective free for a rank that is gone).
+void ExpectAKilledRankEndsTheJob(const std::string& dispatch) {
   TempDir dir;
   const std::string scene = WriteSlowScene(dir);
   const std::string out = dir.File("out.exr");
   // Rank 1 renders in the background of its shell and is killed with SIGKILL a second in.
-  const std::string lanes = std::string("'") + LANES_BINARY + "' render " + scene + " -o " + out + " --spp 256 --quiet";
+  const std::string lanes = std::string("'") + LANES_BINARY + "' render " + scene + " -o " + out +
+                            " --spp 256 --quiet --tile-dispatch " + dispatch;
   const std::string script = "if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then " + lanes +
                              " & p=$!; sleep 1; kill -9 $p; wait $p; exit 137; else exec " + lanes + "; fi";
   const CommandResult r = RunShell(Mpirun(2) + "sh -c '" + script + "'");
@@ -192,6 +236,16 @@ TEST(MpiRender, AKilledRankEndsTheJobWithoutAFinalImage) {
   EXPECT_NE(r.output.find("rank 1 did not report back"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_FALSE(std::filesystem::exists(dir.File("out.png")));
+}
+
+TEST(MpiRender, AKilledRankEndsTheJobWithoutAFinalImage) {
+  SKIP_WITHOUT_MPI();
+  ExpectAKilledRankEndsTheJob("rank0");
+}
+
+TEST(MpiRender, AKilledRankEndsACounterDispatchedJob) {
+  SKIP_WITHOUT_MPI();
+  ExpectAKilledRankEndsTheJob("counter");
 }
 
 }  // namespace

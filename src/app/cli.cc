@@ -41,6 +41,7 @@ constexpr const char* kUsage =
     "usage:\n"
     "  lanes render SCENE.xml [-o OUT.exr] [--spp N] [--threads N] [--seed N] [--quiet]\n"
     "                         [--stats-json FILE] [--aov albedo,normal,depth]\n"
+    "                         [--tile-dispatch rank0|counter]   (under mpirun)\n"
     "  lanes SCENE.xml [--no-gui] [options as for render]   (Nori-style shorthand)\n"
     "  lanes bvh MESH.obj [--threads N] [--bvh-width 2|4|8|16] [--simd TARGET] [--json]\n"
     "  lanes rays MESH.obj --kind primary|shadow|diffuse [--width W] [--height H] [--seed N]\n"

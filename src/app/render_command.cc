@@ -76,6 +76,7 @@ struct RenderArgs {
   uint64_t seed = 0;
   bool quiet = false;
   AovRequest aovs;
+  TileDispatch tile_dispatch = TileDispatch::kRankZero;  // under MPI only; alone it changes nothing
 };
 
 RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
@@ -87,6 +88,12 @@ RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
     else if (a == "--threads") r.threads = int(ParseIntegerOption(a, TakeArgValue(args, i), 1, 4096));
     else if (a == "--seed") r.seed = ParseSeedOption(a, TakeArgValue(args, i));
     else if (a == "--stats-json") r.stats_json = TakeArgValue(args, i);
+    else if (a == "--tile-dispatch") {
+      const std::string v = TakeArgValue(args, i);
+      if (v == "rank0") r.tile_dispatch = TileDispatch::kRankZero;
+      else if (v == "counter") r.tile_dispatch = TileDispatch::kCounter;
+      else throw UsageError{"--tile-dispatch: '" + v + "' is neither rank0 nor counter"};
+    }
     else if (a == "--aov") {
       std::string error;
       if (!ParseAovList(TakeArgValue(args, i), &r.aovs, &error)) throw UsageError{"--aov: " + error};
@@ -156,7 +163,7 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
   options.cancel = &g_interrupted;
   options.aovs = args.aovs;
   options.progress = [&bar](double f) { bar.Update(f); };
-  RenderResult result = team.Render(scene, options, ActiveThreadCount());
+  RenderResult result = team.Render(scene, options, ActiveThreadCount(), args.tile_dispatch);
   if (!result.cancelled) bar.Finish();  // a cancelled bar stays where it stopped, not at 100%
   // The requested AOVs go into the EXR, the partial one included.
   std::vector<ImageLayer> layers;

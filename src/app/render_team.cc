@@ -21,6 +21,7 @@ namespace lanes {
 struct RenderTeam::Mpi {
   MpiWorld world;
   DistributedRender last;  // the last render's outcome, for the statistics
+  TileDispatch dispatch = TileDispatch::kRankZero;  // and how its tiles were handed out
 };
 #else
 struct RenderTeam::Mpi {};
@@ -100,9 +101,11 @@ void RenderTeam::Build(Scene& scene) {
   }
 }
 
-RenderResult RenderTeam::Render(const Scene& scene, const RenderOptions& options, int threads) {
+RenderResult RenderTeam::Render(const Scene& scene, const RenderOptions& options, int threads,
+                                TileDispatch dispatch) {
   if (!mpi_) return lanes::Render(scene, options);
-  mpi_->last = RenderOnRanks(scene, options, mpi_->world, threads);
+  mpi_->dispatch = dispatch;
+  mpi_->last = RenderOnRanks(scene, options, mpi_->world, threads, dispatch);
   DistributedRender& last = mpi_->last;
   if (last.end == DistributedRender::End::kFailed) {
     if (!is_root()) throw QuietExit{1};
@@ -120,6 +123,7 @@ void RenderTeam::AddStats(JsonObject* json) const {
   if (!mpi_) return;
   const std::vector<RankFigures>& ranks = mpi_->last.ranks;
   json->Add("ranks", mpi_->world.size());
+  json->Add("tile_dispatch", TileDispatchName(mpi_->dispatch));
   std::vector<JsonObject> per_rank;
   for (const RankFigures& f : ranks) {
     JsonObject o;
@@ -159,7 +163,7 @@ bool RenderTeam::is_root() const { return true; }
 const RankGroup& RenderTeam::ranks() const { return lone_; }
 void RenderTeam::Load(const std::function<void()>& load, const std::function<uint64_t()>&) { load(); }
 void RenderTeam::Build(Scene& scene) { scene.BuildAccel(lone_); }
-RenderResult RenderTeam::Render(const Scene& scene, const RenderOptions& options, int) {
+RenderResult RenderTeam::Render(const Scene& scene, const RenderOptions& options, int, TileDispatch) {
   return lanes::Render(scene, options);
 }
 void RenderTeam::AddStats(JsonObject*) const {}

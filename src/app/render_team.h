@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/rank_group.h"
+#include "distributed/tile_dispatch.h"
 #include "render/renderer.h"
 
 namespace lanes {
@@ -44,9 +45,12 @@ class RenderTeam {
   void Build(Scene& scene);
   /// Renders the frame. On rank 0 the result is the image (a partial one when cancelled);
   /// after a failure on any rank, rank 0 throws Error with the failing rank's message and the
-  /// others throw QuietExit{1}. On other ranks the result holds only counts.
-  RenderResult Render(const Scene& scene, const RenderOptions& options, int threads);
-  /// Under MPI: rank count, per-rank tiles, rays and busy time, and the load balance.
+  /// others throw QuietExit{1}. On other ranks the result holds only counts. `dispatch` says
+  /// how the ranks share out the tiles (the same on every rank); alone it changes nothing.
+  RenderResult Render(const Scene& scene, const RenderOptions& options, int threads,
+                      TileDispatch dispatch = TileDispatch::kRankZero);
+  /// Under MPI: rank count, the tile dispatch, per-rank tiles, rays and busy time, and the
+  /// load balance.
   void AddStats(JsonObject* json) const;
   /// Under MPI: "N ranks, load balance B"; empty alone.
   std::string Summary() const;

@@ -3,29 +3,20 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
-#include <deque>
 #include <functional>
+#include <memory>
 #include <thread>
 
 #include "core/timer.h"
+#include "distributed/message_tags.h"
+#include "distributed/render_threads.h"
 #include "distributed/tile_mailbox.h"
 #include "distributed/tile_message.h"
+#include "distributed/tile_source.h"
 #include "render/frame_render.h"
 
 namespace lanes {
 namespace {
-
-// Message tags on the world's private communicator.
-enum Tag : int {
-  kRequest = 1,      ///< rank -> 0: one more tile, please (no payload)
-  kGrant = 2,        ///< 0 -> rank: int32 tile index, or kNoMoreTiles / kAbortRender
-  kTile = 3,         ///< rank -> 0: a rendered tile (tile_message.h)
-  kInterrupted = 4,  ///< rank -> 0: it caught a signal; the job stops and writes what it has
-  kFailure = 5,      ///< rank -> 0: rendering failed there; the text of the error
-  kDone = 6,         ///< rank -> 0: its RankFigures; it sends nothing more
-};
-constexpr int32_t kNoMoreTiles = -1;
-constexpr int32_t kAbortRender = -2;
 
 // How long rank 0 waits for the others to report after an interrupt: mpirun sends SIGKILL a
 // second after the SIGTERM it forwards (Open MPI's odls_base_sigkill_timeout), and the partial
@@ -47,83 +38,6 @@ class IdleNap {
  private:
   static constexpr std::chrono::microseconds kShortest{25}, kLongest{800};
   std::chrono::microseconds nap_ = kShortest;
-};
-
-/// A rank's render threads: they take tiles from the mailbox until it closes.
-class RenderThreads {
- public:
-  RenderThreads(FrameRender& frame, TileMailbox& mailbox, int count, bool merge_here, const Timer& clock)
-      : figures_(count) {
-    for (int t = 0; t < count; ++t)
-      threads_.emplace_back([&frame, &mailbox, &clock, merge_here, t, this] { Loop(frame, mailbox, merge_here, clock, figures_[t]); });
-  }
-  ~RenderThreads() { Join(); }
-  void Join() {
-    for (std::thread& t : threads_)
-      if (t.joinable()) t.join();
-  }
-  /// Tiles merged into this rank's own film (rank 0), for the progress bar.
-  int merged() const { return merged_.load(); }
-  int complete_merged() const { return complete_merged_.load(); }
-  /// The rank's figures once joined.
-  RankFigures Sum(int rank) const {
-    RankFigures f;
-    f.rank = rank;
-    f.threads = int32_t(figures_.size());
-    for (const PerThread& t : figures_) {
-      f.tiles += t.tiles;
-      f.rays += t.rays;
-      f.busy_ms += t.busy_ms / double(figures_.size());
-      f.finish_ms = std::max(f.finish_ms, t.finish_ms);
-    }
-    return f;
-  }
-
- private:
-  struct PerThread {
-    int tiles = 0;
-    uint64_t rays = 0;
-    double busy_ms = 0, finish_ms = 0;
-  };
-
-  void Loop(FrameRender& frame, TileMailbox& mailbox, bool merge_here, const Timer& clock, PerThread& mine) {
-    for (int index; (index = mailbox.Take()) >= 0;) {
-      try {
-        const double start = clock.Milliseconds();
-        RenderedTile tile = frame.RenderTile(index);
-        const double end = clock.Milliseconds();
-        // A tile skipped after a cancel carries nothing worth sending or counting.
-        const bool rendered = tile.complete || tile.rays > 0;
-        if (rendered) {
-          ++mine.tiles;
-          mine.rays += tile.rays;
-          mine.busy_ms += end - start;
-          mine.finish_ms = end;
-        }
-        if (merge_here) {
-          const bool complete = tile.complete;
-          frame.Merge(index, std::move(tile));
-          if (rendered) ++merged_;
-          if (complete) ++complete_merged_;
-          mailbox.Done({});
-        } else {
-          std::vector<std::byte> bytes = rendered ? PackTile(index, tile) : std::vector<std::byte>{};
-          frame.Recycle(std::move(tile));
-          mailbox.Done(std::move(bytes));
-        }
-      } catch (const std::bad_alloc&) {
-        mailbox.Fail("out of memory");
-        mailbox.Done({});
-      } catch (const std::exception& e) {
-        mailbox.Fail(e.what());
-        mailbox.Done({});
-      }
-    }
-  }
-
-  std::vector<PerThread> figures_;
-  std::vector<std::thread> threads_;
-  std::atomic<int> merged_{0}, complete_merged_{0};
 };
 
 void SendBytes(const MpiWorld& world, const void* data, size_t size, int tag) {
@@ -151,35 +65,10 @@ bool ReceiveBytes(const MpiWorld& world, const MPI_Status& probed, const std::fu
   }
 }
 
-/// Grants rank 0 has sent and MPI may still be sending: each int must outlive its send, and
-/// rank 0 must never wait on a send to a rank that may be dead.
-class PendingGrants {
- public:
-  void Send(const MpiWorld& world, int32_t grant, int to) {
-    sends_.push_back({grant, MPI_REQUEST_NULL});
-    MPI_Isend(&sends_.back().grant, 1, MPI_INT32_T, to, kGrant, world.comm(), &sends_.back().request);
-  }
-  /// Forgets the sends that completed.
-  void Reap() {
-    while (!sends_.empty()) {
-      int done = 0;
-      MPI_Test(&sends_.front().request, &done, MPI_STATUS_IGNORE);
-      if (!done) break;
-      sends_.pop_front();
-    }
-  }
-
- private:
-  struct Send_ {
-    int32_t grant;
-    MPI_Request request;
-  };
-  std::deque<Send_> sends_;  // a deque: pushing keeps the earlier elements where they are
-};
-
 /// Tiles a rank keeps asked for or in hand: one per thread and two more, so a thread never
 /// waits for the round trip to rank 0 (nor for a napping MPI thread), yet the frame's last
-/// tiles still go to whoever is free.
+/// tiles still go to whoever is free. The same for either tile source, so that they differ
+/// only in how a tile is handed out.
 int TilesToHold(int threads) { return threads + 2; }
 
 bool Interrupted(const RenderOptions& options) {
@@ -188,57 +77,49 @@ bool Interrupted(const RenderOptions& options) {
 
 /// Every rank but 0: ask for tiles, render them, send them, report.
 DistributedRender RenderAsWorker(const Scene& scene, const RenderOptions& given, const MpiWorld& world,
-                                 int threads) {
+                                 int threads, TileDispatch dispatch) {
   std::atomic<bool> stop{false};
   RenderOptions options = given;
   options.cancel = &stop;
   options.progress = nullptr;
   Timer clock;
   FrameRender frame(scene, options);
+  const std::unique_ptr<TileSource> tiles = MakeTileSource(dispatch, world, frame.tile_count());
   TileMailbox mailbox;
   RenderThreads pool(frame, mailbox, threads, /*merge_here=*/false, clock);
   DistributedRender out;
-  int asked = 0;
   IdleNap nap;
-  bool no_more = false, told_interrupt = false, told_failure = false, aborted = false;
+  bool told_interrupt = false, told_failure = false, aborted = false;
   while (true) {
     bool busy = false;
     if (Interrupted(given) && !told_interrupt) {
-      stop = true, told_interrupt = true, no_more = true, busy = true;
-      MPI_Send(nullptr, 0, MPI_BYTE, 0, kInterrupted, world.comm());
+      stop = true, told_interrupt = true, busy = true;
+      tiles->Stop(/*abort=*/false);
+      MPI_Send(nullptr, 0, MPI_BYTE, 0, kInterruptedTag, world.comm());
     }
     const std::string failure = mailbox.failure();
     if (!failure.empty() && !told_failure) {
-      stop = true, told_failure = true, no_more = true, busy = true;
-      SendBytes(world, failure.data(), failure.size(), kFailure);
+      stop = true, told_failure = true, busy = true;
+      tiles->Stop(/*abort=*/false);
+      SendBytes(world, failure.data(), failure.size(), kFailureTag);
     }
-    for (; !no_more && mailbox.held() + asked < TilesToHold(threads); ++asked, busy = true)
-      MPI_Send(nullptr, 0, MPI_BYTE, 0, kRequest, world.comm());
-    for (int flag = 1; asked > 0;) {
-      MPI_Iprobe(0, kGrant, world.comm(), &flag, MPI_STATUS_IGNORE);
-      if (!flag) break;
-      int32_t grant = 0;
-      MPI_Recv(&grant, 1, MPI_INT32_T, 0, kGrant, world.comm(), MPI_STATUS_IGNORE);
-      --asked, busy = true;
-      if (grant >= 0 && !no_more) mailbox.Give(grant);
-      else if (grant >= 0) {}  // granted before we stopped asking: rank 0 no longer counts on it
-      else no_more = true;
-      if (grant == kAbortRender) stop = true, aborted = true;
-    }
+    if (tiles->Refill(mailbox, TilesToHold(threads))) busy = true;
+    if (tiles->Aborted() && !aborted) stop = true, aborted = true;
     for (const std::vector<std::byte>& bytes : mailbox.TakeOutgoing()) {
-      SendBytes(world, bytes.data(), bytes.size(), kTile);
+      SendBytes(world, bytes.data(), bytes.size(), kTileTag);
       busy = true;
     }
-    if (no_more && asked == 0 && mailbox.idle()) break;
+    if (tiles->Ended() && mailbox.idle()) break;
     if (busy) nap.Reset();
     else nap.Take();
   }
   mailbox.Close();
   pool.Join();
-  for (const std::vector<std::byte>& bytes : mailbox.TakeOutgoing()) SendBytes(world, bytes.data(), bytes.size(), kTile);
+  for (const std::vector<std::byte>& bytes : mailbox.TakeOutgoing()) SendBytes(world, bytes.data(), bytes.size(), kTileTag);
   RankFigures mine = pool.Sum(world.rank());
   mine.interrupted = told_interrupt ? 1 : 0;
-  MPI_Send(&mine, int(sizeof mine), MPI_BYTE, 0, kDone, world.comm());
+  MPI_Send(&mine, int(sizeof mine), MPI_BYTE, 0, kDoneTag, world.comm());
+  tiles->Finish(/*everyone_reported=*/true);
   out.end = (told_failure || aborted) ? DistributedRender::End::kFailed
             : told_interrupt            ? DistributedRender::End::kInterrupted
                                         : DistributedRender::End::kComplete;
@@ -248,7 +129,8 @@ DistributedRender RenderAsWorker(const Scene& scene, const RenderOptions& given,
 }
 
 /// Rank 0: hand out tiles, render its own share, merge everything, collect the figures.
-DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, const MpiWorld& world, int threads) {
+DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, const MpiWorld& world, int threads,
+                               TileDispatch dispatch) {
   enum class Stop { kNo, kInterrupt, kFailure };
   std::atomic<bool> cancel{false};
   RenderOptions options = given;
@@ -257,23 +139,24 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
   Timer clock;
   FrameRender frame(scene, options);
   const int tile_count = frame.tile_count();
+  const std::unique_ptr<TileSource> tiles = MakeTileSource(dispatch, world, tile_count);
   TileMailbox mailbox;
   RenderThreads pool(frame, mailbox, threads, /*merge_here=*/true, clock);
   DistributedRender out;
   std::vector<bool> reported(world.size(), false);
   reported[0] = true;
-  int remote_merged = 0, remote_complete = 0, next = 0, silent = world.size() - 1;
+  int remote_merged = 0, remote_complete = 0, silent = world.size() - 1;
   Stop stop = Stop::kNo;
   double deadline = 0;
   auto stop_now = [&](Stop why, const std::string& message) {
     if (stop == Stop::kFailure || (stop == Stop::kInterrupt && why == Stop::kInterrupt)) return;
     stop = why;
     cancel = true;
+    tiles->Stop(/*abort=*/why == Stop::kFailure);
     deadline = clock.Milliseconds() + (why == Stop::kFailure ? kFailureGraceMs : kInterruptGraceMs);
     if (!message.empty()) out.message = message;
   };
   double last_progress = -1;
-  PendingGrants grants;
   IdleNap nap;
   // A message is waited for in full unless the job is stopping and its deadline has passed.
   const std::function<bool()> give_up = [&] {
@@ -281,13 +164,11 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
     return stop != Stop::kNo && clock.Milliseconds() > deadline;
   };
   while (true) {
-    grants.Reap();
     bool busy = false;
     if (Interrupted(given)) stop_now(Stop::kInterrupt, "");
     const std::string failure = mailbox.failure();
     if (!failure.empty()) stop_now(Stop::kFailure, "rank 0: " + failure);
-    for (; stop == Stop::kNo && next < tile_count && mailbox.held() < TilesToHold(threads); ++next, busy = true)
-      mailbox.Give(next);
+    if (tiles->Refill(mailbox, TilesToHold(threads))) busy = true;
     for (int flag = 1;;) {
       MPI_Status status;
       MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, world.comm(), &flag, &status);
@@ -297,19 +178,16 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
       std::vector<std::byte> bytes;
       const double receive_start = clock.Milliseconds();
       if (!ReceiveBytes(world, status, give_up, &bytes)) break;
-      if (status.MPI_TAG == kTile) {
+      if (status.MPI_TAG == kTileTag) {
         out.gather_ms += clock.Milliseconds() - receive_start;
         out.gathered_bytes += bytes.size();
         ++out.gathered_tiles;
       }
       switch (status.MPI_TAG) {
-        case kRequest: {
-          int32_t grant = stop == Stop::kFailure ? kAbortRender : kNoMoreTiles;
-          if (stop == Stop::kNo && next < tile_count) grant = next++;
-          grants.Send(world, grant, from);
+        case kRequestTag:
+          tiles->Answer(from);
           break;
-        }
-        case kTile: {
+        case kTileTag: {
           int index = -1;
           try {
             RenderedTile tile = UnpackTile(bytes, frame, &index);
@@ -321,14 +199,14 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
           }
           break;
         }
-        case kInterrupted:
+        case kInterruptedTag:
           stop_now(Stop::kInterrupt, "");
           break;
-        case kFailure:
+        case kFailureTag:
           stop_now(Stop::kFailure, "rank " + std::to_string(from) + ": " +
                                        std::string(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
           break;
-        case kDone:
+        case kDoneTag:
           if (!reported[from] && bytes.size() == sizeof(RankFigures)) {
             RankFigures figures;
             std::memcpy(&figures, bytes.data(), sizeof figures);
@@ -346,14 +224,14 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
       given.progress(fraction);
       last_progress = fraction;
     }
-    const bool all_given = next == tile_count || stop != Stop::kNo;
-    if (all_given && silent == 0 && mailbox.idle()) break;
+    if (tiles->Ended() && silent == 0 && mailbox.idle()) break;
     if (stop != Stop::kNo && clock.Milliseconds() > deadline && mailbox.idle()) break;
     if (busy) nap.Reset();
     else nap.Take();
   }
   mailbox.Close();
   pool.Join();
+  tiles->Finish(/*everyone_reported=*/silent == 0);
   RankFigures mine = pool.Sum(0);
   mine.interrupted = Interrupted(given) ? 1 : 0;
   out.ranks.insert(out.ranks.begin(), mine);
@@ -380,10 +258,10 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
 }  // namespace
 
 DistributedRender RenderOnRanks(const Scene& scene, const RenderOptions& options, const MpiWorld& world,
-                                int threads) {
+                                int threads, TileDispatch dispatch) {
   threads = std::max(threads, 1);
-  return world.rank() == 0 ? RenderAsRoot(scene, options, world, threads)
-                           : RenderAsWorker(scene, options, world, threads);
+  return world.rank() == 0 ? RenderAsRoot(scene, options, world, threads, dispatch)
+                           : RenderAsWorker(scene, options, world, threads, dispatch);
 }
 
 }  // namespace lanes

@@ -1,6 +1,7 @@
 #pragma once
-// One frame rendered by every rank of an MPI job. Rank 0 hands out tiles one at a time as
-// ranks ask (so a slow or busy node renders fewer of them), renders its own share, and merges
+// One frame rendered by every rank of an MPI job. Tiles are handed out one at a time as ranks
+// ask (by rank 0 or from a shared counter, tile_source.h; so a slow or busy node renders fewer
+// of them); rank 0 renders its own share, and merges
 // every tile into its film in grid order: the image is bit for bit the single-process one,
 // whatever the number of ranks and threads. See docs/distributed.md for the protocol, its
 // costs and how it ends on an interrupt or a failure.
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "distributed/mpi_world.h"
+#include "distributed/tile_dispatch.h"
 #include "render/renderer.h"
 
 namespace lanes {
@@ -49,8 +51,9 @@ struct DistributedRender {
 
 /// Renders on every rank (a collective: all ranks call it with the same scene and options).
 /// `options.cancel` is this rank's interrupt flag; options.progress is called on rank 0 with
-/// the fraction of the frame's tiles merged. `threads` is this rank's render thread count.
+/// the fraction of the frame's tiles merged. `threads` is this rank's render thread count;
+/// `dispatch` how the tiles are handed out (the same on every rank).
 DistributedRender RenderOnRanks(const Scene& scene, const RenderOptions& options, const MpiWorld& world,
-                                int threads);
+                                int threads, TileDispatch dispatch = TileDispatch::kRankZero);
 
 }  // namespace lanes
