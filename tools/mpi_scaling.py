@@ -4,8 +4,9 @@
 Usage: tools/mpi_scaling.py [--build DIR] [--shared DIR] [--runs N]
 
 Renders the bundled Cornell box (path tracer) and, when ../shared/scenes is there, the
-dragon-normals yardstick as 1 process x 2 threads, 2 ranks x 1 thread and 2 ranks x 2 threads,
-alternating the configurations run by run, and prints the Markdown section that
+dragon-normals yardstick as 1 process x 2 threads, 2 ranks x 1 thread and 2 ranks x 2 threads
+(the last with both tile dispatches, rank 0's messages and the shared MPI counter), alternating
+the configurations run by run, and prints the Markdown section that
 tools/perf_report.py puts in docs/performance.md: wall-clock times (mpirun, load, build,
 render, gather and writing included), efficiency against one process, the load balance, and the
 model of docs/distributed.md against what was measured. Each configuration's image is checked
@@ -27,14 +28,18 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # Open MPI refuses to run as root (as CI and containers do) unless told twice.
 MPI_ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 
-# (label, ranks, threads per rank, extra mpirun arguments)
+# (label, ranks, threads per rank, extra mpirun arguments, extra lanes arguments)
+UNBOUND = ["--oversubscribe", "--bind-to", "none"]
 CONFIGS = [
-    ("1 process x 2 threads", 1, 2, []),
-    ("1 process x 1 thread", 1, 1, []),
-    ("2 ranks x 1 thread", 2, 1, []),
+    ("1 process x 2 threads", 1, 2, [], []),
+    ("1 process x 1 thread", 1, 1, [], []),
+    ("2 ranks x 1 thread", 2, 1, [], []),
     # Unbound, so that each rank's two threads may use both cores (mpirun binds a rank to one
     # core by default when there are as many ranks as cores).
-    ("2 ranks x 2 threads", 2, 2, ["--oversubscribe", "--bind-to", "none"]),
+    ("2 ranks x 2 threads", 2, 2, UNBOUND, []),
+    # Where rank 0's MPI thread competes with its render threads for the cores, a rank that
+    # takes its tiles from the shared counter does not wait for that thread to answer.
+    ("2 ranks x 2 threads, counter", 2, 2, UNBOUND, ["--tile-dispatch", "counter"]),
 ]
 
 
@@ -48,10 +53,10 @@ def run(cmd, env=None):
     return p.stdout, seconds
 
 
-def render_command(lanes, mpirun, scene, ranks, threads, extra, out_dir, tag):
+def render_command(lanes, mpirun, scene, ranks, threads, extra, lanes_extra, out_dir, tag):
     out = os.path.join(out_dir, tag + ".exr")
     stats = os.path.join(out_dir, tag + ".json")
-    cmd = [lanes, "render", scene, "--threads", str(threads), "-o", out, "--quiet", "--stats-json", stats]
+    cmd = [lanes, "render", scene, "--threads", str(threads), "-o", out, "--quiet", "--stats-json", stats] + lanes_extra
     if ranks > 1:
         cmd = [mpirun, "-np", str(ranks)] + extra + cmd
     return cmd, out, stats
@@ -73,9 +78,9 @@ def measure(lanes, mpirun, scene, runs, out_dir):
     results = {label: {"wall": [], "stats": [], "cmd": None} for label, *_ in CONFIGS}
     reference = None
     for r in range(runs):
-        for label, ranks, threads, extra in CONFIGS:
-            tag = f"{label.replace(' ', '_')}_{r}"
-            cmd, out, stats = render_command(lanes, mpirun, scene, ranks, threads, extra, out_dir, tag)
+        for label, ranks, threads, extra, lanes_extra in CONFIGS:
+            tag = f"{label.replace(' ', '_').replace(',', '')}_{r}"
+            cmd, out, stats = render_command(lanes, mpirun, scene, ranks, threads, extra, lanes_extra, out_dir, tag)
             print("mpi-scaling: " + shown(cmd), file=sys.stderr, flush=True)
             _, seconds = run(cmd, env=MPI_ENV)
             with open(out, "rb") as f:
@@ -107,7 +112,7 @@ def scene_section(name, scene, results, point_to_point, startup_ms):
     """Markdown rows for one scene, and the model check's rows."""
     base = median(results["1 process x 2 threads"]["wall"])
     rows = []
-    for label, ranks, threads, _ in CONFIGS:
+    for label, ranks, threads, _, _ in CONFIGS:
         r = results[label]
         s = r["stats"]
         wall = median(r["wall"])
@@ -162,7 +167,8 @@ def scaling_section(build, shared, runs):
           f"{runs} time(s), alternating; medians. Wall is the whole command as a user runs it (mpirun and MPI "
           "start-up, every rank loading and building, rendering, gathering the tiles at rank 0, writing). "
           "Efficiency is the 1-process, 2-thread wall over the configuration's (both use the machine's 2 cores; "
-          "2 ranks x 2 threads oversubscribe them). Every configuration's EXR was checked to be the "
+          "2 ranks x 2 threads oversubscribe them). The counter row takes tiles from the shared MPI counter "
+          "(`--tile-dispatch counter`) instead of asking rank 0 for each. Every configuration's EXR was checked to be the "
           "single-process one byte for byte. The command of a 2-rank run, e.g.: ", ""]
     rows, checks, summary = [], [], []
     try:

@@ -1,9 +1,12 @@
 #pragma once
 // A shared tile counter in an MPI window on rank 0: every rank, rank 0's own MPI thread
 // included, takes the next tile with an atomic fetch-and-add (MPI_Fetch_and_op, passive
-// target), so no rank's tile waits for rank 0's MPI thread to answer. Rank 0 ends the handing
-// out early (an interrupt, a failure) by pushing the counter past the frame's last tile or
-// past an abort mark; the others see it on their next fetch.
+// target). Where the transport does the atomic itself (Open MPI's osc/sm on one node, RDMA
+// networks through osc/rdma or osc/ucx) no rank's tile waits for rank 0's MPI thread; over
+// plain TCP Open MPI 4.1 falls back to osc/pt2pt, which is served when rank 0 next enters MPI,
+// as a request is. Rank 0 ends the handing out early (an interrupt, a failure) by pushing the
+// counter past the frame's last tile or past an abort mark; the others see it on their next
+// fetch.
 
 #include <cstdint>
 
