@@ -42,6 +42,8 @@ constexpr const char* kUsage =
     "  lanes render SCENE.xml [-o OUT.exr] [--spp N] [--threads N] [--seed N] [--quiet]\n"
     "                         [--stats-json FILE] [--aov albedo,normal,depth]\n"
     "                         [--crop X0,Y0,X1,Y1]   (pixels [X0,X1) x [Y0,Y1): X1, Y1 exclusive)\n"
+    "                         [--tile-dispatch rank0|counter]   (under mpirun)\n"
+    "  mpirun -np N lanes render SCENE.xml [options as for render]   (one frame across N ranks)\n"
     "  lanes merge OUT.exr PART.exr... [--quiet]   (crops of one render into OUT.exr, OUT.png)\n"
     "  lanes SCENE.xml [--no-gui] [options as for render]   (Nori-style shorthand)\n"
     "  lanes bvh MESH.obj [--threads N] [--bvh-width 2|4|8|16] [--simd TARGET] [--json]\n"
