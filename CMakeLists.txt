@@ -148,6 +148,7 @@ list(FILTER bench_srcs EXCLUDE REGEX "mpi_pingpong\\.cc$")
 if(MPI_CXX_FOUND)
   add_executable(lanes_mpi_pingpong bench/mpi_pingpong.cc)
   target_link_libraries(lanes_mpi_pingpong PRIVATE MPI::MPI_CXX)
+  target_include_directories(lanes_mpi_pingpong PRIVATE ${CMAKE_SOURCE_DIR}/src)
 endif()
 # The benchmark binary is a timing tool: a sanitizer build skips it (its checks run in the
 # test suite as BenchChecks anyway).

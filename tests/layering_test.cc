@@ -48,6 +48,7 @@ const std::map<std::string, std::set<std::string>>& Allowed() {
     a["app"] = a["harness"];
     a["app"].insert({"harness", "distributed"});
     for (const char* top : {"bench", "fuzz"}) a[top] = a["harness"], a[top].insert("harness");
+    a["bench"].insert("distributed");  // the MPI ping-pong starts MPI as lanes does
     a["tests"] = a["app"];
     a["tests"].insert({"app", "fuzz"});
     a["scenes"] = {"core"};

@@ -104,9 +104,11 @@ def median(values):
 
 
 def pingpong(pingpong_exe, mpirun, tile_bytes):
-    out, seconds = run([mpirun, "-np", "2", pingpong_exe, "0", str(tile_bytes)], env=MPI_ENV)
+    """The time rank 0 spends receiving one tile-sized message that comes as tiles come, while
+    each rank's core is busy as a 1-thread rank's is (a thread reading memory beside it)."""
+    out, seconds = run([mpirun, "-np", "2", pingpong_exe, "--busy", "1", str(tile_bytes)], env=MPI_ENV)
     j = json.loads(out.strip().splitlines()[-1])
-    return j["latency_us"], j["sizes"][-1]["one_way_us"], seconds * 1000
+    return j["latency_us"], j["sizes"][-1]["receive_us"], seconds * 1000
 
 
 def scene_section(name, scene, results, point_to_point, startup_ms):
@@ -142,7 +144,7 @@ def scene_section(name, scene, results, point_to_point, startup_ms):
     width, height = one["stats"][0]["width"], one["stats"][0]["height"]
     inputs = (render1, load1, build1, startup_ms, process, tile_bytes, scene_bytes, 2)
     check = [
-        (name, "one tile to rank 0", f"{tile_us:.1f} µs ({tile_bytes:.0f} B, ping-pong)", f"{measured_tile_us:.1f} µs"),
+        (name, "one tile to rank 0", f"{tile_us:.1f} µs ({tile_bytes:.0f} B)", f"{measured_tile_us:.1f} µs"),
         (name, "frame gather at rank 0", f"{model_gather:.2f} ms ({tiles:.0f} tiles)", f"{measured_gather:.2f} ms"),
         (name, "whole command, 2 ranks x 1 thread",
          f"{model_wall:.0f} ms = {startup_ms:.0f} start + {process:.0f} process + {load1:.0f} load + "
@@ -234,8 +236,9 @@ def scaling_section(build, shared, runs):
                "|---|---|---|---|---|---|---|---|"] + rows + [""]
         md += ["### The model against loopback", "",
                "docs/distributed.md's terms for 2 ranks x 1 thread, computed from the single-thread one-process "
-               "run, `mpirun -np 2 build/lanes_mpi_pingpong 0 BYTES` (point-to-point time of a tile-sized message) "
-               f"and the start-up of an MPI job that does nothing ({startup_ms:.0f} ms), beside what the render "
+               "run, `mpirun -np 2 build/lanes_mpi_pingpong --busy 1 BYTES` (the time rank 0 spends receiving a "
+               "tile-sized message that comes as tiles come, each rank's core shared with a thread reading memory "
+               "as a render thread does) and the start-up of an MPI job that does nothing ({startup_ms:.0f} ms), beside what the render "
                "measured (rank 0's time receiving tiles, in --stats-json).", "",
                "| scene | term | model | measured |", "|---|---|---|---|"]
         md += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in checks] + [""]

@@ -51,17 +51,17 @@ bool ReceiveBytes(const MpiWorld& world, const MPI_Status& probed, const std::fu
                   std::vector<std::byte>* bytes) {
   int count = 0;
   MPI_Get_count(&probed, MPI_BYTE, &count);
-  bytes->assign(size_t(std::max(count, 0)), std::byte(0));
+  bytes->resize(size_t(std::max(count, 0)));  // one buffer for every message: no fresh pages per tile
   MPI_Request request;
   MPI_Irecv(bytes->data(), count, MPI_BYTE, probed.MPI_SOURCE, probed.MPI_TAG, world.comm(), &request);
-  // A tile arrives in microseconds once matched: poll hard at first, then nap so that a slow
-  // sender costs the render threads nothing.
+  // A tile arrives in microseconds once matched: spin on it at first (a yield would hand the
+  // core to a render thread for a whole time slice), then nap so that a slow sender costs the
+  // render threads nothing.
   for (int done = 0, polls = 0;; ++polls) {
     MPI_Test(&request, &done, MPI_STATUS_IGNORE);
     if (done) return true;
     if (give_up()) return false;
-    if (polls < 1000) std::this_thread::yield();
-    else std::this_thread::sleep_for(std::chrono::microseconds(100));
+    if (polls >= 2000) std::this_thread::sleep_for(std::chrono::microseconds(100));
   }
 }
 
@@ -158,6 +158,7 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
   };
   double last_progress = -1;
   IdleNap nap;
+  std::vector<std::byte> bytes;  // every message's, reused
   // A message is waited for in full unless the job is stopping and its deadline has passed.
   const std::function<bool()> give_up = [&] {
     if (Interrupted(given)) stop_now(Stop::kInterrupt, "");
@@ -175,7 +176,6 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
       if (!flag) break;
       busy = true;
       const int from = status.MPI_SOURCE;
-      std::vector<std::byte> bytes;
       const double receive_start = clock.Milliseconds();
       if (!ReceiveBytes(world, status, give_up, &bytes)) break;
       if (status.MPI_TAG == kTileTag) {

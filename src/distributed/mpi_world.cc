@@ -5,10 +5,12 @@
 #include <string>
 
 #include "core/error.h"
+#include "distributed/mpi_environment.h"
 
 namespace lanes {
 
 MpiWorld::MpiWorld() {
+  PreferSharedMemoryOnOneNode();
   int provided = MPI_THREAD_SINGLE;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   if (provided < MPI_THREAD_FUNNELED) {
