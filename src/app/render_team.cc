@@ -29,6 +29,7 @@ struct RenderTeam::Mpi {};
 
 namespace {
 
+#if LANES_HAVE_MPI
 /// The message of the exception in flight (inside a catch block).
 std::string CurrentErrorMessage() {
   try {
@@ -42,7 +43,6 @@ std::string CurrentErrorMessage() {
   }
 }
 
-#if LANES_HAVE_MPI
 /// The slowest rank's busy time over the mean: 1 when the work was shared evenly.
 double LoadBalance(const std::vector<RankFigures>& ranks) {
   double sum = 0, max = 0;
