@@ -238,7 +238,7 @@ def scaling_section(build, shared, runs):
                "docs/distributed.md's terms for 2 ranks x 1 thread, computed from the single-thread one-process "
                "run, `mpirun -np 2 build/lanes_mpi_pingpong --busy 1 BYTES` (the time rank 0 spends receiving a "
                "tile-sized message that comes as tiles come, each rank's core shared with a thread reading memory "
-               "as a render thread does) and the start-up of an MPI job that does nothing ({startup_ms:.0f} ms), beside what the render "
+               f"as a render thread does) and the start-up of an MPI job that does nothing ({startup_ms:.0f} ms), beside what the render "
                "measured (rank 0's time receiving tiles, in --stats-json).", "",
                "| scene | term | model | measured |", "|---|---|---|---|"]
         md += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in checks] + [""]
