@@ -130,6 +130,14 @@ int RunLanes(int argc, char** argv) {
     for (const std::string& a : args)
       if (a.size() > 4 && a.compare(a.size() - 4, 4, ".xml") == 0) return RunRenderCommand(args);
     throw UsageError{"unknown command '" + command + "'"};
+  } catch (...) {
+    return ReportCurrentError();
+  }
+}
+
+int ReportCurrentError() {
+  try {
+    throw;
   } catch (const QuietExit& e) {
     return e.status;  // an MPI rank whose failure rank 0 reports
   } catch (const UsageError& e) {

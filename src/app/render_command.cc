@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "app/arguments.h"
+#include "app/cli.h"
 #include "app/commands.h"
 #include "app/json_writer.h"
 #include "app/progress_bar.h"
@@ -128,10 +129,8 @@ void WriteTextFile(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-int RunRenderCommand(const std::vector<std::string>& argv_rest) {
-  const RenderArgs args = ParseRenderArgs(argv_rest);
-  // Under mpirun: every rank loads and renders, rank 0 alone prints and writes.
-  RenderTeam team;
+/// Load, build, render, write: the command's steps, on this process alone or as one rank.
+int RenderSteps(RenderTeam& team, const RenderArgs& args) {
   if (args.quiet || !team.is_root()) SetWarningsEnabled(false);
   g_announce_interrupt = team.is_root();
   auto thread_limit = LimitThreadCount(args.threads);
@@ -197,7 +196,7 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
     } catch (const Error& e) {
       // Still an interruption (130), not bad input: say why the partial image is missing.
       std::fprintf(stderr, "lanes: interrupted; the partial image could not be written: %s\n", e.what());
-      return team.Finish(130);
+      return 130;
     }
     const std::string note = team.StopNote();
     std::fprintf(stderr,
@@ -205,7 +204,7 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
                  "(unrendered tiles are black); %s was not written%s%s\n",
                  result.complete_tiles, result.tiles, partial_exr.c_str(), partial_png.c_str(),
                  exr_path.c_str(), note.empty() ? "" : "; ", note.c_str());
-    return team.Finish(130);
+    return 130;
   }
 
   RgbImage image{result.window.width(), result.window.height(), std::move(result.rgb)};
@@ -249,7 +248,29 @@ int RunRenderCommand(const std::vector<std::string>& argv_rest) {
     if (team.distributed()) std::printf("ranks    %s\n", team.Summary().c_str());
     std::printf("output   %s, %s\n", exr_path.c_str(), png_path.c_str());
   }
-  return team.Finish(0);
+  return 0;
+}
+
+int RunRenderCommand(const std::vector<std::string>& argv_rest) {
+  const RenderArgs args = ParseRenderArgs(argv_rest);
+  // Under mpirun: every rank loads and renders, rank 0 alone prints and writes.
+  RenderTeam team;
+  if (!team.distributed()) return RenderSteps(team, args);
+  // Every rank ends together, once rank 0 has written its outputs or said what went wrong: a
+  // rank that exits first with a non-zero status makes mpirun abort the job, which can kill
+  // rank 0 mid-write or lose its message.
+  int status = 0;
+  try {
+    status = RenderSteps(team, args);
+  } catch (const UsageError&) {
+    // Every rank sees the same mistake in the options; rank 0 says it once.
+    status = team.is_root() ? ReportCurrentError() : 2;
+  } catch (...) {
+    status = ReportCurrentError();  // a QuietExit prints nothing: rank 0 reports for that rank
+  }
+  std::fflush(stderr);
+  std::fflush(stdout);
+  return team.EndTogether(status);
 }
 
 }  // namespace lanes

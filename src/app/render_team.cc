@@ -152,8 +152,10 @@ std::string RenderTeam::Summary() const {
 
 std::string RenderTeam::StopNote() const { return mpi_ ? mpi_->last.message : ""; }
 
-int RenderTeam::Finish(int status) {
-  if (mpi_ && is_root() && !mpi_->last.all_reported) mpi_->world.Abort(status);
+int RenderTeam::EndTogether(int status) {
+  if (!mpi_) return status;
+  if (is_root() && !mpi_->last.all_reported) mpi_->world.Abort(status);
+  MPI_Barrier(mpi_->world.comm());
   return status;
 }
 
@@ -169,7 +171,7 @@ RenderResult RenderTeam::Render(const Scene& scene, const RenderOptions& options
 void RenderTeam::AddStats(JsonObject*) const {}
 std::string RenderTeam::Summary() const { return ""; }
 std::string RenderTeam::StopNote() const { return ""; }
-int RenderTeam::Finish(int status) { return status; }
+int RenderTeam::EndTogether(int status) { return status; }
 
 #endif
 

@@ -56,9 +56,11 @@ class RenderTeam {
   std::string Summary() const;
   /// Why the render stopped early beyond this process (ranks that did not report), or empty.
   std::string StopNote() const;
-  /// Ends the command with `status`: on rank 0 after it wrote its outputs. When a rank never
-  /// reported back, the job is ended here on every rank (it could wait for ever otherwise).
-  int Finish(int status);
+  /// Under MPI, where every rank's command ends: waits until every rank got here (so none
+  /// exits before rank 0 has written and reported), then returns `status`. When a rank never
+  /// reported back from the render, rank 0 ends the job here instead (MPI_Abort with `status`):
+  /// the silent rank might never arrive.
+  int EndTogether(int status);
 
  private:
   struct Mpi;
