@@ -143,14 +143,8 @@ int ReportCurrentError() {
   } catch (const UsageError& e) {
     std::fprintf(stderr, "lanes: %s\n%s", e.message.c_str(), kUsage);
     return 2;
-  } catch (const Error& e) {
-    std::fprintf(stderr, "lanes: error: %s\n", e.what());
-    return 1;
-  } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "lanes: error: out of memory\n");
-    return 1;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "lanes: error: %s\n", e.what());
+  } catch (...) {
+    std::fprintf(stderr, "lanes: error: %s\n", CurrentErrorMessage().c_str());
     return 1;
   }
 }

@@ -127,8 +127,6 @@ void WriteTextFile(const std::string& path, const std::string& text) {
   WriteFileAtomically(path, [&](std::ostream& out) { return bool(out << text << "\n"); });
 }
 
-}  // namespace
-
 /// Load, build, render, write: the command's steps, on this process alone or as one rank.
 int RenderSteps(RenderTeam& team, const RenderArgs& args) {
   if (args.quiet || !team.is_root()) SetWarningsEnabled(false);
@@ -151,15 +149,8 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
     if (!team.is_root()) return 0;
     return RunStatisticalTest(*root, args.scene, args.seed, args.quiet) == 0 ? 0 : 1;
   }
-  // The frame's size is known only now. Every rank sees the same mistake; rank 0 reports it.
-  if (!args.crop.empty()) {
-    try {
-      CheckCropInFrame("--crop", args.crop, scene.camera.width(), scene.camera.height());
-    } catch (const UsageError&) {
-      if (!team.is_root()) throw QuietExit{2};
-      throw;
-    }
-  }
+  // The frame's size is known only now.
+  if (!args.crop.empty()) CheckCropInFrame("--crop", args.crop, scene.camera.width(), scene.camera.height());
   const double load_ms = load_timer.Milliseconds();
   uint64_t dropped = 0;
   for (const MeshSoA& m : scene.meshes) dropped += m.dropped_degenerate;
@@ -250,6 +241,8 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
   }
   return 0;
 }
+
+}  // namespace
 
 int RunRenderCommand(const std::vector<std::string>& argv_rest) {
   const RenderArgs args = ParseRenderArgs(argv_rest);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <new>
 
 #include "app/json_writer.h"
 #include "app/mpi_launch.h"
@@ -30,19 +29,6 @@ struct RenderTeam::Mpi {};
 namespace {
 
 #if LANES_HAVE_MPI
-/// The message of the exception in flight (inside a catch block).
-std::string CurrentErrorMessage() {
-  try {
-    throw;
-  } catch (const std::bad_alloc&) {
-    return "out of memory";
-  } catch (const std::exception& e) {
-    return e.what();
-  } catch (...) {
-    return "unknown error";
-  }
-}
-
 /// The slowest rank's busy time over the mean: 1 when the work was shared evenly.
 double LoadBalance(const std::vector<RankFigures>& ranks) {
   double sum = 0, max = 0;
@@ -108,11 +94,8 @@ RenderResult RenderTeam::Render(const Scene& scene, const RenderOptions& options
   mpi_->last = RenderOnRanks(scene, options, mpi_->world, threads, dispatch);
   DistributedRender& last = mpi_->last;
   if (last.end == DistributedRender::End::kFailed) {
+    // Rank 0 reports; EndTogether then ends the job, with MPI_Abort if a rank went silent.
     if (!is_root()) throw QuietExit{1};
-    if (!last.all_reported) {
-      std::fprintf(stderr, "lanes: error: %s\n", last.message.c_str());
-      mpi_->world.Abort(1);
-    }
     throw Error(last.message);
   }
   if (!is_root()) throw QuietExit{last.end == DistributedRender::End::kInterrupted ? 130 : 0};

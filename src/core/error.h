@@ -4,6 +4,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <new>
 #include <stdexcept>
 #include <string>
 
@@ -31,6 +33,20 @@ class Error : public std::runtime_error {
   Error(const SourceLocation& where, const std::string& message)
       : std::runtime_error(where.ToString() + ": " + message) {}
 };
+
+/// Inside a catch block: the message of the exception in flight, as lanes reports it ("out of
+/// memory" for std::bad_alloc, whose what() says nothing a user can act on).
+inline std::string CurrentErrorMessage() {
+  try {
+    throw;
+  } catch (const std::bad_alloc&) {
+    return "out of memory";
+  } catch (const std::exception& e) {
+    return e.what();
+  } catch (...) {
+    return "unknown error";
+  }
+}
 
 }  // namespace lanes
 
