@@ -71,6 +71,15 @@ bool ReceiveBytes(const MpiWorld& world, const MPI_Status& probed, const std::fu
 /// only in how a tile is handed out.
 int TilesToHold(int threads) { return threads + 2; }
 
+/// The options a rank renders its tiles with: `given`, stopped by the rank's own `cancel` flag
+/// (set on its interrupt, or when the job stops), with progress shown by rank 0's loop alone.
+RenderOptions RankOptions(const RenderOptions& given, const std::atomic<bool>* cancel) {
+  RenderOptions options = given;
+  options.cancel = cancel;
+  options.progress = nullptr;
+  return options;
+}
+
 bool Interrupted(const RenderOptions& options) {
   return options.cancel && options.cancel->load(std::memory_order_relaxed);
 }
@@ -79,9 +88,7 @@ bool Interrupted(const RenderOptions& options) {
 DistributedRender RenderAsWorker(const Scene& scene, const RenderOptions& given, const MpiWorld& world,
                                  int threads, TileDispatch dispatch) {
   std::atomic<bool> stop{false};
-  RenderOptions options = given;
-  options.cancel = &stop;
-  options.progress = nullptr;
+  const RenderOptions options = RankOptions(given, &stop);
   Timer clock;
   FrameRender frame(scene, options);
   const std::unique_ptr<TileSource> tiles = MakeTileSource(dispatch, world, frame.tile_count());
@@ -133,9 +140,7 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
                                TileDispatch dispatch) {
   enum class Stop { kNo, kInterrupt, kFailure };
   std::atomic<bool> cancel{false};
-  RenderOptions options = given;
-  options.cancel = &cancel;
-  options.progress = nullptr;
+  const RenderOptions options = RankOptions(given, &cancel);
   Timer clock;
   FrameRender frame(scene, options);
   const int tile_count = frame.tile_count();
@@ -145,7 +150,7 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
   DistributedRender out;
   std::vector<bool> reported(world.size(), false);
   reported[0] = true;
-  int remote_merged = 0, remote_complete = 0, silent = world.size() - 1;
+  const auto silent = [&] { return int(std::count(reported.begin(), reported.end(), false)); };
   Stop stop = Stop::kNo;
   double deadline = 0;
   auto stop_now = [&](Stop why, const std::string& message) {
@@ -191,8 +196,6 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
           int index = -1;
           try {
             RenderedTile tile = UnpackTile(bytes, frame, &index);
-            ++remote_merged;
-            if (tile.complete) ++remote_complete;
             frame.Merge(index, std::move(tile));
           } catch (const std::exception& e) {
             stop_now(Stop::kFailure, "rank " + std::to_string(from) + ": " + e.what());
@@ -212,46 +215,42 @@ DistributedRender RenderAsRoot(const Scene& scene, const RenderOptions& given, c
             std::memcpy(&figures, bytes.data(), sizeof figures);
             out.ranks.push_back(figures);
             reported[from] = true;
-            --silent;
           }
           break;
         default:
           break;
       }
     }
-    const double fraction = double(pool.merged() + remote_merged) / std::max(tile_count, 1);
+    const double fraction = double(frame.merged_tiles()) / std::max(tile_count, 1);
     if (given.progress && stop == Stop::kNo && fraction != last_progress) {
       given.progress(fraction);
       last_progress = fraction;
     }
-    if (tiles->Ended() && silent == 0 && mailbox.idle()) break;
+    if (tiles->Ended() && silent() == 0 && mailbox.idle()) break;
     if (stop != Stop::kNo && clock.Milliseconds() > deadline && mailbox.idle()) break;
     if (busy) nap.Reset();
     else nap.Take();
   }
   mailbox.Close();
   pool.Join();
-  tiles->Finish(/*everyone_reported=*/silent == 0);
+  tiles->Finish(/*everyone_reported=*/silent() == 0);
   RankFigures mine = pool.Sum(0);
   mine.interrupted = Interrupted(given) ? 1 : 0;
   out.ranks.insert(out.ranks.begin(), mine);
   std::sort(out.ranks.begin(), out.ranks.end(), [](const RankFigures& a, const RankFigures& b) { return a.rank < b.rank; });
-  uint64_t rays = 0;
-  for (const RankFigures& f : out.ranks) rays += f.rays;
-  out.all_reported = silent == 0;
+  out.all_reported = silent() == 0;
   if (!out.all_reported) {
     std::string list;
     for (int r = 1; r < world.size(); ++r)
       if (!reported[r]) list += (list.empty() ? "" : ", ") + std::to_string(r);
-    const std::string note = "rank" + std::string(silent > 1 ? "s " : " ") + list +
+    const std::string note = "rank" + std::string(silent() > 1 ? "s " : " ") + list +
                              " did not report back (failed, killed, or still busy)";
     out.message = out.message.empty() ? note : out.message + "; " + note;
   }
   out.end = stop == Stop::kFailure ? DistributedRender::End::kFailed
             : stop == Stop::kInterrupt ? DistributedRender::End::kInterrupted
                                        : DistributedRender::End::kComplete;
-  const int complete = pool.complete_merged() + remote_complete;
-  out.result = frame.Resolve(complete, out.end != DistributedRender::End::kComplete, rays, clock.Milliseconds());
+  out.result = frame.Resolve(out.end != DistributedRender::End::kComplete, clock.Milliseconds());
   return out;
 }
 

@@ -1,9 +1,8 @@
 #include "distributed/render_threads.h"
 
 #include <algorithm>
-#include <exception>
-#include <new>
 
+#include "core/error.h"
 #include "distributed/tile_message.h"
 
 namespace lanes {
@@ -47,21 +46,15 @@ void RenderThreads::Loop(FrameRender& frame, TileMailbox& mailbox, bool merge_he
         mine.finish_ms = end;
       }
       if (merge_here) {
-        const bool complete = tile.complete;
         frame.Merge(index, std::move(tile));
-        if (rendered) ++merged_;
-        if (complete) ++complete_merged_;
         mailbox.Done({});
       } else {
         std::vector<std::byte> bytes = rendered ? PackTile(index, tile) : std::vector<std::byte>{};
         frame.Recycle(std::move(tile));
         mailbox.Done(std::move(bytes));
       }
-    } catch (const std::bad_alloc&) {
-      mailbox.Fail("out of memory");
-      mailbox.Done({});
-    } catch (const std::exception& e) {
-      mailbox.Fail(e.what());
+    } catch (...) {
+      mailbox.Fail(CurrentErrorMessage());
       mailbox.Done({});
     }
   }

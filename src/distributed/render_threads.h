@@ -3,7 +3,6 @@
 // closes, and either merge them into this rank's film (rank 0) or pack them for the MPI thread
 // to send (tile_message.h). Their per-thread figures add up to the rank's RankFigures.
 
-#include <atomic>
 #include <cstdint>
 #include <thread>
 #include <vector>
@@ -27,10 +26,6 @@ class RenderThreads {
 
   /// Waits for the threads to end (after TileMailbox::Close).
   void Join();
-  /// Tiles merged into this rank's own film (rank 0) and those of them complete, for the
-  /// progress bar and the result.
-  int merged() const { return merged_.load(); }
-  int complete_merged() const { return complete_merged_.load(); }
   /// The rank's figures, once joined.
   RankFigures Sum(int rank) const;
 
@@ -44,7 +39,6 @@ class RenderThreads {
 
   std::vector<PerThread> figures_;
   std::vector<std::thread> threads_;
-  std::atomic<int> merged_{0}, complete_merged_{0};
 };
 
 }  // namespace lanes

@@ -187,6 +187,9 @@ RenderedTile FrameRender::RenderTile(int i) {
 }
 
 void FrameRender::Merge(int i, RenderedTile tile) {
+  ++merged_tiles_;
+  if (tile.complete) ++complete_tiles_;
+  merged_rays_ += tile.rays;
   image_.MergeInOrder(i, std::move(tile.image));
   if (albedo_) albedo_->MergeInOrder(i, std::move(tile.albedo));
   if (normal_) normal_->MergeInOrder(i, std::move(tile.normal));
@@ -200,7 +203,7 @@ void FrameRender::Recycle(RenderedTile tile) {
   if (depth_) depth_->Recycle(std::move(tile.depth));
 }
 
-RenderResult FrameRender::Resolve(int complete_tiles, bool cancelled, uint64_t rays, double render_ms) {
+RenderResult FrameRender::Resolve(bool cancelled, double render_ms) {
   RenderResult result;
   result.width = scene_.camera.width();
   result.height = scene_.camera.height();
@@ -208,8 +211,8 @@ RenderResult FrameRender::Resolve(int complete_tiles, bool cancelled, uint64_t r
   result.window = window_;
   result.cancelled = cancelled;
   result.tiles = tile_count();
-  result.complete_tiles = complete_tiles;
-  result.rays = rays;
+  result.complete_tiles = complete_tiles_;
+  result.rays = merged_rays_;
   result.render_ms = render_ms;
   for (Film* film : {&image_, albedo_.get(), normal_.get(), depth_.get()})
     if (film) film->MergeWhatCame();

@@ -3,6 +3,8 @@
 // films that merge the tiles in grid order. Render() drives it on one process's threads; a
 // distributed render drives it from tiles handed out across processes (src/distributed).
 
+#include <atomic>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -40,14 +42,17 @@ class FrameRender {
   RenderedTile RenderTile(int i);
   /// Empty blocks for tile i: to fill with a tile rendered elsewhere.
   RenderedTile EmptyTile(int i);
-  /// Hands tile i to the films, once per tile; they add it in tile order.
+  /// Hands tile i to the films, once per tile; they add it in tile order. Counted below.
   void Merge(int i, RenderedTile tile);
+  /// Tiles handed to Merge so far (any thread), those of them complete, and their rays.
+  int merged_tiles() const { return merged_tiles_.load(); }
+  int complete_tiles() const { return complete_tiles_.load(); }
   /// Takes back the blocks of a tile that went elsewhere, for later tiles to reuse.
   void Recycle(RenderedTile tile);
 
-  /// The window's image from every tile merged so far (tiles that never came stay black).
-  /// `tiles_done` and `complete_tiles` are the caller's counts; `rays` their rays.
-  RenderResult Resolve(int complete_tiles, bool cancelled, uint64_t rays, double render_ms);
+  /// The window's image from every tile merged so far (tiles that never came stay black), with
+  /// the merged tiles' counts and rays; `cancelled` and `render_ms` are the caller's.
+  RenderResult Resolve(bool cancelled, double render_ms);
 
  private:
   struct Workspaces;
@@ -60,6 +65,8 @@ class FrameRender {
   Film image_;
   std::unique_ptr<Film> albedo_, normal_, depth_;
   std::unique_ptr<Workspaces> workspaces_;
+  std::atomic<int> merged_tiles_{0}, complete_tiles_{0};
+  std::atomic<uint64_t> merged_rays_{0};
 };
 
 }  // namespace lanes

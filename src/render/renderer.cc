@@ -15,23 +15,18 @@ RenderResult Render(const Scene& scene, const RenderOptions& options) {
   Timer timer;
   FrameRender frame(scene, options);
   const int tile_count = frame.tile_count();
-  std::atomic<uint64_t> rays{0};
-  std::atomic<int> done{0}, complete_tiles{0};
   std::atomic<bool> cancelled{false};
   std::mutex progress_mutex;
   tbb::parallel_for(0, tile_count, [&](int i) {
     RenderedTile tile = frame.RenderTile(i);
-    rays += tile.rays;
-    if (tile.complete) ++complete_tiles;
-    else cancelled = true;
+    if (!tile.complete) cancelled = true;
     frame.Merge(i, std::move(tile));
-    ++done;
     if (options.progress && !cancelled) {  // after a cancel, skipped tiles are not progress
       std::lock_guard<std::mutex> lock(progress_mutex);
-      options.progress(double(done.load()) / tile_count);
+      options.progress(double(frame.merged_tiles()) / tile_count);
     }
   }, tbb::simple_partitioner());
-  return frame.Resolve(complete_tiles, cancelled, rays, timer.Milliseconds());
+  return frame.Resolve(cancelled, timer.Milliseconds());
 }
 
 }  // namespace lanes
