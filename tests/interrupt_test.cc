@@ -60,14 +60,15 @@ std::vector<std::string> Leftovers(const TempDir& dir) {
   return names;
 }
 
-TEST(Interrupt, FirstCtrlCWritesThePartialImageUnderItsOwnName) {
+/// The first `signal` during a render stops it and writes the partial image under its own name.
+void ExpectFirstSignalWritesThePartialImage(int signal) {
   TempDir dir;
   WriteSlowScene(dir);
   Running lanes({"render", dir.File("slow.xml"), "--threads", "2"});
   ASSERT_TRUE(lanes.started());
   // The progress line comes after the first tile, once the handler is in place.
   ASSERT_TRUE(lanes.WaitFor("rendering: ", 120)) << lanes.output();
-  lanes.Signal(SIGINT);
+  lanes.Signal(signal);
   EXPECT_EQ(lanes.Wait(), 130) << lanes.output();
   EXPECT_NE(lanes.output().find("partial image written to " + dir.File("slow.partial.exr")), std::string::npos)
       << lanes.output();
@@ -89,19 +90,11 @@ TEST(Interrupt, FirstCtrlCWritesThePartialImageUnderItsOwnName) {
   EXPECT_LT(lit, partial.rgb.size() / 2) << "the render should have been stopped early";
 }
 
+TEST(Interrupt, FirstCtrlCWritesThePartialImageUnderItsOwnName) { ExpectFirstSignalWritesThePartialImage(SIGINT); }
+
 TEST(Interrupt, SigtermStopsLikeCtrlC) {
   // What mpirun sends every rank on a Ctrl-C, and what a batch system sends at the end of a job.
-  TempDir dir;
-  WriteSlowScene(dir);
-  Running lanes({"render", dir.File("slow.xml"), "--threads", "2"});
-  ASSERT_TRUE(lanes.started());
-  ASSERT_TRUE(lanes.WaitFor("rendering: ", 120)) << lanes.output();
-  lanes.Signal(SIGTERM);
-  EXPECT_EQ(lanes.Wait(), 130) << lanes.output();
-  EXPECT_FALSE(std::filesystem::exists(dir.File("slow.exr")));
-  std::vector<std::string> left = Leftovers(dir);
-  std::sort(left.begin(), left.end());
-  EXPECT_EQ(left, (std::vector<std::string>{"slow.partial.exr", "slow.partial.png"}));
+  ExpectFirstSignalWritesThePartialImage(SIGTERM);
 }
 
 TEST(Interrupt, SecondCtrlCQuitsAtOnceWithoutAFinalImage) {

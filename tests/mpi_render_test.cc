@@ -14,12 +14,15 @@
 #include <vector>
 
 #include "running_process.h"
+#include "small_cornell.h"
 #include "test_util.h"
 
 namespace lanes {
 namespace {
 
 using testing::CommandResult;
+using testing::RunCommand;
+using testing::WriteCornell;
 using testing::ReadFile;
 using testing::Running;
 using testing::RunLanesBinary;
@@ -43,38 +46,6 @@ std::string Mpirun(int ranks) {
   return kAllowRoot + "'" + kMpiexec + "' -np " + std::to_string(ranks) + " --oversubscribe ";
 }
 
-/// Runs a shell command line, capturing stdout and stderr.
-CommandResult RunShell(const std::string& command) {
-  CommandResult r;
-  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
-  if (!p) return r;
-  char buf[4096];
-  for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) r.output.append(buf, n);
-  const int raw = ::pclose(p);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-  return r;
-}
-
-/// The bundled Cornell box in `dir` as `name`, at width x height, with `integrator` (an XML
-/// element) instead of its own.
-std::string WriteCornell(const TempDir& dir, const std::string& name, const std::string& integrator, int width,
-                         int height) {
-  const std::filesystem::path source = std::filesystem::path(LANES_SOURCE_DIR) / "scenes" / "cornell";
-  for (const char* mesh : {"floor.obj", "left.obj", "right.obj", "short_block.obj", "tall_block.obj", "light.obj"})
-    std::filesystem::copy_file(source / mesh, dir.path() / mesh, std::filesystem::copy_options::overwrite_existing);
-  std::string xml = ReadFile((source / "cornell.xml").string());
-  auto replace = [&](const std::string& from, const std::string& to) {
-    const size_t at = xml.find(from);
-    ASSERT_NE(at, std::string::npos) << from;
-    xml.replace(at, from.size(), to);
-  };
-  replace(R"(<integrator type="path_mis"/>)", integrator);
-  replace(R"(<integer name="width" value="512"/>)", R"(<integer name="width" value=")" + std::to_string(width) + R"("/>)");
-  replace(R"(<integer name="height" value="512"/>)", R"(<integer name="height" value=")" + std::to_string(height) + R"("/>)");
-  WriteFile(dir.File(name), xml);
-  return dir.File(name);
-}
-
 /// Renders `scene` alone and under mpirun for each (ranks, threads), and expects every EXR to
 /// be the single-process one byte for byte.
 void ExpectSameImageOnRanks(const TempDir& dir, const std::string& scene, const std::string& options) {
@@ -95,21 +66,21 @@ void ExpectSameImageOnRanks(const TempDir& dir, const std::string& scene, const 
 TEST(MpiRender, AmbientOcclusionWithAovsIsBitIdenticalOnAnyRankCount) {
   SKIP_WITHOUT_MPI();
   TempDir dir;
-  const std::string scene = WriteCornell(dir, "ao.xml", R"(<integrator type="ao"/>)", 200, 136);
+  const std::string scene = WriteCornell(dir.path(), "ao.xml", R"(<integrator type="ao"/>)", 200, 136);
   ExpectSameImageOnRanks(dir, scene, "--spp 4 --seed 5 --aov albedo,normal,depth");
 }
 
 TEST(MpiRender, PathTracerIsBitIdenticalOnAnyRankCount) {
   SKIP_WITHOUT_MPI();
   TempDir dir;
-  const std::string scene = WriteCornell(dir, "path.xml", R"(<integrator type="path_mis"/>)", 200, 136);
+  const std::string scene = WriteCornell(dir.path(), "path.xml", R"(<integrator type="path_mis"/>)", 200, 136);
   ExpectSameImageOnRanks(dir, scene, "--spp 4");
 }
 
 TEST(MpiRender, ACropIsBitIdenticalOnAnyRankCount) {
   SKIP_WITHOUT_MPI();
   TempDir dir;
-  const std::string scene = WriteCornell(dir, "path.xml", R"(<integrator type="path_mis"/>)", 200, 136);
+  const std::string scene = WriteCornell(dir.path(), "path.xml", R"(<integrator type="path_mis"/>)", 200, 136);
   ExpectSameImageOnRanks(dir, scene, "--spp 2 --crop 17,9,151,101");
 }
 
@@ -118,7 +89,7 @@ TEST(MpiRender, PhotonMapperBuildsTheSameMapOnAnyRankCount) {
   TempDir dir;
   // Enough photons for several waves, so the ranks exchange more than one.
   const std::string scene = WriteCornell(
-      dir, "pm.xml", R"(<integrator type="photonmapper"><integer name="photonCount" value="150000"/></integrator>)", 128,
+      dir.path(), "pm.xml", R"(<integrator type="photonmapper"><integer name="photonCount" value="150000"/></integrator>)", 128,
       96);
   ExpectSameImageOnRanks(dir, scene, "--spp 2");
 }
@@ -126,14 +97,14 @@ TEST(MpiRender, PhotonMapperBuildsTheSameMapOnAnyRankCount) {
 TEST(MpiRender, TheCounterDispatchIsBitIdenticalOnAnyRankCount) {
   SKIP_WITHOUT_MPI();
   TempDir dir;
-  const std::string scene = WriteCornell(dir, "path.xml", R"(<integrator type="path_mis"/>)", 200, 136);
+  const std::string scene = WriteCornell(dir.path(), "path.xml", R"(<integrator type="path_mis"/>)", 200, 136);
   // Alone the option changes nothing, so the reference is the plain single-process image.
   ExpectSameImageOnRanks(dir, scene, "--spp 4 --tile-dispatch counter");
 }
 
 TEST(MpiRender, AnUnknownTileDispatchIsAUsageError) {
   TempDir dir;
-  const std::string scene = WriteCornell(dir, "ao.xml", R"(<integrator type="ao"/>)", 32, 32);
+  const std::string scene = WriteCornell(dir.path(), "ao.xml", R"(<integrator type="ao"/>)", 32, 32);
   const CommandResult r = RunLanesBinary("render '" + scene + "' -o '" + dir.File("out.exr") + "' --tile-dispatch rma");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_NE(r.output.find("--tile-dispatch: 'rma' is neither rank0 nor counter"), std::string::npos) << r.output;
@@ -145,7 +116,7 @@ TEST(MpiRender, AnUnknownTileDispatchIsAUsageError) {
 /// or rendered twice).
 void ExpectStatisticsOfEveryRank(const std::string& dispatch) {
   TempDir dir;
-  const std::string scene = WriteCornell(dir, "ao.xml", R"(<integrator type="ao"/>)", 200, 136);
+  const std::string scene = WriteCornell(dir.path(), "ao.xml", R"(<integrator type="ao"/>)", 200, 136);
   const CommandResult r = RunLanesBinary("render '" + scene + "' -o '" + dir.File("out.exr") +
                                              "' --quiet --spp 2 --tile-dispatch " + dispatch + " --stats-json '" +
                                              dir.File("s.json") + "'",
@@ -176,13 +147,13 @@ TEST(MpiRender, StatisticsReportEveryRankWithTheCounterDispatch) {
 TEST(MpiRender, ABadSceneOnOneRankEndsTheJobWithRankZerosMessage) {
   SKIP_WITHOUT_MPI();
   TempDir dir;
-  const std::string good = WriteCornell(dir, "good.xml", R"(<integrator type="ao"/>)", 64, 64);
+  const std::string good = WriteCornell(dir.path(), "good.xml", R"(<integrator type="ao"/>)", 64, 64);
   std::string xml = ReadFile(good);
   xml.replace(xml.find(R"(value="64"/>)"), 12, R"(value="-3"/>)");  // the sampler's sampleCount
   WriteFile(dir.File("bad.xml"), xml);
   // Rank 1 reads another file, as a node with a broken copy of the scene would.
   const std::string lanes = std::string("'") + LANES_BINARY + "'";
-  const CommandResult r = RunShell(Mpirun(2) + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then s=bad; else s=good; fi; exec " +
+  const CommandResult r = RunCommand(Mpirun(2) + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then s=bad; else s=good; fi; exec " +
                                    lanes + " render " + dir.path().string() + "/$s.xml -o " + dir.File("out.exr") + " --quiet'");
   EXPECT_NE(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("lanes: error: rank 1 of 2 failed to load the scene: " + dir.File("bad.xml") + ":9:"),
@@ -195,7 +166,7 @@ TEST(MpiRender, ABadSceneOnOneRankEndsTheJobWithRankZerosMessage) {
 TEST(MpiRender, ARankWithAnotherCopyOfTheSceneEndsTheJob) {
   SKIP_WITHOUT_MPI();
   TempDir dir;
-  WriteCornell(dir, "s.xml", R"(<integrator type="ao"/>)", 64, 64);
+  WriteCornell(dir.path(), "s.xml", R"(<integrator type="ao"/>)", 64, 64);
   // Rank 2's copy of the scene, where a mesh differs by a comment: the same image, but not the
   // same scene files.
   const std::filesystem::path other = dir.path() / "node2";
@@ -204,7 +175,7 @@ TEST(MpiRender, ARankWithAnotherCopyOfTheSceneEndsTheJob) {
     if (e.is_regular_file()) std::filesystem::copy_file(e.path(), other / e.path().filename());
   WriteFile((other / "floor.obj").string(), ReadFile((other / "floor.obj").string()) + "# edited on one node\n");
   const std::string lanes = std::string("'") + LANES_BINARY + "'";
-  const CommandResult r = RunShell(Mpirun(3) + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 2 ]; then d=" +
+  const CommandResult r = RunCommand(Mpirun(3) + "sh -c 'if [ \"$OMPI_COMM_WORLD_RANK\" = 2 ]; then d=" +
                                     other.string() + "; else d=" + dir.path().string() + "; fi; exec " + lanes +
                                    " render $d/s.xml -o " + dir.File("out.exr") + " --quiet'");
   EXPECT_NE(r.status, 0) << r.output;
@@ -216,7 +187,7 @@ TEST(MpiRender, ARankWithAnotherCopyOfTheSceneEndsTheJob) {
 
 /// An AO render of the Cornell box long enough (hundreds of tiles at 256 spp) to be stopped.
 std::string WriteSlowScene(const TempDir& dir) {
-  return WriteCornell(dir, "slow.xml", R"(<integrator type="ao"/>)", 640, 480);
+  return WriteCornell(dir.path(), "slow.xml", R"(<integrator type="ao"/>)", 640, 480);
 }
 
 /// Interrupts a 2-rank render with `dispatch` at 10% and expects the partial image from rank 0.
@@ -260,7 +231,7 @@ void ExpectAKilledRankEndsTheJob(const std::string& dispatch) {
                             " --spp 256 --quiet --tile-dispatch " + dispatch;
   const std::string script = "if [ \"$OMPI_COMM_WORLD_RANK\" = 1 ]; then " + lanes +
                              " & p=$!; sleep 1; kill -9 $p; wait $p; exit 137; else exec " + lanes + "; fi";
-  const CommandResult r = RunShell(Mpirun(2) + "sh -c '" + script + "'");
+  const CommandResult r = RunCommand(Mpirun(2) + "sh -c '" + script + "'");
   EXPECT_NE(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("rank 1 did not report back"), std::string::npos) << r.output;
   EXPECT_FALSE(std::filesystem::exists(out));

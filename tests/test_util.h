@@ -88,12 +88,10 @@ struct CommandResult {
   std::string output;
 };
 
-/// Runs the lanes binary with the given argument string (shell syntax), capturing output.
-/// `prefix` goes before the binary (environment assignments, a `timeout`).
-inline CommandResult RunLanesBinary(const std::string& arguments, const std::string& prefix = "") {
-  std::string command = prefix + "'" + LANES_BINARY + "' " + arguments + " 2>&1";
+/// Runs a shell command line, capturing what it prints on stdout and stderr.
+inline CommandResult RunCommand(const std::string& command) {
   CommandResult r;
-  FILE* p = ::popen(command.c_str(), "r");
+  FILE* p = ::popen((command + " 2>&1").c_str(), "r");
   if (!p) return r;
   char buf[4096];
   size_t n;
@@ -101,6 +99,12 @@ inline CommandResult RunLanesBinary(const std::string& arguments, const std::str
   const int raw = ::pclose(p);
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
   return r;
+}
+
+/// Runs the lanes binary with the given argument string (shell syntax), capturing output.
+/// `prefix` goes before the binary (environment assignments, a `timeout`, mpirun).
+inline CommandResult RunLanesBinary(const std::string& arguments, const std::string& prefix = "") {
+  return RunCommand(prefix + "'" + LANES_BINARY + "' " + arguments);
 }
 
 /// A unit square (two triangles) in the z = 0 plane, as OBJ text.
