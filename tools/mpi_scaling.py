@@ -106,12 +106,11 @@ def median(values):
 def pingpong(pingpong_exe, mpirun, tile_bytes):
     """The time rank 0 spends receiving one tile-sized message that comes as tiles come, while
     each rank's core is busy as a 1-thread rank's is (a thread reading memory beside it)."""
-    out, seconds = run([mpirun, "-np", "2", pingpong_exe, "--busy", "1", str(tile_bytes)], env=MPI_ENV)
-    j = json.loads(out.strip().splitlines()[-1])
-    return j["latency_us"], j["sizes"][-1]["receive_us"], seconds * 1000
+    out, _ = run([mpirun, "-np", "2", pingpong_exe, "--busy", "1", str(tile_bytes)], env=MPI_ENV)
+    return json.loads(out.strip().splitlines()[-1])["sizes"][-1]["receive_us"]
 
 
-def scene_section(name, scene, results, point_to_point, startup_ms):
+def scene_section(name, scene, results, tile_us, startup_ms):
     """Markdown rows for one scene, and the model check's rows."""
     base = median(results["1 process x 2 threads"]["wall"])
     rows = []
@@ -133,7 +132,6 @@ def scene_section(name, scene, results, point_to_point, startup_ms):
     process = one_wall - load1 - build1 - render1  # exec, writing the images and the statistics
     tiles = median([x["gathered_tiles"] for x in two["stats"]])
     tile_bytes = median([x["gathered_bytes"] / max(x["gathered_tiles"], 1) for x in two["stats"]])
-    latency_us, tile_us = point_to_point
     measured_tile_us = median([1000 * x["gather_ms"] / max(x["gathered_tiles"], 1) for x in two["stats"]])
     measured_gather = median([x["gather_ms"] for x in two["stats"]])
     model_gather = tiles * tile_us / 1000
@@ -218,14 +216,14 @@ def scaling_section(build, shared, runs):
           "single-process one byte for byte. The command of a 2-rank run, e.g.: ", ""]
     rows, checks, summary, projections = [], [], [], []
     try:
-        _, startup_ms = pingpong_startup(pingpong_exe, mpirun)
+        startup_ms = pingpong_startup(pingpong_exe, mpirun)
         first_cmd = None
         for name, scene in scenes:
             results = measure(lanes, mpirun, scene, runs, tmp)
             two = results["2 ranks x 1 thread"]["stats"]
             tile_bytes = int(median([x["gathered_bytes"] / max(x["gathered_tiles"], 1) for x in two]))
-            latency_us, tile_us, _ = pingpong(pingpong_exe, mpirun, tile_bytes)
-            r, c, s, cmd, model = scene_section(name, scene, results, (latency_us, tile_us), startup_ms)
+            tile_us = pingpong(pingpong_exe, mpirun, tile_bytes)
+            r, c, s, cmd, model = scene_section(name, scene, results, tile_us, startup_ms)
             projections.append((name.split(",")[0], model))
             rows += r
             checks += c
@@ -251,12 +249,12 @@ def scaling_section(build, shared, runs):
 
 
 def pingpong_startup(pingpong_exe, mpirun):
-    """Wall of `mpirun -np 2 lanes_mpi_pingpong 0` with no sizes measured: MPI job start-up."""
+    """Median wall of `mpirun -np 2 lanes_mpi_pingpong --startup-only`: the MPI job start-up."""
     times = []
     for _ in range(3):
         _, seconds = run([mpirun, "-np", "2", pingpong_exe, "--startup-only"], env=MPI_ENV)
         times.append(seconds * 1000)
-    return None, median(times)
+    return median(times)
 
 
 def main():
