@@ -41,6 +41,7 @@ constexpr const char* kUsage =
     "usage:\n"
     "  lanes render SCENE.xml [-o OUT.exr] [--spp N] [--threads N] [--seed N] [--quiet]\n"
     "                         [--stats-json FILE] [--aov albedo,normal,depth]\n"
+    "                         [-D NAME=VALUE]...   (a Mitsuba 3 scene's $NAME parameters)\n"
     "                         [--crop X0,Y0,X1,Y1]   (pixels [X0,X1) x [Y0,Y1): X1, Y1 exclusive)\n"
     "                         [--tile-dispatch rank0|counter]   (under mpirun)\n"
     "  mpirun -np N lanes render SCENE.xml [options as for render]   (one frame across N ranks)\n"

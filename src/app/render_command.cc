@@ -79,6 +79,7 @@ struct RenderArgs {
   bool quiet = false;
   AovRequest aovs;
   PixelWindow crop;  ///< empty: the whole frame
+  SceneDefines defines;  ///< -D name=value, for Mitsuba scenes' parameters
   TileDispatch tile_dispatch = TileDispatch::kRankZero;  // under MPI only; alone it changes nothing
 };
 
@@ -101,6 +102,13 @@ RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
     else if (a == "--aov") {
       std::string error;
       if (!ParseAovList(TakeArgValue(args, i), &r.aovs, &error)) throw UsageError{"--aov: " + error};
+    }
+    else if (a == "-D" || (a.size() > 2 && a.compare(0, 2, "-D") == 0)) {
+      // Mitsuba's spelling: -D name=value, or -Dname=value.
+      const std::string d = a == "-D" ? TakeArgValue(args, i) : a.substr(2);
+      const size_t eq = d.find('=');
+      if (eq == std::string::npos || eq == 0) throw UsageError{"-D: expected name=value, got '" + d + "'"};
+      r.defines.emplace_back(d.substr(0, eq), d.substr(eq + 1));
     }
     else if (a == "--quiet" || a == "-q") r.quiet = true;
     else if (a == "--no-gui") {}  // Nori's flag: lanes never opens a window
@@ -139,7 +147,7 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
   Scene scene;
   team.Load([&] {
     InputRecorder inputs;  // every file the load reads, for the scene's input hash
-    root = ReadSceneFile(args.scene);
+    root = ReadSceneFile(args.scene, args.defines);
     if (root->tag == "test") return;
     scene = AssembleScene(*root, args.scene);
     scene.input_hash = inputs.Hash();

@@ -87,8 +87,10 @@ const PropertyList::Entry* PropertyList::FindTyped(const std::string& name,
                                                    PropertyType type) const {
   const Entry* entry = Find(name);
   if (entry == nullptr) return nullptr;
+  const bool is_number = entry->type == PropertyType::kFloat || entry->type == PropertyType::kInteger;
   bool convertible = entry->type == type ||
-                     (type == PropertyType::kFloat && entry->type == PropertyType::kInteger);
+                     (type == PropertyType::kFloat && entry->type == PropertyType::kInteger) ||
+                     (type == PropertyType::kColor && numbers_are_grey_ && is_number);
   if (!convertible)
     throw Error(entry->location, "property '" + name + "' is " + WithArticle(entry->type) +
                                      ", expected " + WithArticle(type));
@@ -164,12 +166,19 @@ Vec3 PropertyList::GetVector(const std::string& name, Vec3 default_value) const 
   return e ? std::get<Vec3>(e->value) : default_value;
 }
 
+namespace {
+Vec3 AsColor(const std::variant<bool, int, float, std::string, Vec3, Matrix4>& v) {
+  if (const Vec3* c = std::get_if<Vec3>(&v)) return *c;
+  return Vec3(AsFloat(v));  // a grey, where numbers_are_grey allowed it
+}
+}  // namespace
+
 Vec3 PropertyList::GetColor(const std::string& name) const {
-  return std::get<Vec3>(FindRequired(name, PropertyType::kColor).value);
+  return AsColor(FindRequired(name, PropertyType::kColor).value);
 }
 Vec3 PropertyList::GetColor(const std::string& name, Vec3 default_value) const {
   const Entry* e = FindTyped(name, PropertyType::kColor);
-  return e ? std::get<Vec3>(e->value) : default_value;
+  return e ? AsColor(e->value) : default_value;
 }
 
 Matrix4 PropertyList::GetTransform(const std::string& name) const {
@@ -211,6 +220,14 @@ std::vector<std::string> PropertyList::Names() const {
   names.reserve(entries_.size());
   for (const Entry& e : entries_) names.push_back(e.name);
   return names;
+}
+
+bool PropertyList::CopyFrom(const PropertyList& other, const std::string& name, const std::string& new_name) {
+  const Entry* entry = other.Find(name);
+  if (!entry) return false;
+  entry->read = true;
+  Set(new_name, entry->type, entry->value, entry->location);
+  return true;
 }
 
 }  // namespace lanes

@@ -82,6 +82,11 @@ class PropertyList {
   /// Transform, or `default_value` if absent.
   Matrix4 GetTransform(const std::string& name, const Matrix4& default_value) const;
 
+  /// Copies property `name` of `other`, if it has one, under `new_name` (same type, value and
+  /// location) and counts it as read there; returns whether it existed. How Mitsuba's
+  /// parameters reach loaders written for Nori's names.
+  bool CopyFrom(const PropertyList& other, const std::string& name, const std::string& new_name);
+
   /// Whether a property of that name exists (any type). Counts as reading it.
   bool Has(const std::string& name) const;
   /// The type of an existing property; throws if absent. Does not count as reading it.
@@ -96,6 +101,11 @@ class PropertyList {
   /// about missing properties so that they say which object is incomplete. Optional.
   void set_object_description(const std::string& description) { object_description_ = description; }
   const std::string& object_description() const { return object_description_; }
+
+  /// Whether GetColor accepts a float or integer property as that grey: Mitsuba 3 lets a number
+  /// stand for any colour parameter, Nori does not.
+  void set_numbers_are_grey(bool value) { numbers_are_grey_ = value; }
+  bool numbers_are_grey() const { return numbers_are_grey_; }
 
   /// Names never read by any Get*/Has since they were (last) set, in the order first set.
   std::vector<std::string> UnreadNames() const;
@@ -130,6 +140,7 @@ class PropertyList {
   std::unordered_map<std::string, size_t> index_;
   SourceLocation object_location_;
   std::string object_description_;
+  bool numbers_are_grey_ = false;
 };
 
 }  // namespace lanes

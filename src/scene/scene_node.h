@@ -12,6 +12,9 @@
 
 namespace lanes {
 
+/// Which scene format a tree was read from; the assembler maps each onto lanes' objects.
+enum class SceneDialect { kNori, kMitsuba3 };
+
 /// One object element of a scene file: <scene>, <mesh>, <bsdf>, <emitter>, <camera>,
 /// <integrator>, <sampler>, <rfilter>, <test>, <medium>, <phase>, and lanes' <texture>.
 struct SceneNode {
@@ -19,9 +22,13 @@ struct SceneNode {
   std::string tag;
   /// The type attribute ("scene" for <scene> without one).
   std::string type;
-  /// The name attribute, which only <texture> takes (the parameter it feeds, e.g. "albedo");
-  /// empty when absent.
+  /// The name attribute: the parameter of its parent the object feeds (e.g. "albedo" for a
+  /// Nori <texture>, "reflectance" or "bsdf" in Mitsuba 3); empty when absent.
   std::string name;
+  /// Mitsuba 3's id attribute (what <ref id> names); empty when absent. A node copied for a
+  /// <ref> keeps its id, so that the assembler can build a shared object (a shapegroup) once.
+  std::string id;
+  SceneDialect dialect = SceneDialect::kNori;
   /// Location of the element's start tag (its '<').
   SourceLocation location;
   /// The property elements directly inside this one.

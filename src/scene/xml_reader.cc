@@ -16,6 +16,7 @@
 #include "core/log.h"
 #include "core/transform.h"
 #include "scene/value_parsing.h"
+#include "scene/xml_positions.h"
 
 namespace lanes {
 namespace {
@@ -52,37 +53,10 @@ std::string JoinNames(std::span<const std::string_view> names, const char* last 
 
 std::string Tag(std::string_view name) { return "<" + std::string(name) + ">"; }
 
-// Maps byte offsets in the original text to 1-based line and column. Columns count code points
-// (UTF-8 continuation bytes are skipped), which is what editors show.
-class LineIndex {
- public:
-  explicit LineIndex(std::string_view text) : text_(text) {
-    line_starts_.push_back(0);
-    for (size_t i = 0; i < text.size(); ++i)
-      if (text[i] == '\n') line_starts_.push_back(i + 1);
-  }
-
-  SourceLocation Locate(size_t offset, const std::string& file) const {
-    offset = std::min(offset, text_.size());
-    auto it = std::upper_bound(line_starts_.begin(), line_starts_.end(), offset);
-    size_t line = static_cast<size_t>(it - line_starts_.begin());  // 1-based
-    size_t start = *(it - 1);
-    // A byte-order mark is invisible in editors, so it takes no column.
-    if (start == 0 && text_.substr(0, 3) == "\xEF\xBB\xBF" && offset >= 3) start = 3;
-    int column = 1;
-    for (size_t i = start; i < offset; ++i)
-      if ((static_cast<unsigned char>(text_[i]) & 0xC0) != 0x80) ++column;
-    return {file, static_cast<int>(line), column};
-  }
-
- private:
-  std::string_view text_;
-  std::vector<size_t> line_starts_;
-};
-
 class Reader {
  public:
-  Reader(std::string_view text, const std::string& path) : text_(text), path_(path), lines_(text) {
+  Reader(std::string_view text, const std::string& path)
+      : text_(text), path_(path), positions_(text, &buffer_, path) {
     std::string dir = std::filesystem::path(path).parent_path().string();
     base_directory_ = dir.empty() ? "." : dir;
   }
@@ -138,43 +112,14 @@ class Reader {
     throw Error(where, message);
   }
 
-  SourceLocation At(size_t offset) const { return lines_.Locate(offset, path_); }
-
-  // Offset of a pointer into the parse buffer, or -1 when pugixml did not point into it (an
-  // empty value may be a shared static string).
-  ptrdiff_t BufferOffset(const char* p) const {
-    if (p < buffer_.data() || p > buffer_.data() + buffer_.size()) return -1;
-    return p - buffer_.data();
-  }
-
-  // An element's location is that of its '<'; pugixml's offset is that of the name after it.
-  SourceLocation At(pugi::xml_node node) const {
-    ptrdiff_t offset = node.offset_debug();
-    if (offset < 0) return SourceLocation{path_};
-    if (node.type() == pugi::node_element && offset > 0 && text_[offset - 1] == '<') --offset;
-    return At(static_cast<size_t>(offset));
-  }
-
+  SourceLocation At(size_t offset) const { return positions_.At(offset); }
+  SourceLocation At(pugi::xml_node node) const { return positions_.At(node); }
   SourceLocation AtName(pugi::xml_attribute attr, pugi::xml_node owner) const {
-    ptrdiff_t offset = BufferOffset(attr.name());
-    return offset < 0 ? At(owner) : At(static_cast<size_t>(offset));
+    return positions_.AtName(attr, owner);
   }
-
-  // Location of the character `offset_in_value` into an attribute's value. Offsets within the
-  // value are exact only when pugixml did not rewrite it (entities, CR LF); otherwise the value
-  // start is the best we can say.
   SourceLocation AtValue(pugi::xml_attribute attr, pugi::xml_node owner,
                          size_t offset_in_value = 0) const {
-    ptrdiff_t start = BufferOffset(attr.value());
-    if (start < 0) return At(owner);
-    size_t begin = static_cast<size_t>(start);
-    if (offset_in_value > 0 && begin > 0) {
-      char quote = text_[begin - 1];
-      size_t end = text_.find(quote, begin);
-      if (end != std::string_view::npos && end - begin == std::strlen(attr.value()))
-        begin += offset_in_value;
-    }
-    return At(begin);
+    return positions_.AtValue(attr, owner, offset_in_value);
   }
 
   // Checks that `node` has each of `expected` once and nothing else; `required` says whether
@@ -435,8 +380,8 @@ class Reader {
   std::string_view text_;
   std::string path_;
   std::string base_directory_;
-  LineIndex lines_;
   std::vector<char> buffer_;
+  XmlPositions positions_;
   pugi::xml_document doc_;
 };
 
@@ -445,12 +390,21 @@ class Reader {
 bool IsObjectTag(std::string_view tag) { return Contains(kObjectTags, tag); }
 bool IsPropertyTag(std::string_view tag) { return Contains(kPropertyTags, tag); }
 
-std::unique_ptr<SceneNode> ParseSceneText(std::string_view text, const std::string& path) {
+std::unique_ptr<SceneNode> ParseSceneText(std::string_view text, const std::string& path,
+                                          const SceneDefines& defines) {
+  if (IsMitsubaSceneText(text)) return ParseMitsubaText(text, path, defines);
+  if (!defines.empty())
+    Warn(path + ": -D " + defines.front().first + " ignored: only Mitsuba 3 scenes take parameters");
   Reader reader(text, path);
   return reader.Read();
 }
 
-std::unique_ptr<SceneNode> ReadSceneFile(const std::string& path) {
+std::unique_ptr<SceneNode> ReadSceneFile(const std::string& path, const SceneDefines& defines) {
+  const std::string text = ReadSceneFileText(path);
+  return ParseSceneText(text, path, defines);
+}
+
+std::string ReadSceneFileText(const std::string& path) {
   namespace fs = std::filesystem;
   SourceLocation file{path};
   std::error_code ec;
@@ -473,7 +427,7 @@ std::unique_ptr<SceneNode> ReadSceneFile(const std::string& path) {
   if (in.bad()) throw Error(file, "error while reading scene file");
   text.resize(static_cast<size_t>(in.gcount()));
   InputRecorder::RecordBytes(text);  // for the scene's input hash, when one is taken
-  return ParseSceneText(text, path);
+  return text;
 }
 
 }  // namespace lanes

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "scene/mitsuba_reader.h"
 #include "scene/scene_node.h"
 
 namespace lanes {
@@ -18,11 +19,19 @@ namespace lanes {
 /// geometry lives in separate mesh files), so a bigger file is a mistake, such as passing a mesh.
 inline constexpr size_t kMaxSceneFileBytes = size_t{256} << 20;
 
-/// Reads and checks a scene file. Throws lanes::Error naming file:line:column on any problem.
-std::unique_ptr<SceneNode> ReadSceneFile(const std::string& path);
+/// Reads and checks a scene file, Nori's or Mitsuba 3's (told apart by the root's version
+/// attribute, which only Mitsuba's scenes have; see scene/mitsuba_reader.h). `defines` are the
+/// command line's -D values, which only Mitsuba scenes use. Throws lanes::Error naming
+/// file:line:column on any problem.
+std::unique_ptr<SceneNode> ReadSceneFile(const std::string& path, const SceneDefines& defines = {});
 
 /// Same, from text in memory; `path` is used for messages and base_directory.
-std::unique_ptr<SceneNode> ParseSceneText(std::string_view text, const std::string& path);
+std::unique_ptr<SceneNode> ParseSceneText(std::string_view text, const std::string& path,
+                                          const SceneDefines& defines = {});
+
+/// The bytes of a scene file, after the checks every scene file gets (exists, regular, at most
+/// kMaxSceneFileBytes), reported to the input recorder.
+std::string ReadSceneFileText(const std::string& path);
 
 /// Whether `tag` names an object element (scene, mesh, bsdf, ...).
 bool IsObjectTag(std::string_view tag);

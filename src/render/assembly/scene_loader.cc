@@ -1,5 +1,8 @@
 #include "render/assembly/scene_loader.h"
 
+#include "render/assembly/assembly_checks.h"
+#include "render/assembly/mitsuba_scene_loader.h"
+
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -17,59 +20,6 @@
 
 namespace lanes {
 namespace {
-
-/// Throws unless node's child objects are all of the allowed tags, at most max_of each.
-void CheckChildren(const SceneNode& node, std::initializer_list<std::pair<const char*, int>> allowed) {
-  for (const auto& child : node.children) {
-    bool ok = false;
-    for (const auto& [tag, max_count] : allowed) {
-      if (child->tag != tag) continue;
-      ok = true;
-      int seen = 0;
-      const SceneNode* first = nullptr;
-      for (const auto& other : node.children) {
-        if (other->tag != tag) continue;
-        if (!first) first = other.get();
-        if (++seen > max_count && other.get() == child.get())
-          throw Error(child->location, "<" + node.tag + "> takes at most " + std::to_string(max_count) +
-                                           " <" + tag + ">; the first one is at " + first->location.ToString());
-      }
-    }
-    if (!ok) {
-      std::string list;
-      for (const auto& a : allowed) list += std::string(list.empty() ? "" : ", ") + "<" + a.first + ">";
-      throw Error(child->location, "<" + child->tag + "> is not allowed inside <" + node.tag + ">" +
-                                       (list.empty() ? "" : " (allowed: " + list + ")"));
-    }
-  }
-}
-
-void WarnUnread(const SceneNode& node) {
-  for (const std::string& name : node.properties.UnreadNames())
-    Warn(node.properties.LocationOf(name).ToString() + ": property '" + name + "' is not used by <" +
-         node.tag + " type=\"" + node.type + "\">");
-}
-
-[[noreturn]] void UnknownType(const SceneNode& node, const char* expected) {
-  throw Error(node.location, "unknown " + node.tag + " type '" + node.type + "' (expected " + expected + ")");
-}
-
-Transform CheckedTransform(const PropertyList& props, const char* name) {
-  if (!props.Has(name)) return Transform();
-  Transform t;
-  if (!Transform::FromMatrix(props.GetTransform(name), &t))
-    throw Error(props.LocationOf(name), std::string("transform '") + name + "' is not invertible");
-  return t;
-}
-
-float PositiveFloat(const PropertyList& props, const char* name, float def, float max_value) {
-  const float v = props.GetFloat(name, def);
-  if (!(v > 0) || !(v <= max_value))
-    throw Error(props.Has(name) ? props.LocationOf(name) : props.object_location(),
-                std::string("'") + name + "' must be in (0, " + std::to_string(max_value) + "], got " +
-                    std::to_string(v));
-  return v;
-}
 
 ReconstructionFilter MakeFilter(const SceneNode& node) {
   CheckChildren(node, {});
@@ -156,6 +106,7 @@ void LoadMesh(const SceneNode& node, const std::string& base_directory, Scene* s
 }  // namespace
 
 Scene AssembleScene(const SceneNode& root, const std::string& path) {
+  if (root.dialect == SceneDialect::kMitsuba3) return AssembleMitsubaScene(root, path);
   if (root.tag == "test")
     throw Error(root.location, "<test> scenes (ttest, chi2test) are not supported in this version of lanes");
   if (root.tag != "scene") throw Error(root.location, "the root element must be <scene>, not <" + root.tag + ">");
@@ -193,18 +144,13 @@ Scene AssembleScene(const SceneNode& root, const std::string& path) {
   if (!camera) throw Error(root.location, "the scene has no <camera>");
   if (!integrator) throw Error(root.location, "the scene has no <integrator>");
 
-  scene.triangle_offsets.push_back(0);
-  for (const MeshSoA& m : scene.meshes) {
-    const uint64_t total = uint64_t(scene.triangle_offsets.back()) + m.TriangleCount();
-    if (total >= kInvalidPrim) throw Error(root.location, "the scene has more than 4 billion triangles");
-    scene.triangle_offsets.push_back(uint32_t(total));
-  }
+  IndexTriangles(root.location, &scene);
   return scene;
 }
 
-Scene LoadScene(const std::string& path) {
+Scene LoadScene(const std::string& path, const SceneDefines& defines) {
   InputRecorder inputs;
-  std::unique_ptr<SceneNode> root = ReadSceneFile(path);
+  std::unique_ptr<SceneNode> root = ReadSceneFile(path, defines);
   Scene scene = AssembleScene(*root, path);
   scene.input_hash = inputs.Hash();
   return scene;

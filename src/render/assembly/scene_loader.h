@@ -5,15 +5,17 @@
 #include <string>
 
 #include "render/assembly/scene.h"
+#include "scene/mitsuba_reader.h"
 
 namespace lanes {
 
 struct SceneNode;
 
-/// Reads and assembles the scene at path (meshes loaded, accel not yet built), with its
-/// input_hash. Throws Error naming file, line and column for anything wrong.
-Scene LoadScene(const std::string& path);
-/// Assembles an already parsed tree (its root must be a <scene>). Leaves input_hash 0: a
+/// Reads and assembles the scene at path, Nori's or Mitsuba 3's (meshes loaded, accel not yet
+/// built), with its input_hash; `defines` are -D parameters for Mitsuba scenes. Throws Error
+/// naming file, line and column for anything wrong.
+Scene LoadScene(const std::string& path, const SceneDefines& defines = {});
+/// Assembles an already parsed tree (its root must be a <scene>, of either dialect). Leaves input_hash 0: a
 /// caller that wants it holds an InputRecorder (core/input_recorder.h) across ReadSceneFile
 /// and this call, as LoadScene does.
 Scene AssembleScene(const SceneNode& root, const std::string& path);

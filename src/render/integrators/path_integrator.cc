@@ -84,8 +84,11 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
     const PathQueue& paths = b.paths;
     scene.accel->Intersect(paths.rays, &b.hits, trace);
     SortHits(scene, paths, b.hits, &b.escaped, &b.surfaces);
-    AddEscapedEmission(scene.lights, paths, b.escaped, radiance);
-    AddSurfaceEmission(scene.lights, paths, b.surfaces, radiance);
+    // Mitsuba's hide_emitters: emitters the camera sees directly are black; what they light is not.
+    if (!(s_.hide_emitters && depth == 0)) {
+      AddEscapedEmission(scene.lights, paths, b.escaped, radiance);
+      AddSurfaceEmission(scene.lights, paths, b.surfaces, radiance);
+    }
     SampleMaterials(scene, depth, paths, b.surfaces, rngs, &b.shadow, &b.next_paths);
     TraceShadowRays(scene, &b.shadow);
     for (size_t j = 0; j < b.shadow.size(); ++j)

@@ -31,6 +31,9 @@ struct PathStrategy {
   bool delta_continuation_only = false;
   /// Russian roulette starts after this many segments (Nori: 3).
   int roulette_depth = 3;
+  /// Mitsuba's hide_emitters: the camera's own rays gather no emission (emitters seen
+  /// directly are black), later segments do.
+  bool hide_emitters = false;
 };
 
 /// The strategy for a Nori integrator type (direct, direct_ems, direct_mats, direct_mis,

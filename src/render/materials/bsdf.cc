@@ -118,7 +118,13 @@ bool DielectricSample(const Bsdf& b, Vec3 wi, Vec2 u, BsdfSample* out) {
 
 }  // namespace
 
+namespace {
+Vec3 FlipZ(Vec3 v) { return Vec3(v.x, v.y, -v.z); }
+}  // namespace
+
 Vec3 Bsdf::Eval(Vec3 wi, Vec3 wo, Vec2 uv) const {
+  // Mitsuba's twosided: seen from behind, the surface is the front side mirrored.
+  if (two_sided && wi.z < 0) { wi = FlipZ(wi); wo = FlipZ(wo); }
   switch (type) {
     case BsdfType::kDiffuse:
       if (!(wi.z > 0 && wo.z > 0)) return Vec3(0.0f);
@@ -135,6 +141,7 @@ Vec3 Bsdf::Eval(Vec3 wi, Vec3 wo, Vec2 uv) const {
 }
 
 float Bsdf::Pdf(Vec3 wi, Vec3 wo) const {
+  if (two_sided && wi.z < 0) { wi = FlipZ(wi); wo = FlipZ(wo); }
   switch (type) {
     case BsdfType::kDiffuse:
       if (!(wi.z > 0 && wo.z > 0)) return 0.0f;
@@ -150,17 +157,18 @@ float Bsdf::Pdf(Vec3 wi, Vec3 wo) const {
   return 0.0f;
 }
 
-bool Bsdf::Sample(Vec3 wi, Vec2 u, Vec2 uv, BsdfSample* out) const {
+namespace {
+bool SampleFrontSide(const Bsdf& b, Vec3 wi, Vec2 u, Vec2 uv, BsdfSample* out) {
   *out = BsdfSample{};
   bool ok = false;
-  switch (type) {
+  switch (b.type) {
     case BsdfType::kDiffuse:
       if (!(wi.z > 0)) break;
       out->wo = SquareToCosineHemisphere(u);
       out->pdf = CosineHemispherePdf(out->wo);
       ok = out->wo.z > 0;
       // f·cos/pdf = (albedo/π)·cos/(cos/π).
-      if (ok) out->weight = DiffuseAlbedo(*this, uv);
+      if (ok) out->weight = DiffuseAlbedo(b, uv);
       break;
     case BsdfType::kMirror:
       if (!(wi.z > 0)) break;
@@ -171,13 +179,13 @@ bool Bsdf::Sample(Vec3 wi, Vec2 u, Vec2 uv, BsdfSample* out) const {
       ok = true;
       break;
     case BsdfType::kDielectric:
-      ok = DielectricSample(*this, wi, u, out);
+      ok = DielectricSample(b, wi, u, out);
       break;
     case BsdfType::kMicrofacet:
-      ok = MicrofacetSample(*this, wi, u, out);
+      ok = MicrofacetSample(b, wi, u, out);
       break;
     case BsdfType::kRoughConductor:
-      ok = ConductorSample(*this, wi, u, out);
+      ok = ConductorSample(b, wi, u, out);
       break;
   }
   if (!ok) {
@@ -185,6 +193,16 @@ bool Bsdf::Sample(Vec3 wi, Vec2 u, Vec2 uv, BsdfSample* out) const {
     out->pdf = 0.0f;
   }
   return ok;
+}
+}  // namespace
+
+bool Bsdf::Sample(Vec3 wi, Vec2 u, Vec2 uv, BsdfSample* out) const {
+  if (two_sided && wi.z < 0) {
+    const bool ok = SampleFrontSide(*this, FlipZ(wi), u, uv, out);
+    out->wo = FlipZ(out->wo);
+    return ok;
+  }
+  return SampleFrontSide(*this, wi, u, uv, out);
 }
 
 Vec3 Bsdf::Albedo(Vec2 uv) const {

@@ -44,6 +44,9 @@ struct Bsdf {
   Vec3 kd{0.5f};                                  ///< microfacet diffuse base
   Vec3 eta{0.2f, 0.92f, 1.1f};                    ///< roughconductor (default: gold)
   Vec3 k{3.9f, 2.45f, 2.14f};                     ///< roughconductor absorption
+  /// Mitsuba's `twosided`: a wi below the surface sees the front side mirrored (both
+  /// directions' z negated) instead of nothing. Never set for a dielectric.
+  bool two_sided = false;
 
   /// True when every lobe is a delta (mirror, dielectric): Eval and Pdf are 0 everywhere.
   bool IsDelta() const { return type == BsdfType::kMirror || type == BsdfType::kDielectric; }

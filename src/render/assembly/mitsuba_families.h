@@ -1,0 +1,39 @@
+#pragma once
+// The Mitsuba 3 assembler's per-family mappings (shapes, materials and emitters, sensor,
+// integrator), one file each. Private to src/render/assembly.
+
+#include <map>
+#include <memory>
+#include <string>
+
+#include "render/assembly/scene.h"
+#include "scene/scene_node.h"
+
+namespace lanes {
+
+class Integrator;
+
+/// Throws at the first parameter of node that nothing read: in a Mitsuba scene an unknown
+/// parameter is an error (lanes would otherwise render something other than what Mitsuba does).
+void RejectUnread(const SceneNode& node);
+
+/// A copy of node in Nori's dialect with the listed parameters renamed ({mitsuba, nori});
+/// the originals count as read. For handing Mitsuba objects to loaders written for Nori.
+SceneNode NoriView(const SceneNode& node, const std::string& nori_type,
+                   std::initializer_list<std::pair<const char*, const char*>> renames);
+
+/// A Mitsuba <bsdf> (diffuse, conductor, roughconductor, dielectric, twosided, ...).
+Bsdf MitsubaBsdf(const SceneNode& node);
+/// A Mitsuba <emitter> other than area (point, constant, envmap).
+EmitterDesc MitsubaEmitter(const SceneNode& node);
+/// An area <emitter> inside a shape.
+EmitterDesc MitsubaAreaEmitter(const SceneNode& node);
+/// Adds the <shape> (meshes, analytic shapes) with its BSDF and area emitter to the scene.
+void LoadMitsubaShape(const SceneNode& node, Scene* scene);
+/// Sets the scene's camera, filter and sample count from the <sensor> (and its film,
+/// rfilter and sampler).
+void LoadMitsubaSensor(const SceneNode& node, Scene* scene);
+/// The integrator of an <integrator> (path, direct, ...).
+std::unique_ptr<Integrator> MitsubaIntegrator(const SceneNode& node);
+
+}  // namespace lanes

@@ -1,0 +1,124 @@
+#include "render/assembly/mitsuba_scene_loader.h"
+
+#include "core/error.h"
+#include "core/log.h"
+#include "render/assembly/assembly_checks.h"
+#include "render/assembly/mitsuba_families.h"
+#include "render/assembly/scene_loader.h"
+#include "render/integrators/integrator.h"
+#include "render/integrators/path_strategy.h"
+#include "scene/scene_node.h"
+
+namespace lanes {
+
+void RejectUnread(const SceneNode& node) {
+  const std::vector<std::string> unread = node.properties.UnreadNames();
+  if (unread.empty()) return;
+  const std::string& name = unread.front();
+  throw Error(node.properties.LocationOf(name),
+              "'" + name + "' is not a parameter lanes reads for <" + node.tag + " type=\"" + node.type +
+                  "\"> (misspelt, or a Mitsuba feature lanes does not have)");
+}
+
+SceneNode NoriView(const SceneNode& node, const std::string& nori_type,
+                   std::initializer_list<std::pair<const char*, const char*>> renames) {
+  SceneNode view;
+  view.tag = node.tag;
+  view.type = nori_type;
+  view.location = node.location;
+  view.base_directory = node.base_directory;
+  view.properties.set_object_location(node.location);
+  view.properties.set_object_description(node.properties.object_description());
+  view.properties.set_numbers_are_grey(node.properties.numbers_are_grey());
+  for (const auto& [from, to] : renames) view.properties.CopyFrom(node.properties, from, to);
+  return view;
+}
+
+namespace {
+
+std::unique_ptr<Integrator> PathLike(const SceneNode& node, PathStrategy strategy) {
+  const PropertyList& p = node.properties;
+  // Mitsuba's depth counts path segments as lanes' does: 1 sees emitters, 2 adds direct light;
+  // -1 (its default) is unbounded.
+  strategy.max_depth = p.GetInteger("max_depth", -1);
+  if (strategy.max_depth == 0 || strategy.max_depth < -1)
+    throw Error(p.Has("max_depth") ? p.LocationOf("max_depth") : node.location,
+                "'max_depth' must be -1 (unbounded) or at least 1");
+  strategy.roulette_depth = p.GetInteger("rr_depth", 5);
+  if (strategy.roulette_depth < 1)
+    throw Error(p.LocationOf("rr_depth"), "'rr_depth' must be at least 1");
+  strategy.hide_emitters = p.GetBoolean("hide_emitters", false);
+  return MakePathIntegrator(strategy);
+}
+
+}  // namespace
+
+std::unique_ptr<Integrator> MitsubaIntegrator(const SceneNode& node) {
+  CheckChildren(node, {});
+  const PropertyList& p = node.properties;
+  std::unique_ptr<Integrator> integrator;
+  if (node.type == "path") {
+    PathStrategy strategy;
+    strategy.name = "path";
+    integrator = PathLike(node, strategy);
+  } else if (node.type == "direct") {
+    // One emitter and one BSDF sample combined by MIS, Mitsuba's default.
+    for (const char* name : {"emitter_samples", "bsdf_samples", "shading_samples"})
+      if (p.Has(name) && p.GetInteger(name) != 1)
+        throw Error(p.LocationOf(name), std::string("'") + name + "' other than 1 is not supported yet");
+    PathStrategy strategy;
+    strategy.name = "direct";
+    strategy.max_depth = 2;
+    strategy.hide_emitters = p.GetBoolean("hide_emitters", false);
+    integrator = MakePathIntegrator(strategy);
+  } else {
+    UnknownType(node, "path or direct");
+  }
+  RejectUnread(node);
+  return integrator;
+}
+
+Scene AssembleMitsubaScene(const SceneNode& root, const std::string& path) {
+  if (root.tag != "scene") throw Error(root.location, "the root element must be <scene>");
+  Scene scene;
+  scene.path = path;
+  const SceneNode *sensor = nullptr, *integrator = nullptr;
+  for (const auto& child : root.children) {
+    const SceneNode& c = *child;
+    if (c.tag == "sensor") {
+      if (sensor) throw Error(c.location, "a second <sensor>; lanes renders one (the first is at " +
+                                              sensor->location.ToString() + ")");
+      sensor = &c;
+      LoadMitsubaSensor(c, &scene);
+    } else if (c.tag == "integrator") {
+      if (integrator) throw Error(c.location, "a second <integrator> (the first is at " +
+                                                  integrator->location.ToString() + ")");
+      integrator = &c;
+      scene.integrator = MitsubaIntegrator(c);
+    } else if (c.tag == "shape") {
+      LoadMitsubaShape(c, &scene);
+    } else if (c.tag == "emitter") {
+      if (c.type == "area") throw Error(c.location, "an 'area' emitter must be inside the <shape> it makes emissive");
+      scene.emitters.push_back(MitsubaEmitter(c));
+    } else if (c.tag == "bsdf" || c.tag == "texture") {
+      // Declarations for <ref>; what refers to them has its own copy.
+      if (c.id.empty()) Warn(c.location.ToString() + ": <" + c.tag + "> without an id at the top level is unused");
+    } else {
+      throw Error(c.location, "<" + c.tag + "> is not supported at the top level of a scene by lanes");
+    }
+  }
+  RejectUnread(root);
+  if (!sensor) throw Error(root.location, "the scene has no <sensor>");
+  if (!integrator) {
+    // Mitsuba's default integrator.
+    SceneNode path_node;
+    path_node.tag = "integrator";
+    path_node.type = "path";
+    path_node.location = root.location;
+    scene.integrator = MitsubaIntegrator(path_node);
+  }
+  IndexTriangles(root.location, &scene);
+  return scene;
+}
+
+}  // namespace lanes
