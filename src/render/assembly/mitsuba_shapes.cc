@@ -16,6 +16,7 @@ MeshSoA LoadShapeMesh(const SceneNode& node, const Transform& to_world) {
   const PropertyList& p = node.properties;
   if (node.type == "rectangle") return RectangleMesh(to_world);
   if (node.type == "cube") return CubeMesh(to_world);
+  if (node.type != "obj") UnknownType(node, "obj, rectangle or cube");
   // The reader has resolved the file name against the scene's directory and <path>s.
   const std::string file = p.GetString("filename");
   MeshSoA mesh;

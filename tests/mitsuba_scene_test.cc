@@ -1,0 +1,215 @@
+// The Mitsuba 3 assembler: Mitsuba's defaults and names, the same image as the same scene in
+// Nori's format, a closed form, and errors for what lanes does not read.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "core/error.h"
+#include "render/assembly/scene_loader.h"
+#include "render/integrators/integrator.h"
+#include "render/renderer.h"
+#include "small_cornell.h"
+#include "test_util.h"
+
+namespace lanes {
+namespace {
+
+using testing::ErrorMessage;
+using testing::ExpectErrorWith;
+using testing::TempDir;
+using testing::WriteFile;
+
+Scene LoadMitsuba(const TempDir& dir, const std::string& body, const SceneDefines& defines = {}) {
+  WriteFile(dir.File("quad.obj"), testing::kQuadObj);
+  WriteFile(dir.File("m.xml"), "<scene version=\"3.0.0\">\n" + body + "\n</scene>\n");
+  return LoadScene(dir.File("m.xml"), defines);
+}
+
+constexpr const char* kSensor = R"(<sensor type="perspective"><float name="fov" value="40"/>
+  <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="8"/></film></sensor>)";
+
+TEST(MitsubaScene, MitsubaDefaults) {
+  TempDir dir;
+  Scene s = LoadMitsuba(dir, R"(<sensor type="perspective"/>)");
+  EXPECT_EQ(s.camera.width(), 768);
+  EXPECT_EQ(s.camera.height(), 576);
+  // A 50 mm lens on 36 mm film: 2·atan(18/50).
+  EXPECT_NEAR(s.camera.fov(), 2 * std::atan(18.0 / 50) * 180 / M_PI, 1e-4);
+  EXPECT_FLOAT_EQ(s.camera.near_clip(), 1e-2f);
+  EXPECT_EQ(s.sample_count, 4);
+  EXPECT_EQ(s.filter.kind(), ReconstructionFilter::Kind::kGaussian);
+  EXPECT_FLOAT_EQ(s.filter.radius(), 2.0f);
+  EXPECT_STREQ(s.integrator->name(), "path");
+}
+
+TEST(MitsubaScene, FovAxisConvertsToTheHorizontalFov) {
+  TempDir dir;
+  auto fov = [&](const std::string& axis, int w, int h) {
+    return LoadMitsuba(dir, "<sensor type=\"perspective\"><float name=\"fov\" value=\"30\"/><string name=\"fov_axis\" value=\"" +
+                                axis + "\"/><film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(w) +
+                                "\"/><integer name=\"height\" value=\"" + std::to_string(h) + "\"/></film></sensor>")
+        .camera.fov();
+  };
+  const double t = std::tan(15 * M_PI / 180);
+  auto deg = [](double tan_half) { return 2 * std::atan(tan_half) * 180 / M_PI; };
+  EXPECT_NEAR(fov("x", 200, 100), 30, 1e-4);
+  EXPECT_NEAR(fov("y", 200, 100), deg(t * 2), 1e-4);
+  EXPECT_NEAR(fov("diagonal", 200, 100), deg(t * 200 / std::sqrt(200.0 * 200 + 100 * 100)), 1e-4);
+  EXPECT_NEAR(fov("smaller", 200, 100), deg(t * 2), 1e-4);  // the smaller side is y
+  EXPECT_NEAR(fov("larger", 200, 100), 30, 1e-4);
+  EXPECT_NEAR(fov("smaller", 100, 200), 30, 1e-4);
+  EXPECT_NEAR(fov("larger", 100, 200), deg(t * 0.5), 1e-4);
+}
+
+TEST(MitsubaScene, ParametersReachTheObjects) {
+  TempDir dir;
+  Scene s = LoadMitsuba(dir, std::string(kSensor) + R"(
+<default name="r" value="0.25"/>
+<bsdf type="twosided" id="white"><bsdf type="diffuse"><float name="reflectance" value="$r"/></bsdf></bsdf>
+<shape type="obj"><string name="filename" value="quad.obj"/><ref id="white"/>
+  <emitter type="area"><rgb name="radiance" value="1, 2, 3"/></emitter></shape>
+<shape type="cube"><bsdf type="dielectric"><string name="int_ior" value="water"/></bsdf></shape>
+<shape type="rectangle"><bsdf type="roughconductor"><string name="distribution" value="ggx"/>
+  <float name="alpha" value="0.3"/></bsdf></shape>
+<emitter type="point"><rgb name="intensity" value="2"/><point name="position" value="1, 2, 3"/></emitter>)",
+                         {{"r", "0.75"}});
+  ASSERT_EQ(s.meshes.size(), 3u);
+  EXPECT_EQ(s.meshes[1].TriangleCount(), 12u);
+  EXPECT_EQ(s.meshes[2].TriangleCount(), 2u);
+  EXPECT_EQ(s.bsdfs[0].type, BsdfType::kDiffuse);
+  EXPECT_TRUE(s.bsdfs[0].two_sided);
+  EXPECT_EQ(s.bsdfs[0].albedo, Vec3(0.75f));  // -D beat the default
+  EXPECT_EQ(s.bsdfs[1].type, BsdfType::kDielectric);
+  EXPECT_FLOAT_EQ(s.bsdfs[1].int_ior, 1.333f);
+  EXPECT_EQ(s.bsdfs[2].type, BsdfType::kRoughConductor);
+  EXPECT_FLOAT_EQ(s.bsdfs[2].alpha, 0.3f);
+  ASSERT_EQ(s.emitters.size(), 2u);
+  EXPECT_EQ(s.emitters[0].type, EmitterType::kArea);
+  EXPECT_EQ(s.emitters[0].radiance, Vec3(1, 2, 3));
+  EXPECT_EQ(s.emitters[0].mesh, 0u);
+  EXPECT_EQ(s.emitters[1].type, EmitterType::kPoint);
+  EXPECT_EQ(s.emitters[1].position, Vec3(1, 2, 3));
+  // Mitsuba's intensity I is lanes' (and Nori's) power 4πI.
+  EXPECT_NEAR(s.emitters[1].power.x, 8 * M_PI, 1e-4);
+  EXPECT_EQ(s.TriangleCount(), 16u);
+}
+
+TEST(MitsubaScene, PrimitiveMeshesFaceOutwards) {
+  TempDir dir;
+  Scene s = LoadMitsuba(dir, std::string(kSensor) + R"(<shape type="cube"/>
+<shape type="rectangle"><transform name="to_world"><scale z="-1"/></transform></shape>
+<shape type="rectangle"><boolean name="flip_normals" value="true"/></shape>)");
+  const MeshSoA& cube = s.meshes[0];
+  for (size_t t = 0; t < cube.TriangleCount(); ++t) {
+    const Vec3 p0 = cube.Position(cube.i0[t]), p1 = cube.Position(cube.i1[t]), p2 = cube.Position(cube.i2[t]);
+    const Vec3 n = Cross(p1 - p0, p2 - p0);
+    EXPECT_GT(Dot(n, (p0 + p1 + p2) * (1.0f / 3)), 0) << "triangle " << t;  // outward from the centre
+  }
+  for (size_t m : {1, 2}) {
+    const MeshSoA& r = s.meshes[m];
+    const Vec3 n = Cross(r.Position(r.i1[0]) - r.Position(r.i0[0]), r.Position(r.i2[0]) - r.Position(r.i0[0]));
+    // The mirror keeps the front at the normal transform of +z, which z-scale −1 turns to −z;
+    // flip_normals turns it too.
+    EXPECT_LT(n.z, 0) << "mesh " << m;
+  }
+}
+
+TEST(MitsubaScene, TheSameSceneAsNorisRendersTheSameImage) {
+  TempDir dir;
+  const std::string nori = testing::WriteCornell(dir.path(), "nori.xml", R"(<integrator type="path_mis"/>)", 40, 30, 4);
+  std::string mitsuba = R"(<scene version="3.0.0">
+<integrator type="path"><integer name="rr_depth" value="3"/></integrator>
+<sensor type="perspective"><float name="fov" value="39.3"/><float name="near_clip" value="1e-4"/>
+  <transform name="to_world"><lookat origin="2.78, 2.73, -8.0" target="2.78, 2.73, -7.99" up="0, 1, 0"/></transform>
+  <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+  <film type="hdrfilm"><integer name="width" value="40"/><integer name="height" value="30"/></film></sensor>
+<bsdf type="diffuse" id="white"><rgb name="reflectance" value="0.725, 0.71, 0.68"/></bsdf>
+<shape type="obj"><string name="filename" value="floor.obj"/><ref id="white"/></shape>
+<shape type="obj"><string name="filename" value="left.obj"/><bsdf type="diffuse"><rgb name="reflectance" value="0.63, 0.065, 0.05"/></bsdf></shape>
+<shape type="obj"><string name="filename" value="right.obj"/><bsdf type="diffuse"><rgb name="reflectance" value="0.14, 0.45, 0.091"/></bsdf></shape>
+<shape type="obj"><string name="filename" value="short_block.obj"/><ref id="white"/></shape>
+<shape type="obj"><string name="filename" value="tall_block.obj"/><ref id="white"/></shape>
+<shape type="obj"><string name="filename" value="light.obj"/><bsdf type="diffuse"><rgb name="reflectance" value="0.78"/></bsdf>
+  <emitter type="area"><rgb name="radiance" value="17, 12, 4"/></emitter></shape>
+</scene>)";
+  WriteFile(dir.File("mitsuba.xml"), mitsuba);
+  Scene a = LoadScene(nori), b = LoadScene(dir.File("mitsuba.xml"));
+  a.BuildAccel();
+  b.BuildAccel();
+  RenderOptions options;
+  options.seed = 3;
+  const RenderResult ra = Render(a, options), rb = Render(b, options);
+  ASSERT_EQ(ra.rgb.size(), rb.rgb.size());
+  EXPECT_EQ(std::memcmp(ra.rgb.data(), rb.rgb.data(), ra.rgb.size() * sizeof(float)), 0);
+  // And the comparison can fail: a different reflectance changes the image.
+  const size_t at = mitsuba.find("0.63, 0.065");
+  mitsuba.replace(at, 4, "0.33");
+  WriteFile(dir.File("mitsuba.xml"), mitsuba);
+  Scene c = LoadScene(dir.File("mitsuba.xml"));
+  c.BuildAccel();
+  const RenderResult rc = Render(c, options);
+  EXPECT_NE(std::memcmp(ra.rgb.data(), rc.rgb.data(), ra.rgb.size() * sizeof(float)), 0);
+}
+
+/// The centre pixel of a diffuse quad (reflectance ρ) straight in front of the camera, lit by a
+/// point light of intensity I at the camera, distance d: L = ρ/π · I/d² (cos θ = 1 at the centre).
+float CentrePixel(const std::string& bsdf, bool flip) {
+  TempDir dir;
+  Scene s = LoadMitsuba(dir, R"(<integrator type="direct"/>
+<sensor type="perspective"><float name="fov" value="2"/>
+  <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
+  <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
+  <film type="hdrfilm"><integer name="width" value="9"/><integer name="height" value="9"/><rfilter type="box"/></film></sensor>
+<shape type="rectangle"><boolean name="flip_normals" value=")" + std::string(flip ? "true" : "false") + "\"/>" + bsdf + R"(</shape>
+<emitter type="point"><float name="intensity" value="3"/><point name="position" value="0, 0, 4"/></emitter>)");
+  s.BuildAccel();
+  const RenderResult r = Render(s, RenderOptions{});
+  return r.rgb[(4 * 9 + 4) * 3];
+}
+
+TEST(MitsubaScene, DiffuseQuadUnderAPointLightMatchesTheClosedForm) {
+  const float expected = 0.6f / float(M_PI) * 3.0f / 16.0f;
+  const std::string diffuse = R"(<bsdf type="diffuse"><float name="reflectance" value="0.6"/></bsdf>)";
+  // Within the cosine's fall-off across the centre pixel (a 2-degree view, 9 pixels).
+  EXPECT_NEAR(CentrePixel(diffuse, false), expected, 1e-3 * expected);
+  // Seen from behind, a one-sided diffuse surface is black and a twosided one the same.
+  EXPECT_EQ(CentrePixel(diffuse, true), 0.0f);
+  EXPECT_NEAR(CentrePixel("<bsdf type=\"twosided\">" + diffuse + "</bsdf>", true), expected, 1e-3 * expected);
+}
+
+TEST(MitsubaScene, HideEmittersBlacksOutEmittersSeenDirectly) {
+  TempDir dir;
+  const std::string body = std::string(kSensor) + R"(
+<shape type="rectangle"><transform name="to_world"><scale value="10"/><translate z="5"/></transform>
+  <boolean name="flip_normals" value="true"/><emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>)";
+  Scene shown = LoadMitsuba(dir, "<integrator type=\"path\"/>" + body);
+  Scene hidden = LoadMitsuba(dir, "<integrator type=\"path\"><boolean name=\"hide_emitters\" value=\"true\"/></integrator>" + body);
+  shown.BuildAccel();
+  hidden.BuildAccel();
+  // The sensor at the origin looks down +z at the light's front (flipped to face −z).
+  const RenderResult a = Render(shown, RenderOptions{}), b = Render(hidden, RenderOptions{});
+  float sum_a = 0, sum_b = 0;
+  for (float v : a.rgb) sum_a += v;
+  for (float v : b.rgb) sum_b += v;
+  EXPECT_NEAR(sum_a, 2.0f * float(a.rgb.size()), 1e-3f * float(a.rgb.size()));
+  EXPECT_EQ(sum_b, 0.0f);
+}
+
+TEST(MitsubaScene, WhatLanesDoesNotReadIsAnError) {
+  TempDir dir;
+  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<shape type=\"cube\"><float name=\"radiuss\" value=\"1\"/></shape>"); },
+                  dir.File("m.xml") + ":3:", "'radiuss' is not a parameter");
+  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<shape type=\"torus\"/>"); }, dir.File("m.xml") + ":3:108",
+                  "unknown shape type 'torus'");
+  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<emitter type=\"area\"/>"); }, dir.File("m.xml") + ":3:108",
+                  "must be inside the <shape>");
+  ExpectErrorWith([&] { LoadMitsuba(dir, "<integrator type=\"path\"/>"); }, dir.File("m.xml") + ":1:1", "no <sensor>");
+  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<integrator type=\"bdpt\"/>"); }, dir.File("m.xml") + ":3:108",
+                  "unknown integrator type 'bdpt'");
+  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<shape type=\"obj\"><string name=\"filename\" value=\"none.obj\"/></shape>"); },
+                  dir.File("none.obj"), "shape declared at " + dir.File("m.xml") + ":3:108");
+}
+
+}  // namespace
+}  // namespace lanes
