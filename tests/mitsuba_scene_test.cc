@@ -178,6 +178,50 @@ TEST(MitsubaScene, DiffuseQuadUnderAPointLightMatchesTheClosedForm) {
   EXPECT_NEAR(CentrePixel("<bsdf type=\"twosided\">" + diffuse + "</bsdf>", true), expected, 1e-3 * expected);
 }
 
+/// The floor's radiance under a 2x2 square light (radiance 1, facing down) at height 1, seen at
+/// the point below its centre by the direct integrator with `counts` (its parameters): the mean
+/// of the centre 3x3 pixels of a narrow view, and the image.
+float FloorUnderSquareLight(const std::string& counts, std::vector<float>* image = nullptr) {
+  TempDir dir;
+  Scene s = LoadMitsuba(dir, "<integrator type=\"direct\">" + counts + R"(</integrator>
+<sensor type="perspective"><float name="fov" value="1"/>
+  <transform name="to_world"><lookat origin="0, 0.5, 0" target="0, 0, 0" up="0, 0, 1"/></transform>
+  <sampler type="independent"><integer name="sample_count" value="256"/></sampler>
+  <film type="hdrfilm"><integer name="width" value="5"/><integer name="height" value="5"/><rfilter type="box"/></film></sensor>
+<shape type="rectangle"><transform name="to_world"><scale value="10"/><rotate x="1" angle="-90"/></transform>
+  <bsdf type="diffuse"><float name="reflectance" value="0.5"/></bsdf></shape>
+<shape type="rectangle"><transform name="to_world"><rotate x="1" angle="90"/><translate y="1"/></transform>
+  <emitter type="area"><float name="radiance" value="1"/></emitter></shape>)");
+  s.BuildAccel();
+  RenderOptions options;
+  options.seed = 5;
+  const RenderResult r = Render(s, options);
+  if (image) *image = r.rgb;
+  float sum = 0;
+  for (int y = 1; y < 4; ++y)
+    for (int x = 1; x < 4; ++x) sum += r.rgb[(y * 5 + x) * 3 + 1];
+  return sum / 9;
+}
+
+TEST(MitsubaScene, DirectSampleCountsKeepTheEstimateUnbiased) {
+  // View factor from a point to a parallel a x b rectangle with a corner above it at height 1
+  // (e.g. Howell's catalogue of configuration factors, B-3), four times for the centred square;
+  // the diffuse floor reflects rho · L · F.
+  const double a = 1, b = 1;
+  const double corner = (a / std::sqrt(1 + a * a) * std::atan(b / std::sqrt(1 + a * a)) +
+                         b / std::sqrt(1 + b * b) * std::atan(a / std::sqrt(1 + b * b))) / (2 * M_PI);
+  const float expected = float(0.5 * 4 * corner);
+  std::vector<float> one_each, more;
+  EXPECT_NEAR(FloorUnderSquareLight("", &one_each), expected, 0.01f * expected);
+  EXPECT_NEAR(FloorUnderSquareLight(R"(<integer name="emitter_samples" value="4"/><integer name="bsdf_samples" value="2"/>)", &more),
+              expected, 0.01f * expected);
+  EXPECT_NE(one_each, more);  // the counts did change the estimate's samples
+  EXPECT_NEAR(FloorUnderSquareLight(R"(<integer name="emitter_samples" value="0"/><integer name="bsdf_samples" value="4"/>)"),
+              expected, 0.02f * expected);
+  EXPECT_NEAR(FloorUnderSquareLight(R"(<integer name="shading_samples" value="3"/><integer name="bsdf_samples" value="0"/>)"),
+              expected, 0.01f * expected);
+}
+
 TEST(MitsubaScene, HideEmittersBlacksOutEmittersSeenDirectly) {
   TempDir dir;
   const std::string body = std::string(kSensor) + R"(

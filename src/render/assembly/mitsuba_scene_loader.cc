@@ -62,13 +62,28 @@ std::unique_ptr<Integrator> MitsubaIntegrator(const SceneNode& node) {
     strategy.name = "path";
     integrator = PathLike(node, strategy);
   } else if (node.type == "direct") {
-    // One emitter and one BSDF sample combined by MIS, Mitsuba's default.
-    for (const char* name : {"emitter_samples", "bsdf_samples", "shading_samples"})
-      if (p.Has(name) && p.GetInteger(name) != 1)
-        throw Error(p.LocationOf(name), std::string("'") + name + "' other than 1 is not supported yet");
+    // Mitsuba's direct: shading_samples sets both counts, each count its own parameter overrides.
+    const int shading = p.GetInteger("shading_samples", 1);
     PathStrategy strategy;
     strategy.name = "direct";
     strategy.max_depth = 2;
+    strategy.emitter_samples = p.GetInteger("emitter_samples", shading);
+    strategy.bsdf_samples = p.GetInteger("bsdf_samples", shading);
+    for (auto [name, count] : {std::pair{"emitter_samples", strategy.emitter_samples},
+                               std::pair{"bsdf_samples", strategy.bsdf_samples}})
+      if (count < 0 || count > 1024)
+        throw Error(p.Has(name) ? p.LocationOf(name) : node.location,
+                    std::string("'") + name + "' must be between 0 and 1024, got " + std::to_string(count));
+    if (strategy.emitter_samples == 0) {
+      strategy.emitter_sampling = false;
+      strategy.emitter_samples = 1;
+      strategy.emission = EmissionWeighting::kAlways;
+    }
+    if (strategy.bsdf_samples == 0) {
+      strategy.bsdf_continuation = false;
+      strategy.bsdf_samples = 1;
+      if (strategy.emitter_sampling) strategy.emission = EmissionWeighting::kAfterDeltaOnly;
+    }
     strategy.hide_emitters = p.GetBoolean("hide_emitters", false);
     integrator = MakePathIntegrator(strategy);
   } else {

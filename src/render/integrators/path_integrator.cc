@@ -147,8 +147,8 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
                        std::span<Pcg32> rngs, ShadowQueue* shadow, PathQueue* next) const {
     const bool sample_emitters = s_.emitter_sampling && !scene.lights.empty() && Allows(depth + 2);
     const bool continue_paths = s_.bsdf_continuation && Allows(depth + 2);
-    shadow->Reset(surfaces.size());
-    next->Reset(surfaces.size());
+    shadow->Reset(surfaces.size() * size_t(s_.emitter_samples));
+    next->Reset(surfaces.size() * size_t(s_.bsdf_samples));
     for (size_t i = 0; i < surfaces.size(); ++i) {
       const Bsdf& bsdf = scene.bsdfs[surfaces.mesh[i]];
       const bool delta = bsdf.IsDelta();
@@ -157,8 +157,10 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       if (!emitter && !bounce) continue;
       const ShadingPoint at = ShadingPointAt(paths, surfaces, i);
       Pcg32& rng = rngs[at.owner];
-      if (emitter) SampleEmitter(scene, paths, at, bsdf, rng, shadow);
-      if (bounce) SampleBsdf(scene, depth, paths, at, bsdf, rng, next);
+      if (emitter)
+        for (int j = 0; j < s_.emitter_samples; ++j) SampleEmitter(scene, paths, at, bsdf, rng, shadow);
+      if (bounce)
+        for (int j = 0; j < s_.bsdf_samples; ++j) SampleBsdf(scene, depth, paths, at, bsdf, rng, next);
     }
     next->Close();
   }
@@ -173,7 +175,12 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
     if (IsBlack(ls.value)) return;
     const Vec3 wo = at.frame.ToLocal(ls.wi);
     Vec3 c = paths.throughput[at.slot] * bsdf.Eval(at.wi, wo, sp.uv) * (std::fabs(wo.z) * ls.value);
-    if (s_.emission == EmissionWeighting::kMis && !ls.delta) c = c * PowerHeuristic(ls.pdf, bsdf.Pdf(at.wi, wo));
+    // With n emitter and m BSDF samples a vertex, each estimate weighs 1/n, and MIS compares the
+    // strategies' densities times their counts (Veach 1997, section 9.2).
+    const float n = float(s_.emitter_samples), m = float(s_.bsdf_samples);
+    if (s_.emission == EmissionWeighting::kMis && !ls.delta)
+      c = c * PowerHeuristic(n * ls.pdf, m * bsdf.Pdf(at.wi, wo));
+    c = c * (1.0f / n);
     if (IsBlack(c) || !IsFinite(c)) return;
     const Ray ray = std::isfinite(ls.distance) ? SpawnRayTo(sp, ls.wi, sp.p + ls.wi * ls.distance, scene.scale())
                                                : SpawnRay(sp, ls.wi, scene.scale());
@@ -186,7 +193,7 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
                   Pcg32& rng, PathQueue* next) const {
     BsdfSample bs;
     if (!bsdf.Sample(at.wi, Vec2(rng.NextFloat(), rng.NextFloat()), at.sp.uv, &bs)) return;
-    Vec3 throughput = paths.throughput[at.slot] * bs.weight;
+    Vec3 throughput = paths.throughput[at.slot] * bs.weight * (1.0f / float(s_.bsdf_samples));
     if (IsBlack(throughput) || !IsFinite(throughput)) return;
     const float eta_scale = paths.eta_scale[at.slot] * bs.eta;
     if (depth + 1 >= s_.roulette_depth) {
@@ -197,7 +204,9 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       throughput = throughput / survive;
     }
     const Vec3 wo = at.frame.ToWorld(bs.wo);
-    next->Push(PathItem{SpawnRay(at.sp, wo, scene.scale()), throughput, at.owner, bs.pdf, bs.delta, eta_scale});
+    // The pdf goes on times the sample count, for the MIS weight where the segment finds emission.
+    next->Push(PathItem{SpawnRay(at.sp, wo, scene.scale()), throughput, at.owner, float(s_.bsdf_samples) * bs.pdf,
+                        bs.delta, eta_scale});
   }
 
   /// Weight of emission reached by a ray of the given origin (emitter density light_pdf).
@@ -205,7 +214,8 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
     switch (s_.emission) {
       case EmissionWeighting::kAlways: return 1.0f;
       case EmissionWeighting::kAfterDeltaOnly: return prev_delta ? 1.0f : 0.0f;
-      case EmissionWeighting::kMis: return prev_delta ? 1.0f : PowerHeuristic(prev_pdf, light_pdf);
+      case EmissionWeighting::kMis:
+        return prev_delta ? 1.0f : PowerHeuristic(prev_pdf, float(s_.emitter_samples) * light_pdf);
     }
     return 0.0f;
   }

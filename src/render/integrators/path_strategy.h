@@ -34,6 +34,12 @@ struct PathStrategy {
   /// Mitsuba's hide_emitters: the camera's own rays gather no emission (emitters seen
   /// directly are black), later segments do.
   bool hide_emitters = false;
+  /// Emitter and BSDF samples at every surface vertex (Mitsuba's direct: emitter_samples,
+  /// bsdf_samples). Each estimate weighs 1/count; MIS weighs the densities by the counts. The
+  /// BSDF samples all go on, so a path with more than one branches (the direct strategy stops
+  /// at the next vertex anyway).
+  int emitter_samples = 1;
+  int bsdf_samples = 1;
 };
 
 /// The strategy for a Nori integrator type (direct, direct_ems, direct_mats, direct_mis,
