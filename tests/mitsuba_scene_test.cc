@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "core/error.h"
+#include "io/image_io.h"
 #include "render/assembly/scene_loader.h"
 #include "render/integrators/integrator.h"
 #include "render/renderer.h"
@@ -238,6 +239,36 @@ TEST(MitsubaScene, HideEmittersBlacksOutEmittersSeenDirectly) {
   for (float v : b.rgb) sum_b += v;
   EXPECT_NEAR(sum_a, 2.0f * float(a.rgb.size()), 1e-3f * float(a.rgb.size()));
   EXPECT_EQ(sum_b, 0.0f);
+}
+
+TEST(MitsubaScene, AovIntegratorWritesNamedPasses) {
+  TempDir dir;
+  WriteFile(dir.File("aov.xml"), R"(<scene version="3.0.0">
+<integrator type="aov"><string name="aovs" value="dd.y:depth, nn:sh_normal"/><integrator type="path"/></integrator>
+<sensor type="perspective"><float name="fov" value="10"/>
+  <film type="hdrfilm"><integer name="width" value="6"/><integer name="height" value="4"/><rfilter type="box"/></film></sensor>
+<shape type="rectangle"><transform name="to_world"><scale value="10"/><translate z="3"/></transform></shape>
+<emitter type="constant"/>
+</scene>)");
+  const auto run = testing::RunLanesBinary("render '" + dir.File("aov.xml") + "' -o '" + dir.File("out.exr") + "' --quiet");
+  ASSERT_EQ(run.status, 0) << run.output;
+  int w = 0, h = 0;
+  const std::vector<float> depth = ReadExrChannel(dir.File("out.exr"), "dd.y.T", &w, &h);
+  ASSERT_EQ(w, 6);
+  ASSERT_EQ(h, 4);
+  // A camera ray straight down +z meets the plane at z = 3; the others a little further.
+  for (float d : depth) {
+    EXPECT_GE(d, 3.0f);
+    EXPECT_LT(d, 3.05f);
+  }
+  // The plane's normal faces +z, away from the camera.
+  for (float n : ReadExrChannel(dir.File("out.exr"), "nn.Z", &w, &h)) EXPECT_FLOAT_EQ(n, 1.0f);
+  WriteFile(dir.File("bad.xml"), R"(<scene version="3.0.0">
+<integrator type="aov"><string name="aovs" value="p:position"/></integrator><sensor type="perspective"/></scene>)");
+  const auto bad = testing::RunLanesBinary("render '" + dir.File("bad.xml") + "' --quiet");
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.output.find("bad.xml:2:"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("'position' is not supported"), std::string::npos) << bad.output;
 }
 
 TEST(MitsubaScene, WhatLanesDoesNotReadIsAnError) {

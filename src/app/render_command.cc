@@ -175,15 +175,23 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
   options.seed = args.seed;
   options.cancel = &g_interrupted;
   options.aovs = args.aovs;
+  options.aovs.albedo |= scene.aovs.albedo;
+  options.aovs.normal |= scene.aovs.normal;
+  options.aovs.depth |= scene.aovs.depth;
   options.crop = args.crop;
   options.progress = [&bar](double f) { bar.Update(f); };
   RenderResult result = team.Render(scene, options, ActiveThreadCount(), args.tile_dispatch);
   if (!result.cancelled) bar.Finish();  // a cancelled bar stays where it stopped, not at 100%
   // The requested AOVs go into the EXR, the partial one included.
   std::vector<ImageLayer> layers;
-  if (args.aovs.albedo) layers.push_back({"albedo", {"R", "G", "B"}, std::move(result.albedo)});
-  if (args.aovs.normal) layers.push_back({"normal", {"X", "Y", "Z"}, std::move(result.normal)});
-  if (args.aovs.depth) layers.push_back({"depth", {"Z"}, std::move(result.depth)});
+  // A pass both ask for is written once, under the scene's name.
+  const AovNames lanes_names, &scene_names = scene.aov_names;
+  const auto& albedo = scene.aovs.albedo ? scene_names : lanes_names;
+  const auto& normal = scene.aovs.normal ? scene_names : lanes_names;
+  const auto& depth = scene.aovs.depth ? scene_names : lanes_names;
+  if (options.aovs.albedo) layers.push_back({albedo.albedo, {"R", "G", "B"}, std::move(result.albedo)});
+  if (options.aovs.normal) layers.push_back({normal.normal, {"X", "Y", "Z"}, std::move(result.normal)});
+  if (options.aovs.depth) layers.push_back({depth.depth, {depth.depth_channel}, std::move(result.depth)});
   // What `lanes merge` checks: the crop's place in the frame and the render it belongs to.
   const ExrHeader header{PixelWindow{0, 0, result.width, result.height}, result.window,
                          RenderStamp{scene.input_hash, result.spp, args.seed, result.cancelled}};

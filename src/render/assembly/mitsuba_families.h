@@ -33,7 +33,7 @@ void LoadMitsubaShape(const SceneNode& node, Scene* scene);
 /// Sets the scene's camera, filter and sample count from the <sensor> (and its film,
 /// rfilter and sampler).
 void LoadMitsubaSensor(const SceneNode& node, Scene* scene);
-/// The integrator of an <integrator> (path, direct, ...).
-std::unique_ptr<Integrator> MitsubaIntegrator(const SceneNode& node);
+/// Sets the scene's integrator (path, direct, aov with its passes) from an <integrator>.
+void LoadMitsubaIntegrator(const SceneNode& node, Scene* scene);
 
 }  // namespace lanes

@@ -53,7 +53,66 @@ std::unique_ptr<Integrator> PathLike(const SceneNode& node, PathStrategy strateg
 
 }  // namespace
 
-std::unique_ptr<Integrator> MitsubaIntegrator(const SceneNode& node) {
+namespace {
+
+/// Mitsuba's aov integrator: `aovs` = "name:type, ..." passes, and the image of the nested
+/// integrator (black without one, where Mitsuba writes no RGB at all).
+void LoadAovIntegrator(const SceneNode& node, Scene* scene) {
+  CheckChildren(node, {{"integrator", 1}});
+  const PropertyList& p = node.properties;
+  const std::string list = p.GetString("aovs");
+  size_t start = 0;
+  while (start <= list.size()) {
+    size_t end = list.find(',', start);
+    if (end == std::string::npos) end = list.size();
+    std::string item = list.substr(start, end - start);
+    item.erase(0, item.find_first_not_of(" \t\n"));
+    item.erase(item.find_last_not_of(" \t\n") + 1);
+    start = end + 1;
+    if (item.empty()) continue;
+    const size_t colon = item.find(':');
+    if (colon == std::string::npos || colon == 0 || colon + 1 == item.size())
+      throw Error(p.LocationOf("aovs"), "aov '" + item + "' is not name:type");
+    const std::string name = item.substr(0, colon), type = item.substr(colon + 1);
+    bool* wanted = nullptr;
+    if (type == "albedo") {
+      wanted = &scene->aovs.albedo;
+      scene->aov_names.albedo = name;
+    } else if (type == "sh_normal") {
+      wanted = &scene->aovs.normal;
+      scene->aov_names.normal = name;
+    } else if (type == "depth") {
+      wanted = &scene->aovs.depth;
+      scene->aov_names.depth = name;
+      scene->aov_names.depth_channel = "T";
+    } else {
+      throw Error(p.LocationOf("aovs"), "aov type '" + type + "' is not supported (lanes has albedo, sh_normal, depth)");
+    }
+    if (*wanted) throw Error(p.LocationOf("aovs"), "aov type '" + type + "' is asked for twice");
+    *wanted = true;
+  }
+  if (!node.children.empty()) {
+    LoadMitsubaIntegrator(*node.children[0], scene);
+  } else {
+    // Nothing to show in RGB: a path strategy that gathers no light at all.
+    PathStrategy black;
+    black.name = "aov";
+    black.emitter_sampling = false;
+    black.bsdf_continuation = false;
+    black.max_depth = 1;
+    black.hide_emitters = true;
+    scene->integrator = MakePathIntegrator(black);
+  }
+  RejectUnread(node);
+}
+
+}  // namespace
+
+void LoadMitsubaIntegrator(const SceneNode& node, Scene* scene) {
+  if (node.type == "aov") {
+    LoadAovIntegrator(node, scene);
+    return;
+  }
   CheckChildren(node, {});
   const PropertyList& p = node.properties;
   std::unique_ptr<Integrator> integrator;
@@ -87,10 +146,10 @@ std::unique_ptr<Integrator> MitsubaIntegrator(const SceneNode& node) {
     strategy.hide_emitters = p.GetBoolean("hide_emitters", false);
     integrator = MakePathIntegrator(strategy);
   } else {
-    UnknownType(node, "path or direct");
+    UnknownType(node, "path, direct or aov");
   }
   RejectUnread(node);
-  return integrator;
+  scene->integrator = std::move(integrator);
 }
 
 Scene AssembleMitsubaScene(const SceneNode& root, const std::string& path) {
@@ -109,7 +168,7 @@ Scene AssembleMitsubaScene(const SceneNode& root, const std::string& path) {
       if (integrator) throw Error(c.location, "a second <integrator> (the first is at " +
                                                   integrator->location.ToString() + ")");
       integrator = &c;
-      scene.integrator = MitsubaIntegrator(c);
+      LoadMitsubaIntegrator(c, &scene);
     } else if (c.tag == "shape") {
       LoadMitsubaShape(c, &scene);
     } else if (c.tag == "emitter") {
@@ -130,7 +189,7 @@ Scene AssembleMitsubaScene(const SceneNode& root, const std::string& path) {
     path_node.tag = "integrator";
     path_node.type = "path";
     path_node.location = root.location;
-    scene.integrator = MitsubaIntegrator(path_node);
+    LoadMitsubaIntegrator(path_node, &scene);
   }
   IndexTriangles(root.location, &scene);
   return scene;

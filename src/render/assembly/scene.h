@@ -11,6 +11,7 @@
 #include "geometry/mesh_soa.h"
 #include "render/camera/camera.h"
 #include "render/camera/filter.h"
+#include "render/integrators/aov.h"
 #include "render/materials/bsdf.h"
 #include "render/lights/emitter.h"
 
@@ -39,6 +40,10 @@ struct Scene {
   ReconstructionFilter filter = ReconstructionFilter::Gaussian();
   int sample_count = 1;
   std::unique_ptr<Integrator> integrator;
+  /// Passes the scene itself asks for (Mitsuba's aov integrator), written beside --aov's, and
+  /// their names.
+  AovRequest aovs;
+  AovNames aov_names;
   std::vector<MeshSoA> meshes;
   std::vector<Bsdf> bsdfs;                 ///< one per mesh
   std::vector<EmitterDesc> emitters;       ///< as read; BuildAccel() prepares `lights` from them

@@ -21,6 +21,13 @@ struct AovRequest {
   bool any() const { return albedo || normal || depth; }
 };
 
+/// The layer names passes are written under in the EXR: lanes' own for --aov, or a scene's
+/// (Mitsuba's aov integrator names its passes, and writes depth as channel T).
+struct AovNames {
+  std::string albedo = "albedo", normal = "normal", depth = "depth";
+  std::string depth_channel = "Z";
+};
+
 /// Parses a comma list of albedo, normal, depth. False (and *error says why) otherwise.
 bool ParseAovList(const std::string& text, AovRequest* out, std::string* error);
 
