@@ -45,6 +45,8 @@ find_package(OpenEXR REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(PNG REQUIRED)
+# Mitsuba's .serialized meshes are zlib streams (Debian's zlib1g-dev).
+find_package(ZLIB REQUIRED)
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 # xxHash (Debian's libxxhash-dev) hashes the scene's input files; it ships pkg-config only.
@@ -76,7 +78,7 @@ lanes_layer(lanes_simd simd lanes_core hwy::hwy)
 # The kernels must round exactly like the scalar reference (bit-identical hits, watertight
 # edges): no fused multiply-adds behind our back.
 target_compile_options(lanes_simd PRIVATE -ffp-contract=off)
-lanes_layer(lanes_geometry src/geometry lanes_core tinyobjloader::tinyobjloader)
+lanes_layer(lanes_geometry src/geometry lanes_core tinyobjloader::tinyobjloader ZLIB::ZLIB)
 lanes_layer(lanes_accel src/accel lanes_geometry lanes_simd TBB::tbb)
 lanes_layer(lanes_io src/io lanes_core OpenEXR::OpenEXR PNG::PNG)
 lanes_layer(lanes_scene src/scene lanes_core pugixml::pugixml)

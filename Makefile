@@ -8,7 +8,7 @@ BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 PACKAGES := cmake g++ make pkg-config libtbb-dev libhwy-dev libopenexr-dev \
             libtinyobjloader-dev libgtest-dev libbenchmark-dev libpugixml-dev libpng-dev \
-            libembree-dev libxxhash-dev python3-matplotlib libopenmpi-dev openmpi-bin
+            libembree-dev libxxhash-dev zlib1g-dev python3-matplotlib libopenmpi-dev openmpi-bin
 # Only the sanitizer and fuzz builds need these (libFuzzer and the clang sanitizer runtimes).
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 DEFAULT_SCENE := scenes/default/default.xml
@@ -16,7 +16,7 @@ ASAN_DIR ?= build-asan
 FUZZ_SECONDS ?= 60
 # libFuzzer seed: 0 picks a fresh one each run (exploration); CI fixes one so a run is repeatable.
 FUZZ_SEED ?= 0
-FUZZ_TARGETS := scene_xml obj ray_files
+FUZZ_TARGETS := scene_xml obj ply serialized ray_files
 # Any sanitizer report fails the run; leaks are checked (LeakSanitizer) at every exit. A
 # failed huge allocation throws std::bad_alloc as in the normal build instead of aborting.
 SANITIZER_ENV := ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1:check_initialization_order=1:allocator_may_return_null=1 \

@@ -20,6 +20,7 @@
 #include "core/mapped_file.h"
 #include "core/memory_budget.h"
 #include "core/log.h"
+#include "geometry/mesh_finish.h"
 #include "geometry/obj_validation.h"
 
 namespace lanes {
@@ -54,15 +55,6 @@ struct CornerKeyHash {
   }
 };
 
-/// Exactly zero area; in double so that tiny (1e-20 scale) triangles are not mistaken for it.
-bool IsZeroArea(Vec3 a, Vec3 b, Vec3 c) {
-  double e1[3] = {double(b.x) - a.x, double(b.y) - a.y, double(b.z) - a.z};
-  double e2[3] = {double(c.x) - a.x, double(c.y) - a.y, double(c.z) - a.z};
-  double nx = e1[1] * e2[2] - e1[2] * e2[1];
-  double ny = e1[2] * e2[0] - e1[0] * e2[2];
-  double nz = e1[0] * e2[1] - e1[1] * e2[0];
-  return nx == 0 && ny == 0 && nz == 0;
-}
 
 
 /// Upper bound on the bytes LoadObjText allocates for a file with these records, from

@@ -1,0 +1,41 @@
+#pragma once
+// The steps every mesh reader ends with, so that PLY and .serialized meshes get the same
+// checks and world-space form as OBJ ones.
+
+#include <string>
+
+#include "core/transform.h"
+#include "core/vec.h"
+#include "geometry/mesh_soa.h"
+
+namespace lanes {
+
+/// Exactly zero area; in double so that tiny (1e-20 scale) triangles are not mistaken for it.
+bool IsZeroArea(Vec3 a, Vec3 b, Vec3 c);
+
+/// Takes a mesh a reader filled in object space (positions, optional normals and uvs, and
+/// every source triangle in i0/i1/i2 with indices already checked against the vertex count)
+/// to world space as LoadObj leaves it: positions through to_world, normals through its
+/// inverse transpose and normalised (a zero or non-finite one drops the normals with a
+/// warning), zero-area triangles dropped and counted, source_triangle filled in.
+/// Throws Error naming mesh->name for positions that are not finite or beyond
+/// kMaxWorldCoordinate after to_world, or when no triangle is left.
+void FinishMesh(const Transform& to_world, MeshSoA* mesh);
+
+/// How a scene asks for a mesh to be changed after loading (Mitsuba 3's shape parameters).
+struct MeshOptions {
+  /// Drop the vertex normals, so that shading uses each triangle's own normal (Mitsuba's
+  /// face_normals).
+  bool face_normals = false;
+  /// Turn the surface inside out: reverse every triangle's winding and negate the vertex
+  /// normals, so geometric and shading normals both flip (Mitsuba's flip_normals).
+  bool flip_normals = false;
+  /// Replace each v by 1 - v (Mitsuba's flip_tex_coords; its obj plugin defaults to true,
+  /// its ply plugin to false, Nori never flips).
+  bool flip_tex_coords = false;
+};
+
+/// Applies `options` to a finished mesh.
+void ApplyMeshOptions(const MeshOptions& options, MeshSoA* mesh);
+
+}  // namespace lanes

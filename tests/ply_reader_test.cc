@@ -1,0 +1,397 @@
+// PLY loading: ascii and binary of both byte orders against the same mesh as OBJ, every
+// property type, normals, uvs, polygons, triangle strips, skipped data, and broken files.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "core/error.h"
+#include "geometry/mesh_file.h"
+#include "geometry/obj_loader.h"
+#include "geometry/ply_reader.h"
+#include "test_util.h"
+
+namespace lanes {
+namespace {
+
+using testing::ErrorMessage;
+
+/// A square pyramid: a quad base (fan-split) and four triangles, as OBJ.
+constexpr const char* kPyramidObj =
+    "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1\n"
+    "f 1 4 3 2\nf 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\n";
+const double kPyramid[5][3] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 1}};
+const std::vector<std::vector<int>> kPyramidFaces = {{0, 3, 2, 1}, {0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {3, 0, 4}};
+
+/// Binary PLY bytes in either byte order.
+class Bytes {
+ public:
+  explicit Bytes(bool big_endian) : big_(big_endian) {}
+  template <typename T>
+  Bytes& Put(T value) {
+    char b[sizeof(T)];
+    std::memcpy(b, &value, sizeof(T));
+    if (big_) std::reverse(b, b + sizeof(T));
+    data_.append(b, sizeof(T));
+    return *this;
+  }
+  const std::string& str() const { return data_; }
+
+ private:
+  bool big_;
+  std::string data_;
+};
+
+std::string Header(const std::string& format, const std::string& elements) {
+  return "ply\nformat " + format + " 1.0\ncomment made by a test\n" + elements + "end_header\n";
+}
+
+/// The pyramid as binary PLY with coordinates of type C, list counts of type N, indices of type I.
+template <typename C, typename N, typename I>
+std::string BinaryPyramid(bool big, const std::string& ctype, const std::string& ntype, const std::string& itype) {
+  std::string header = Header(big ? "binary_big_endian" : "binary_little_endian",
+                              "element vertex 5\nproperty " + ctype + " x\nproperty " + ctype + " y\nproperty " + ctype +
+                                  " z\nelement face 5\nproperty list " + ntype + " " + itype + " vertex_indices\n");
+  Bytes b(big);
+  for (const auto& p : kPyramid) b.Put(C(p[0])).Put(C(p[1])).Put(C(p[2]));
+  for (const auto& f : kPyramidFaces) {
+    b.Put(N(f.size()));
+    for (int i : f) b.Put(I(i));
+  }
+  return header + b.str();
+}
+
+std::string AsciiPyramid() {
+  std::string text = Header("ascii", "element vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+                                     "element face 5\nproperty list uchar int vertex_indices\n");
+  for (const auto& p : kPyramid)
+    text += std::to_string(p[0]) + " " + std::to_string(p[1]) + " " + std::to_string(p[2]) + "\n";
+  for (const auto& f : kPyramidFaces) {
+    text += std::to_string(f.size());
+    for (int i : f) text += " " + std::to_string(i);
+    text += "\n";
+  }
+  return text;
+}
+
+void ExpectSameMesh(const MeshSoA& a, const MeshSoA& b) {
+  ASSERT_EQ(a.VertexCount(), b.VertexCount());
+  ASSERT_EQ(a.TriangleCount(), b.TriangleCount());
+  for (size_t i = 0; i < a.VertexCount(); ++i) {
+    EXPECT_EQ(a.px[i], b.px[i]);
+    EXPECT_EQ(a.py[i], b.py[i]);
+    EXPECT_EQ(a.pz[i], b.pz[i]);
+  }
+  for (size_t t = 0; t < a.TriangleCount(); ++t) {
+    EXPECT_EQ(a.i0[t], b.i0[t]);
+    EXPECT_EQ(a.i1[t], b.i1[t]);
+    EXPECT_EQ(a.i2[t], b.i2[t]);
+    EXPECT_EQ(a.source_triangle[t], b.source_triangle[t]);
+  }
+  EXPECT_EQ(a.dropped_degenerate, b.dropped_degenerate);
+}
+
+MeshSoA Ply(const std::string& bytes, const Transform& t = Transform()) { return LoadPlyBytes(bytes, "m.ply", t); }
+std::string PlyError(const std::string& bytes) {
+  return ErrorMessage([&] { Ply(bytes); });
+}
+
+Transform Scale(Vec3 s) {
+  Transform t;
+  EXPECT_TRUE(Transform::FromMatrix(ScaleMatrix(s), &t));
+  return t;
+}
+
+TEST(PlyReader, AsciiMatchesObj) {
+  const MeshSoA obj = LoadObjText(kPyramidObj, "m.obj");
+  const MeshSoA ply = Ply(AsciiPyramid());
+  EXPECT_EQ(ply.TriangleCount(), 6u);
+  ExpectSameMesh(ply, obj);
+  EXPECT_EQ(ply.name, "m.ply");
+  EXPECT_FALSE(ply.HasNormals());
+  EXPECT_FALSE(ply.HasUvs());
+}
+
+TEST(PlyReader, BinaryOfEveryByteOrderAndTypeMatchesObj) {
+  const Transform t = Scale({2, 3, 4});
+  const MeshSoA obj = LoadObjText(kPyramidObj, "m.obj", t);
+  for (bool big : {false, true}) {
+    SCOPED_TRACE(big ? "big endian" : "little endian");
+    ExpectSameMesh(Ply(BinaryPyramid<float, uint8_t, int32_t>(big, "float", "uchar", "int"), t), obj);
+    ExpectSameMesh(Ply(BinaryPyramid<double, uint16_t, uint32_t>(big, "double", "ushort", "uint"), t), obj);
+    ExpectSameMesh(Ply(BinaryPyramid<double, int32_t, int16_t>(big, "float64", "int32", "int16"), t), obj);
+    ExpectSameMesh(Ply(BinaryPyramid<float, int8_t, uint8_t>(big, "float32", "int8", "uint8"), t), obj);
+    ExpectSameMesh(Ply(BinaryPyramid<float, uint32_t, uint16_t>(big, "float", "uint", "ushort"), t), obj);
+  }
+}
+
+TEST(PlyReader, DoubleCoordinatesRoundToNearestFloat) {
+  const double x = 0.1234567890123;
+  std::string header = Header("binary_little_endian",
+                              "element vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+                              "element face 1\nproperty list uchar int vertex_indices\n");
+  Bytes b(false);
+  b.Put(x).Put(0.0).Put(0.0).Put(1.0).Put(0.0).Put(0.0).Put(0.0).Put(1.0).Put(0.0);
+  b.Put(uint8_t(3)).Put(0).Put(1).Put(2);
+  const MeshSoA m = Ply(header + b.str());
+  EXPECT_EQ(m.px[0], float(x));
+  const MeshSoA a = Ply(Header("ascii", "element vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+                                        "element face 1\nproperty list uchar int vertex_indices\n") +
+                        "0.1234567890123 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_EQ(a.px[0], float(x));
+}
+
+TEST(PlyReader, NormalsAndEveryUvNaming) {
+  for (const auto& [u, v] : std::vector<std::pair<std::string, std::string>>{
+           {"u", "v"}, {"s", "t"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}}) {
+    SCOPED_TRACE(u);
+    const std::string text =
+        Header("ascii", "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                        "property float nx\nproperty float ny\nproperty float nz\nproperty float " + u +
+                            "\nproperty float " + v + "\nelement face 1\nproperty list uchar int vertex_index\n") +
+        "0 0 0 0 0 1 0 0\n1 0 0 0 0 1 1 0\n0 1 0 0 0 2 0 0.75\n3 0 1 2\n";
+    const MeshSoA m = Ply(text, Scale({1, 1, 4}));
+    ASSERT_TRUE(m.HasNormals());
+    ASSERT_TRUE(m.HasUvs());
+    EXPECT_FLOAT_EQ(m.nz[2], 1.0f);  // inverse transpose, normalised
+    EXPECT_FLOAT_EQ(m.pz[2], 0.0f);
+    EXPECT_FLOAT_EQ(m.u[1], 1.0f);
+    EXPECT_FLOAT_EQ(m.v[2], 0.75f);  // as in the file: Mitsuba's ply plugin does not flip v
+  }
+  // Only some of nx/ny/nz: no normals.
+  const MeshSoA partial = Ply(Header("ascii", "element vertex 3\nproperty float x\nproperty float y\n"
+                                              "property float z\nproperty float nx\nelement face 1\n"
+                                              "property list uchar int vertex_indices\n") +
+                              "0 0 0 1\n1 0 0 1\n0 1 0 1\n3 0 1 2\n");
+  EXPECT_FALSE(partial.HasNormals());
+}
+
+TEST(PlyReader, TriangleStripsRestartAndKeepOneWinding) {
+  // Two strips over a 2x3 grid of vertices in the z = 0 plane, split by a -1.
+  const std::string elements =
+      "element vertex 6\nproperty float x\nproperty float y\nproperty float z\n"
+      "element tristrips 1\nproperty list int int vertex_indices\n";
+  const std::vector<int> strip = {0, 3, 1, 4, 2, 5, -1, 0, 3, 4};
+  std::string text = Header("ascii", elements) + "0 0 0\n1 0 0\n2 0 0\n0 1 0\n1 1 0\n2 1 0\n" +
+                     std::to_string(strip.size());
+  for (int i : strip) text += " " + std::to_string(i);
+  const MeshSoA a = Ply(text + "\n");
+  Bytes b(true);
+  for (float p : {0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 1, 1, 0, 2, 1, 0}) b.Put(p);
+  b.Put(int32_t(strip.size()));
+  for (int i : strip) b.Put(int32_t(i));
+  const MeshSoA bin = Ply(Header("binary_big_endian", elements) + b.str());
+  ExpectSameMesh(a, bin);
+  const std::vector<std::array<uint32_t, 3>> expected = {{0, 3, 1}, {1, 3, 4}, {1, 4, 2}, {2, 4, 5}, {0, 3, 4}};
+  ASSERT_EQ(a.TriangleCount(), expected.size());
+  for (size_t t = 0; t < expected.size(); ++t) {
+    EXPECT_EQ((std::array<uint32_t, 3>{a.i0[t], a.i1[t], a.i2[t]}), expected[t]) << t;
+    // The first triangle's winding (0, 3, 1) faces -z; every other must too.
+    const Vec3 e1 = a.Position(a.i1[t]) - a.Position(a.i0[t]), e2 = a.Position(a.i2[t]) - a.Position(a.i0[t]);
+    EXPECT_LT(e1.x * e2.y - e1.y * e2.x, 0.0f) << t;
+  }
+}
+
+TEST(PlyReader, PolygonsAndTristripsTogether) {
+  const MeshSoA m = Ply(Header("ascii", "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                                        "element face 1\nproperty list uchar int vertex_indices\n"
+                                        "element tristrips 1\nproperty list int int vertex_indices\n") +
+                        "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n4 0 1 3 2\n");
+  EXPECT_EQ(m.TriangleCount(), 4u);
+}
+
+TEST(PlyReader, SkipsUnknownElementsAndProperties) {
+  const MeshSoA plain = Ply(BinaryPyramid<float, uint8_t, int32_t>(false, "float", "uchar", "int"));
+  for (bool big : {false, true}) {
+    const std::string header = Header(
+        big ? "binary_big_endian" : "binary_little_endian",
+        "element material 2\nproperty uchar red\nproperty list uint short names\nproperty double shine\n"
+        "element vertex 5\nproperty uchar flags\nproperty float x\nproperty list uchar float extra\n"
+        "property float y\nproperty double confidence\nproperty float z\n"
+        "element face 5\nproperty int id\nproperty list uchar float texcoord\n"
+        "property list uchar int vertex_indices\nproperty uchar grey\n"
+        "element edge 1\nproperty int vertex1\nproperty int vertex2\n");
+    Bytes b(big);
+    b.Put(uint8_t(1)).Put(uint32_t(2)).Put(int16_t(7)).Put(int16_t(8)).Put(0.5);
+    b.Put(uint8_t(2)).Put(uint32_t(0)).Put(0.25);
+    for (const auto& p : kPyramid) {
+      b.Put(uint8_t(9)).Put(float(p[0])).Put(uint8_t(2)).Put(1.0f).Put(2.0f).Put(float(p[1])).Put(0.5).Put(float(p[2]));
+    }
+    int id = 0;
+    for (const auto& f : kPyramidFaces) {
+      b.Put(int32_t(id++)).Put(uint8_t(2)).Put(0.1f).Put(0.2f).Put(uint8_t(f.size()));
+      for (int i : f) b.Put(int32_t(i));
+      b.Put(uint8_t(200));
+    }
+    b.Put(int32_t(0)).Put(int32_t(1));
+    ExpectSameMesh(Ply(header + b.str()), plain);
+  }
+  const std::string ascii =
+      Header("ascii", "element material 1\nproperty list uchar int names\nproperty float shine\n"
+                      "element vertex 5\nproperty float x\nproperty list uchar float extra\nproperty float y\n"
+                      "property float z\nproperty uchar red\nelement face 5\nproperty list uchar int vertex_indices\n"
+                      "property int id\n") +
+      "2 5 6 0.5\n0 0 0 0 0\n1 2 0.5 0.5 0 0 0\n1 0 1 0 255\n0 0 1 0 0\n0.5 1 9 0.5 1 3\n"
+      "4 0 3 2 1 0\n3 0 1 4 1\n3 1 2 4 2\n3 2 3 4 3\n3 3 0 4 4\n";
+  ExpectSameMesh(Ply(ascii), plain);
+}
+
+TEST(PlyReader, ZeroAreaTrianglesAreDroppedAndCounted) {
+  const MeshSoA m = Ply(Header("ascii", "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                                        "element face 2\nproperty list uchar int vertex_indices\n") +
+                        "0 0 0\n1 0 0\n2 0 0\n0 1 0\n3 0 1 2\n3 0 1 3\n");
+  EXPECT_EQ(m.TriangleCount(), 1u);
+  EXPECT_EQ(m.dropped_degenerate, 1u);
+  EXPECT_EQ(m.source_triangle[0], 1u);
+}
+
+TEST(PlyReader, LoadsFilesAndDispatchesByExtension) {
+  testing::TempDir dir;
+  testing::WriteFile(dir.File("a.PLY"), BinaryPyramid<float, uint8_t, int32_t>(true, "float", "uchar", "int"));
+  testing::WriteFile(dir.File("a.obj"), kPyramidObj);
+  testing::WriteFile(dir.File("a.stl"), "solid");
+  ExpectSameMesh(LoadMeshFile(dir.File("a.PLY")), LoadMeshFile(dir.File("a.obj")));
+  ExpectSameMesh(LoadPly(dir.File("a.PLY")), LoadObj(dir.File("a.obj")));
+  EXPECT_TRUE(IsMeshFileName("x.serialized"));
+  EXPECT_FALSE(IsMeshFileName("x.stl"));
+  testing::ExpectErrorWith([&] { LoadMeshFile(dir.File("a.stl")); }, dir.File("a.stl"), "unknown mesh file type '.stl'");
+  testing::ExpectErrorWith([&] { LoadPly(dir.File("missing.ply")); }, dir.File("missing.ply"), "");
+}
+
+TEST(PlyReader, MeshOptionsFlipNormalsFaceNormalsAndTexCoords) {
+  const std::string text =
+      Header("ascii", "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property float nx\nproperty float ny\nproperty float nz\nproperty float u\nproperty float v\n"
+                      "element face 1\nproperty list uchar int vertex_indices\n") +
+      "0 0 0 0 0 1 0 0.25\n1 0 0 0 0 1 1 0\n0 1 0 0 0 1 0 1\n3 0 1 2\n";
+  testing::TempDir dir;
+  testing::WriteFile(dir.File("t.ply"), text);
+  const MeshSoA flipped = LoadMeshFile(dir.File("t.ply"), Transform(), MeshOptions{.flip_normals = true});
+  EXPECT_EQ((std::array<uint32_t, 3>{flipped.i0[0], flipped.i1[0], flipped.i2[0]}), (std::array<uint32_t, 3>{0, 2, 1}));
+  EXPECT_FLOAT_EQ(flipped.nz[0], -1.0f);
+  EXPECT_FALSE(LoadMeshFile(dir.File("t.ply"), Transform(), MeshOptions{.face_normals = true}).HasNormals());
+  EXPECT_FLOAT_EQ(LoadMeshFile(dir.File("t.ply"), Transform(), MeshOptions{.flip_tex_coords = true}).v[0], 0.75f);
+}
+
+TEST(PlyReader, RejectsBadHeaders) {
+  const std::string v = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string f = "element face 1\nproperty list uchar int vertex_indices\n";
+  const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  struct Case {
+    std::string file, phrase;
+  };
+  const std::vector<Case> cases = {
+      {"plyx\nformat ascii 1.0\nend_header\n", "m.ply:1: not a PLY file"},
+      {"ply\nformat ascii 1.0\n" + v + f, "no end_header"},
+      {"ply\nformat utf8 1.0\n" + v + f + "end_header\n" + body, "m.ply:2: unknown PLY format 'utf8'"},
+      {"ply\nformat ascii 2.0\n" + v + f + "end_header\n" + body, "unsupported PLY version '2.0'"},
+      {"ply\n" + v + f + "end_header\n" + body, "no format line"},
+      {"ply\nformat ascii 1.0\nproperty float x\n" + v + f + "end_header\n" + body, "m.ply:3: property before any element"},
+      {Header("ascii", "element vertex 3\nproperty real x\n" + f) + body, "m.ply:5: unknown property type 'real'"},
+      {Header("ascii", "element vertex three\n" + f) + body, "malformed count 'three'"},
+      {Header("ascii", v + "property float x\n" + f) + body, "two properties named 'x'"},
+      {Header("ascii", v + f + f) + body, "element 'face' is declared twice"},
+      {Header("ascii", v + "element face 1\nproperty list float int vertex_indices\n") + body,
+       "list count type must be an integer type"},
+      {Header("ascii", v + "element face 1\nproperty list uchar float vertex_indices\n") + body,
+       "must be a list of integers"},
+      {Header("ascii", v + "element face 1\nproperty list uchar int corners\n") + body,
+       "no list property 'vertex_indices'"},
+      {Header("ascii", "element vertex 3\nproperty float x\nproperty float y\n" + f) + body, "no property 'z'"},
+      {Header("ascii", v) + "0 0 0\n1 0 0\n0 1 0\n", "no 'face' or 'tristrips' element"},
+      {Header("ascii", f) + "3 0 1 2\n", "no 'vertex' element"},
+      {"ply\nformat ascii 1.0\nelement vertex\nend_header\n", "expected 'element <name> <count>'"},
+      {"ply\nformat ascii 1.0\nbogus line\nend_header\n", "unknown PLY header line 'bogus'"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.file);
+    const std::string message = PlyError(c.file);
+    EXPECT_EQ(message.rfind("m.ply", 0), 0u) << message;
+    EXPECT_NE(message.find(c.phrase), std::string::npos) << message;
+  }
+}
+
+TEST(PlyReader, RejectsBrokenAsciiBodiesWithTheirLine) {
+  const std::string header = Header("ascii", "element vertex 3\nproperty float x\nproperty float y\n"
+                                             "property float z\nelement face 1\n"
+                                             "property list uchar int vertex_indices\n");
+  // The body starts on line 11.
+  struct Case {
+    std::string body, phrase;
+  };
+  const std::vector<Case> cases = {
+      {"0 0 0\n1 0 0\n0 1 0\n3 0 1\n", "m.ply:14: truncated file: element 'face' record 0 is incomplete"},
+      {"0 0 0\n1 0 0\n", "truncated file: element 'vertex' record 2"},
+      {"0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n3 0 1 2\n", "m.ply:15: more data after the last element"},
+      {"0 0 0\n1 0 0\n0 1 0\n3 0 1 3\n", "m.ply:14: element 'face' record 0: vertex index 3 is out of range (the file has 3 vertices)"},
+      {"0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "vertex index -1 is out of range"},
+      {"0 0 0\n1 nan 0\n0 1 0\n3 0 1 2\n", "m.ply:12: element 'vertex' record 1: 'y' is not a finite"},
+      {"0 0 0\n1 0 inf\n0 1 0\n3 0 1 2\n", "'z' is not a finite"},
+      {"0 0 0\n1 0 1e39\n0 1 0\n3 0 1 2\n", "'z' is not a finite single-precision number"},
+      {"0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", "m.ply:12: element 'vertex' record 1: 'y' expects a number, got 'zero'"},
+      {"0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "needs at least 3 corners, this one has 2"},
+      {"0 0 0\n1 0 0\n0 1 0\n300 0 1 2\n", "expects an integer of its type, got '300'"},
+      {"0 0 0\n1 0 0\n0 1 0\n3 0 1.5 2\n", "expects an integer of its type, got '1.5'"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.body);
+    const std::string message = PlyError(header + c.body);
+    EXPECT_NE(message.find(c.phrase), std::string::npos) << message;
+  }
+  EXPECT_EQ(PlyError(header + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n\n  \n"), "");  // trailing space is fine
+}
+
+TEST(PlyReader, RejectsBrokenBinaryBodiesWithTheirRecord) {
+  for (bool big : {false, true}) {
+    SCOPED_TRACE(big);
+    const std::string good = BinaryPyramid<float, uint8_t, int32_t>(big, "float", "uchar", "int");
+    ASSERT_EQ(PlyError(good), "");
+    // Truncated in the last face, and in the vertices.
+    EXPECT_NE(PlyError(good.substr(0, good.size() - 2)).find("m.ply: truncated file: element 'face' record 4 runs past"),
+              std::string::npos);
+    const size_t body = good.find("end_header\n") + 11;
+    EXPECT_NE(PlyError(good.substr(0, body + 40)).find("element 'vertex' claims 5 records"), std::string::npos);
+    EXPECT_NE(PlyError(good + "xyz").find("m.ply: 3 bytes follow the last element"), std::string::npos);
+    // A count larger than the data.
+    std::string more = good;
+    more.replace(more.find("face 5"), 6, "face 6");
+    EXPECT_NE(PlyError(more).find("element 'face' record 5 runs past the end"), std::string::npos);
+    // An index out of range, a NaN coordinate, a negative list length.
+    Bytes b(big);
+    for (const auto& p : kPyramid) b.Put(float(p[0])).Put(float(p[1])).Put(float(p[2]));
+    const std::string header = good.substr(0, body);
+    Bytes faces(big);
+    faces.Put(uint8_t(3)).Put(0).Put(1).Put(2).Put(uint8_t(3)).Put(0).Put(7).Put(2);
+    std::string bad = header;
+    bad.replace(bad.find("face 5"), 6, "face 2");
+    EXPECT_NE(PlyError(bad + b.str() + faces.str())
+                  .find("m.ply: element 'face' record 1: vertex index 7 is out of range (the file has 5 vertices)"),
+              std::string::npos);
+    Bytes nan(big);
+    for (int i = 0; i < 15; ++i) nan.Put(i == 7 ? std::numeric_limits<float>::quiet_NaN() : float(i));
+    EXPECT_NE(PlyError(header + nan.str() + std::string(30, '\0'))
+                  .find("m.ply: element 'vertex' record 2: 'y' is not a finite single-precision number"),
+              std::string::npos);
+  }
+  const std::string header = Header("binary_little_endian",
+                                    "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                    "element face 1\nproperty list char int vertex_indices\n");
+  Bytes b(false);
+  for (int i = 0; i < 9; ++i) b.Put(float(i == 3 || i == 7));
+  b.Put(int8_t(-3)).Put(0).Put(1).Put(2);
+  EXPECT_NE(PlyError(header + b.str()).find("list 'vertex_indices' has a negative length"), std::string::npos);
+}
+
+TEST(PlyReader, RejectsCoordinatesPastTheWorldLimitAndOnlyDegenerateMeshes) {
+  const std::string header = Header("ascii", "element vertex 3\nproperty float x\nproperty float y\n"
+                                             "property float z\nelement face 1\n"
+                                             "property list uchar int vertex_indices\n");
+  EXPECT_NE(PlyError(header + "0 0 0\n1e13 0 0\n0 1 0\n3 0 1 2\n").find("exceed 1e12"), std::string::npos);
+  EXPECT_NE(PlyError(header + "0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n").find("only zero-area triangles"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace lanes
