@@ -88,7 +88,7 @@ class Inflater {
 void ReadReals(Inflater& in, uint64_t count, bool doubles, std::initializer_list<HugePageVector<float>*> out,
                const char* what, const SourceLocation& where) {
   const size_t dims = out.size(), real = doubles ? 8 : 4, record = dims * real;
-  const size_t batch = std::max<size_t>(1, (size_t(1) << 20) / record);
+  const size_t batch = size_t(std::clamp<uint64_t>(count, 1, (size_t(1) << 20) / record));
   std::vector<char> buffer(batch * record);
   std::vector<HugePageVector<float>*> arrays(out);
   for (auto* a : arrays) a->resize(count);
