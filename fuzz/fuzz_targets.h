@@ -23,6 +23,13 @@ void FuzzSceneXml(std::span<const uint8_t> data);
 /// BVH width and traced with a few rays through every kernel, against brute force.
 void FuzzObj(std::span<const uint8_t> data);
 
+/// Loads `data` as a PLY file (LoadPlyBytes); a mesh that loads is checked as FuzzObj's are.
+void FuzzPly(std::span<const uint8_t> data);
+
+/// Loads shapes 0 and 1 of `data` as a Mitsuba .serialized file (LoadSerializedBytes); each
+/// mesh that loads is checked as FuzzObj's are.
+void FuzzSerialized(std::span<const uint8_t> data);
+
 /// Parses `data` as a .rays and as a .hits file (ParseRayFile, ParseHitFile). Rays that parse
 /// (at most a few hundred) are traced through every kernel and BVH width against a fixed
 /// small scene and must agree with brute force, whatever NaN, Inf or zero they hold.

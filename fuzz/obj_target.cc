@@ -2,44 +2,13 @@
 
 #include <string_view>
 
-#include "core/bbox.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "fuzz/fuzz_targets.h"
-#include "fuzz/reference_check.h"
+#include "fuzz/mesh_check.h"
 #include "geometry/obj_loader.h"
 
 namespace lanes::fuzz {
-namespace {
-
-// Brute force is quadratic in work: keep the traced meshes small so a run stays fast.
-constexpr size_t kMaxTracedTriangles = 512;
-
-/// Rays from the corners and face centres of a box around the mesh towards its centre and
-/// corners: deterministic, and they reach wherever the fuzzer put the triangles.
-RayBatch RaysThrough(const BBox& b) {
-  const Vec3 c = (b.min + b.max) * 0.5f, e = b.max - b.min;
-  std::vector<Ray> rays;
-  for (int i = 0; i < 8; ++i) {
-    const Vec3 corner(i & 1 ? b.max.x : b.min.x, i & 2 ? b.max.y : b.min.y, i & 4 ? b.max.z : b.min.z);
-    const Vec3 from = c + (corner - c) * 2.0f;
-    rays.push_back({from, c - from});
-    rays.push_back({c, corner - c});
-  }
-  for (int axis = 0; axis < 3; ++axis) {
-    Vec3 from = c;
-    from[axis] = b.min[axis] - e[axis] - 1.0f;
-    Vec3 d(0.0f);
-    d[axis] = 1.0f;
-    rays.push_back({from, d});
-  }
-  RayBatch batch;
-  batch.Resize(rays.size());
-  for (size_t i = 0; i < rays.size(); ++i) batch.Set(i, rays[i]);
-  return batch;
-}
-
-}  // namespace
 
 void FuzzObj(std::span<const uint8_t> data) {
   SetWarningsEnabled(false);
@@ -50,14 +19,7 @@ void FuzzObj(std::span<const uint8_t> data) {
   } catch (const Error&) {
     return;
   }
-  LANES_CHECK(mesh.TriangleCount() > 0);
-  LANES_CHECK(mesh.source_triangle.size() == mesh.TriangleCount());
-  for (size_t t = 0; t < mesh.TriangleCount(); ++t)
-    LANES_CHECK(mesh.i0[t] < mesh.VertexCount() && mesh.i1[t] < mesh.VertexCount() &&
-                mesh.i2[t] < mesh.VertexCount());
-  if (mesh.TriangleCount() > kMaxTracedTriangles) return;
-  const MeshSoA* meshes[] = {&mesh};
-  CheckAgainstBruteForce(meshes, RaysThrough(mesh.Bounds()));
+  CheckLoadedMesh(mesh);
 }
 
 }  // namespace lanes::fuzz

@@ -50,6 +50,8 @@ size_t Replay(const std::string& target, Target&& run) {
 
 TEST(FuzzRegression, SceneXml) { EXPECT_GE(Replay("scene_xml", fuzz::FuzzSceneXml), 4u); }
 TEST(FuzzRegression, Obj) { EXPECT_GE(Replay("obj", fuzz::FuzzObj), 4u); }
+TEST(FuzzRegression, Ply) { EXPECT_GE(Replay("ply", fuzz::FuzzPly), 4u); }
+TEST(FuzzRegression, Serialized) { EXPECT_GE(Replay("serialized", fuzz::FuzzSerialized), 4u); }
 TEST(FuzzRegression, RayFiles) { EXPECT_GE(Replay("ray_files", fuzz::FuzzRayFiles), 4u); }
 
 }  // namespace

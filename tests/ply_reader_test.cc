@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 
 #include "core/error.h"
@@ -391,6 +392,17 @@ TEST(PlyReader, RejectsCoordinatesPastTheWorldLimitAndOnlyDegenerateMeshes) {
                                              "property list uchar int vertex_indices\n");
   EXPECT_NE(PlyError(header + "0 0 0\n1e13 0 0\n0 1 0\n3 0 1 2\n").find("exceed 1e12"), std::string::npos);
   EXPECT_NE(PlyError(header + "0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n").find("only zero-area triangles"), std::string::npos);
+}
+
+TEST(PlyReader, FuzzSeedsLoad) {
+  // The fuzzer's seeds (tools/make_mesh_fuzz_seeds.py) must be meshes, or it starts from nothing.
+  size_t count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(LANES_SOURCE_DIR) + "/fuzz/corpus/ply")) {
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_GT(LoadPly(entry.path().string()).TriangleCount(), 0u);
+    ++count;
+  }
+  EXPECT_GE(count, 4u);
 }
 
 }  // namespace

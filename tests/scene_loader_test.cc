@@ -68,6 +68,33 @@ TEST(SceneLoader, FullSceneWithRelativeMeshPath) {
   EXPECT_STREQ(s.integrator->name(), "av");
 }
 
+TEST(SceneLoader, PlyMeshWithTransformMatchesTheSameObj) {
+  TempDir dir;
+  WriteFile(dir.File("quad.ply"),
+            "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+            "-1 -1 0\n1 -1 0\n1 1 0\n-1 1 0\n4 0 1 2 3\n");
+  const std::string mesh = R"(<string name="filename" value="quad.X"/>
+      <transform name="toWorld"><scale value="2 3 4"/><translate value="0 0 5"/></transform>
+      <emitter type="area"><color name="radiance" value="1 1 1"/></emitter></mesh>)";
+  auto scene_with = [&](const std::string& type) {
+    std::string m = mesh;
+    m.replace(m.find("quad.X"), 6, "quad." + type);
+    return R"(<integrator type="normals"/>)" + std::string(kCamera) + "<mesh type=\"" + type + "\">" + m;
+  };
+  const Scene ply = LoadXml(dir, scene_with("ply")), obj = LoadXml(dir, scene_with("obj"));
+  ASSERT_EQ(ply.meshes.size(), 1u);
+  ASSERT_EQ(ply.TriangleCount(), obj.TriangleCount());
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(ply.meshes[0].px[i], obj.meshes[0].px[i]);
+    EXPECT_EQ(ply.meshes[0].py[i], obj.meshes[0].py[i]);
+    EXPECT_EQ(ply.meshes[0].pz[i], obj.meshes[0].pz[i]);
+  }
+  EXPECT_FLOAT_EQ(ply.meshes[0].pz[0], 5.0f);
+  ASSERT_EQ(ply.emitters.size(), 1u);
+  EXPECT_EQ(ply.emitters[0].mesh, 0u);
+}
+
 TEST(SceneLoader, StructuralErrorsNameTheLine) {
   TempDir dir;
   struct Case { std::string body; std::string expect; };
@@ -82,7 +109,8 @@ TEST(SceneLoader, StructuralErrorsNameTheLine) {
       {integrator + kCamera + R"(<sampler type="stratified"/>)", "unknown sampler type"},
       {integrator + kCamera + R"(<bsdf type="diffuse"/>)", "<bsdf> is not allowed inside <scene>"},
       {integrator + R"(<camera type="perspective"><mesh type="obj"/></camera>)", "<mesh> is not allowed inside <camera>"},
-      {integrator + kCamera + R"(<mesh type="ply"><string name="filename" value="a.ply"/></mesh>)", "unknown mesh type 'ply'"},
+      {integrator + kCamera + R"(<mesh type="stl"><string name="filename" value="a.stl"/></mesh>)", "unknown mesh type 'stl' (expected obj or ply)"},
+      {integrator + kCamera + R"(<mesh type="ply"><string name="filename" value="nope.ply"/></mesh>)", "nope.ply: cannot open mesh file"},
       {integrator + kCamera + R"(<mesh type="obj"/>)", "missing required property 'filename'"},
       {integrator + kCamera + R"(<mesh type="obj"><string name="filename" value="nope.obj"/></mesh>)", "nope.obj: cannot open mesh file"},
       {integrator + kCamera + R"(<mesh type="obj"><string name="filename" value="quad.obj"/><bsdf type="diffuse"/><bsdf type="mirror"/></mesh>)", "at most 1 <bsdf>"},

@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <vector>
 
@@ -229,6 +230,17 @@ TEST(SerializedReader, RejectsBrokenFiles) {
   std::string no_table = good.substr(0, good.size() - 12);
   EXPECT_EQ(LoadError(no_table), "");
   EXPECT_NE(LoadError(no_table, 1).find("offset table"), std::string::npos);
+}
+
+TEST(SerializedReader, FuzzSeedsLoad) {
+  // The fuzzer's seeds (tools/make_mesh_fuzz_seeds.py) must be meshes, or it starts from nothing.
+  size_t count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(LANES_SOURCE_DIR) + "/fuzz/corpus/serialized")) {
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_GT(LoadSerialized(entry.path().string()).TriangleCount(), 0u);
+    ++count;
+  }
+  EXPECT_GE(count, 4u);
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include "app/commands.h"
 #include "core/error.h"
 #include "core/timer.h"
-#include "geometry/obj_loader.h"
+#include "geometry/mesh_file.h"
 #include "harness/blob_mesh.h"
 #include "harness/simd_table.h"
 
@@ -54,7 +54,7 @@ int RunBenchSimdCommand(const std::vector<std::string>& argv_rest) {
     throw Error(SourceLocation{args.out_dir}, "cannot create output directory");
 
   Timer timer;
-  const MeshSoA mesh = args.mesh.empty() ? GenerateBlobMesh(args.triangles) : LoadObj(args.mesh);
+  const MeshSoA mesh = args.mesh.empty() ? GenerateBlobMesh(args.triangles) : LoadMeshFile(args.mesh);
   std::fprintf(stderr, "bench-simd: %s, %zu triangles, preparing rays and references...\n", mesh.name.c_str(),
                mesh.TriangleCount());
   args.table.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };

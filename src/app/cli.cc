@@ -24,7 +24,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/timer.h"
-#include "geometry/obj_loader.h"
+#include "geometry/mesh_file.h"
 #include "io/image_io.h"
 #include "render/integrators/integrator.h"
 #include "render/renderer.h"
@@ -46,14 +46,15 @@ constexpr const char* kUsage =
     "  mpirun -np N lanes render SCENE.xml [options as for render]   (one frame across N ranks)\n"
     "  lanes merge OUT.exr PART.exr... [--quiet]   (crops of one render into OUT.exr, OUT.png)\n"
     "  lanes SCENE.xml [--no-gui] [options as for render]   (Nori-style shorthand)\n"
-    "  lanes bvh MESH.obj [--threads N] [--bvh-width 2|4|8|16] [--simd TARGET] [--json]\n"
-    "  lanes rays MESH.obj --kind primary|shadow|diffuse [--width W] [--height H] [--seed N]\n"
+    "  lanes bvh MESH [--threads N] [--bvh-width 2|4|8|16] [--simd TARGET] [--json]\n"
+    "  lanes rays MESH --kind primary|shadow|diffuse [--width W] [--height H] [--seed N]\n"
     "                      [--threads N] -o FILE.rays\n"
-    "  lanes trace MESH.obj FILE.rays [--kernel single|packet4|packet8|packet16|hybrid|auto]\n"
+    "  lanes trace MESH FILE.rays [--kernel single|packet4|packet8|packet16|hybrid|auto]\n"
     "                      [--bvh-width 2|4|8|16] [--simd auto|scalar|sse4|avx2|avx512]\n"
     "                      [--threads N] [--min-time SECONDS] [-o FILE.hits] [--json] [--stats]\n"
-    "  lanes bench-simd [MESH.obj] [--threads N] [--out-dir DIR] [--width W] [--height H]\n"
+    "  lanes bench-simd [MESH] [--threads N] [--out-dir DIR] [--width W] [--height H]\n"
     "                   [--bvh-width 2|4|8|16] [--triangles N] [--min-time SECONDS]\n"
+    "      MESH: an .obj, .ply or .serialized file (of a .serialized, its first shape)\n"
     "  lanes warptest WARP [--alpha A] [--kd K] [--theta DEG] [--pdf WARP] [--samples N]\n"
     "                      [--resolution R] [--seed N] [--level L] [--json]\n"
     "      WARP: square, tent, disk, uniform_sphere, uniform_hemisphere, cosine_hemisphere,\n"
@@ -80,7 +81,7 @@ int RunBvh(const std::vector<std::string>& args) {
   ApplySimdOption("--simd", simd);
   auto thread_limit = LimitThreadCount(threads);
   Timer load_timer;
-  MeshSoA mesh = LoadObj(mesh_path);
+  MeshSoA mesh = LoadMeshFile(mesh_path);
   const double load_ms = load_timer.Milliseconds();
   const MeshSoA* list[] = {&mesh};
   Accel accel = Accel::Build(list, AccelOptions{bvh_width});

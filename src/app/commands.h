@@ -18,13 +18,13 @@
 
 namespace lanes {
 
-/// lanes rays MESH.obj --kind primary|shadow|diffuse [--width W] [--height H] [--seed N]
+/// lanes rays MESH --kind primary|shadow|diffuse [--width W] [--height H] [--seed N]
 ///            [--threads N] -o FILE.rays
 int RunRaysCommand(const std::vector<std::string>& args);
-/// lanes trace MESH.obj RAYS [--kernel K] [--bvh-width W] [--simd S] [--threads N]
+/// lanes trace MESH RAYS [--kernel K] [--bvh-width W] [--simd S] [--threads N]
 ///             [--min-time S] [-o HITS] [--json]
 int RunTraceCommand(const std::vector<std::string>& args);
-/// lanes bench-simd [MESH.obj] [--threads N] [--out-dir DIR] [--width W] [--height H]
+/// lanes bench-simd [MESH] [--threads N] [--out-dir DIR] [--width W] [--height H]
 ///                  [--bvh-width W] [--triangles N] [--min-time S]
 int RunBenchSimdCommand(const std::vector<std::string>& args);
 

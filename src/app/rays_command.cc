@@ -4,7 +4,7 @@
 #include "app/commands.h"
 #include "app/stats_report.h"
 #include "core/timer.h"
-#include "geometry/obj_loader.h"
+#include "geometry/mesh_file.h"
 #include "io/ray_file.h"
 #include "harness/ray_sets.h"
 
@@ -57,7 +57,7 @@ int RunRaysCommand(const std::vector<std::string>& argv_rest) {
   const RaysArgs args = ParseRaysArgs(argv_rest);
   auto thread_limit = LimitThreadCount(args.threads);
   Timer timer;
-  const MeshSoA mesh = LoadObj(args.mesh);
+  const MeshSoA mesh = LoadMeshFile(args.mesh);
   RayFile file;
   file.kind = args.kind;
   file.width = uint32_t(args.width);

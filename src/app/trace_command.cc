@@ -7,7 +7,7 @@
 #include "app/stats_report.h"
 #include "core/error.h"
 #include "core/timer.h"
-#include "geometry/obj_loader.h"
+#include "geometry/mesh_file.h"
 #include "io/ray_file.h"
 #include "harness/bench_timer.h"
 #include "harness/trace_work.h"
@@ -79,7 +79,7 @@ int RunTraceCommand(const std::vector<std::string>& argv_rest) {
 
   // The ray file first: it is quick to read and the likelier one to be wrong.
   const RayFile rays = ReadRayFile(args.rays);
-  const MeshSoA mesh = LoadObj(args.mesh);
+  const MeshSoA mesh = LoadMeshFile(args.mesh);
   const MeshSoA* list[] = {&mesh};
   const Accel accel = Accel::Build(list, AccelOptions{args.bvh_width});
   const BvhStats& bvh = accel.stats();

@@ -8,6 +8,7 @@
 #include "core/log.h"
 #include "core/memory_budget.h"
 #include "geometry/obj_loader.h"
+#include "geometry/ply_reader.h"
 #include "render/materials/bsdf.h"
 #include "render/lights/emitter.h"
 #include "render/camera/film.h"
@@ -122,7 +123,7 @@ void LoadSceneEmitter(const SceneNode& node, Scene* scene) {
 }
 
 void LoadMesh(const SceneNode& node, const std::string& base_directory, Scene* scene) {
-  if (node.type != "obj") UnknownType(node, "obj");
+  if (node.type != "obj" && node.type != "ply") UnknownType(node, "obj or ply");
   CheckChildren(node, {{"bsdf", 1}, {"emitter", 1}});
   const PropertyList& p = node.properties;
   std::filesystem::path file = p.GetString("filename");
@@ -141,7 +142,8 @@ void LoadMesh(const SceneNode& node, const std::string& base_directory, Scene* s
     WarnUnread(*child);
   }
   try {
-    scene->meshes.push_back(LoadObj(file.lexically_normal().string(), to_world));
+    const std::string path = file.lexically_normal().string();
+    scene->meshes.push_back(node.type == "ply" ? LoadPly(path, to_world) : LoadObj(path, to_world));
   } catch (const Error& e) {
     // Say which scene line asked for the mesh, too.
     throw Error(std::string(e.what()) + "\n  (mesh requested at " + node.location.ToString() + ")");
