@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "core/error.h"
-#include "geometry/obj_loader.h"
+#include "geometry/mesh_file.h"
 #include "harness/blob_mesh.h"
 #include "harness/ray_sets.h"
 
@@ -57,7 +57,7 @@ const MeshSoA& MeshInputs::mesh() {
     if (spec_.triangles > 0) {
       mesh_.emplace(GenerateBlobMesh(spec_.triangles));
     } else {
-      mesh_.emplace(LoadObj(spec_.path));
+      mesh_.emplace(LoadMeshFile(spec_.path));
       mesh_->name = spec_.name;
     }
   }

@@ -1,8 +1,9 @@
 // lanes_bench: Google Benchmark families for BVH build and trace (with Embree 3 as the
-// yardstick when it was found), plus two modes that replace them:
+// yardstick when it was found), plus modes that replace them:
 //   lanes_bench --quick                     checks only, small inputs (what `make test` runs)
 //   lanes_bench --simd-table [MESH] [...]   the SIMD width table with Embree ratios
 //   lanes_bench --path-table [...]          path tracing: wavefront against a single-ray loop
+//   lanes_bench --mesh-load-table MESH      load time of the mesh as OBJ, PLY and .serialized
 // Any other arguments go to Google Benchmark (--benchmark_filter=..., --benchmark_min_time=...);
 // --rays=WxH sets the ray image per kind (default 512x512).
 #include <benchmark/benchmark.h>
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
     const std::string a = argv[i];
     if (a == "--quick") return RunQuickMode();
     if (a == "--simd-table") return RunSimdTableMode(std::vector<std::string>(argv + i + 1, argv + argc));
+    if (a == "--mesh-load-table") return RunMeshLoadTableMode(std::vector<std::string>(argv + i + 1, argv + argc));
     if (a == "--path-table") return RunPathTableMode(std::vector<std::string>(argv + i + 1, argv + argc));
     if (a.rfind("--rays=", 0) == 0) {
       int w = 0, h = 0;

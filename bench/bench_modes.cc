@@ -11,7 +11,7 @@
 #include <optional>
 
 #include "core/error.h"
-#include "geometry/obj_loader.h"
+#include "geometry/mesh_file.h"
 #include "harness/blob_mesh.h"
 #include "harness/ray_sets.h"
 #include "harness/simd_table.h"
@@ -118,7 +118,7 @@ int RunSimdTableMode(const std::vector<std::string>& args) {
     std::error_code ec;
     std::filesystem::create_directories(out_dir, ec);
     if (!std::filesystem::is_directory(out_dir)) throw Error(SourceLocation{out_dir}, "cannot create output directory");
-    const MeshSoA mesh = mesh_path.empty() ? GenerateBlobMesh(triangles) : LoadObj(mesh_path);
+    const MeshSoA mesh = mesh_path.empty() ? GenerateBlobMesh(triangles) : LoadMeshFile(mesh_path);
     options.progress = [](const std::string& line) { std::fprintf(stderr, "  %s\n", line.c_str()); };
     std::fprintf(stderr, "simd-table: %s, %zu triangles\n", mesh.name.c_str(), mesh.TriangleCount());
     const SimdBench bench = PrepareSimdBench(mesh, options);

@@ -27,5 +27,10 @@ int RunSimdTableMode(const std::vector<std::string>& args);
 /// --path-table [--threads N] [--spp N]: path-tracing time and rays/s on the bundled Cornell box
 /// and the dragon in it (when ../shared is there), wavefront against a single-ray loop.
 int RunPathTableMode(const std::vector<std::string>& args);
+/// --mesh-load-table MESH [--repeat N] [--out-dir DIR] [--keep]: the mesh written as binary
+/// PLY (both byte orders), ascii PLY and .serialized into DIR (removed after, unless --keep),
+/// and the median load time of each format against the original's; fails if a format loads a
+/// different mesh.
+int RunMeshLoadTableMode(const std::vector<std::string>& args);
 
 }  // namespace lanes::bench
