@@ -277,6 +277,36 @@ TEST(PlyReader, MeshOptionsFlipNormalsFaceNormalsAndTexCoords) {
   EXPECT_FLOAT_EQ(LoadMeshFile(dir.File("t.ply"), Transform(), MeshOptions{.flip_tex_coords = true}).v[0], 0.75f);
 }
 
+TEST(PlyReader, ComputedNormalsAreAngleWeightedAndFlipWithTheWinding) {
+  // Vertex 0 has angles of 90 and 45 degrees in two faces facing +z, and 90 in one facing +y.
+  const std::string text =
+      Header("ascii", "element vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+                      "element face 3\nproperty list uchar int vertex_indices\n") +
+      "0 0 0\n1 0 0\n0 1 0\n0 0 1\n-1 1 0\n3 0 1 2\n3 0 3 1\n3 0 2 4\n";
+  MeshSoA m = Ply(text);
+  ASSERT_FALSE(m.HasNormals());
+  MeshSoA flipped = m;
+  ApplyMeshOptions(MeshOptions{.compute_missing_normals = true}, &m);
+  ASSERT_TRUE(m.HasNormals());
+  const double pi = std::acos(-1.0);
+  const double z = pi / 2 + std::atan2(1.0, 1.0), y = pi / 2, len = std::hypot(y, z);
+  EXPECT_NEAR(m.nx[0], 0.0, 1e-6);
+  EXPECT_NEAR(m.ny[0], y / len, 1e-6);
+  EXPECT_NEAR(m.nz[0], z / len, 1e-6);
+  EXPECT_NEAR(m.ny[3], 1.0, 1e-6);  // only in the +y face
+  EXPECT_NEAR(m.nz[4], 1.0, 1e-6);
+  ApplyMeshOptions(MeshOptions{.compute_missing_normals = true, .flip_normals = true}, &flipped);
+  EXPECT_NEAR(flipped.nz[0], -z / len, 1e-6);
+  EXPECT_EQ(flipped.i1[0], 2u);
+  // Normals the file has are kept, and face_normals wins.
+  MeshSoA again = m;
+  again.nx[0] = 1;
+  ApplyMeshOptions(MeshOptions{.compute_missing_normals = true}, &again);
+  EXPECT_EQ(again.nx[0], 1.0f);
+  ApplyMeshOptions(MeshOptions{.face_normals = true, .compute_missing_normals = true}, &again);
+  EXPECT_FALSE(again.HasNormals());
+}
+
 TEST(PlyReader, RejectsBadHeaders) {
   const std::string v = "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
   const std::string f = "element face 1\nproperty list uchar int vertex_indices\n";

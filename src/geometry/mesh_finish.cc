@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cmath>
 #include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "core/log.h"
@@ -73,9 +74,41 @@ void FinishMesh(const Transform& to_world, MeshSoA* mesh) {
                                                                  : "mesh has no faces");
 }
 
+void ComputeVertexNormals(MeshSoA* mesh) {
+  MeshSoA& m = *mesh;
+  const size_t n = m.VertexCount();
+  std::vector<Vec3> sum(n, Vec3(0.0f)), fallback(n, Vec3(0.0f));
+  for (size_t t = 0; t < m.TriangleCount(); ++t) {
+    const uint32_t idx[3] = {m.i0[t], m.i1[t], m.i2[t]};
+    const Vec3 p[3] = {m.Position(idx[0]), m.Position(idx[1]), m.Position(idx[2])};
+    Vec3 face = Cross(p[1] - p[0], p[2] - p[0]);
+    const float length = Length(face);
+    if (!(length > 0) || !std::isfinite(length)) continue;
+    face = face / length;
+    for (int k = 0; k < 3; ++k) {
+      const Vec3 a = p[(k + 1) % 3] - p[k], b = p[(k + 2) % 3] - p[k];
+      const float la = Length(a), lb = Length(b);
+      if (!(la > 0) || !(lb > 0)) continue;
+      const float angle = std::acos(std::clamp(Dot(a, b) / (la * lb), -1.0f, 1.0f));
+      sum[idx[k]] = sum[idx[k]] + face * angle;
+      if (Length(fallback[idx[k]]) == 0) fallback[idx[k]] = face;
+    }
+  }
+  for (auto* c : {&m.nx, &m.ny, &m.nz}) c->resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const float length = Length(sum[i]);
+    // Opposite faces cancelling (or a vertex no triangle uses): its first face's normal.
+    Vec3 normal = length > 0 && std::isfinite(length) ? sum[i] / length : fallback[i];
+    if (Length(normal) == 0) normal = Vec3(0.0f, 0.0f, 1.0f);
+    m.nx[i] = normal.x; m.ny[i] = normal.y; m.nz[i] = normal.z;
+  }
+}
+
 void ApplyMeshOptions(const MeshOptions& options, MeshSoA* mesh) {
   if (options.face_normals) {
     mesh->nx.clear(); mesh->ny.clear(); mesh->nz.clear();
+  } else if (options.compute_missing_normals && !mesh->HasNormals()) {
+    ComputeVertexNormals(mesh);
   }
   if (options.flip_normals) {
     std::swap(mesh->i1, mesh->i2);

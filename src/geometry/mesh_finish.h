@@ -27,6 +27,12 @@ struct MeshOptions {
   /// Drop the vertex normals, so that shading uses each triangle's own normal (Mitsuba's
   /// face_normals).
   bool face_normals = false;
+  /// Give a mesh without vertex normals smooth ones, as Mitsuba 3 does for every mesh that has
+  /// none unless face_normals is set: at each vertex, the sum of the unit normals of the
+  /// triangles around it, each weighted by the triangle's angle at the vertex (Thuermer and
+  /// Wuethrich, "Computing Vertex Normals from Polygonal Facets", JGT 1998), normalised. Off
+  /// for Nori scenes, which shade such meshes with the geometric normal.
+  bool compute_missing_normals = false;
   /// Turn the surface inside out: reverse every triangle's winding and negate the vertex
   /// normals, so geometric and shading normals both flip (Mitsuba's flip_normals).
   bool flip_normals = false;
@@ -35,7 +41,12 @@ struct MeshOptions {
   bool flip_tex_coords = false;
 };
 
-/// Applies `options` to a finished mesh.
+/// Replaces the mesh's normals by angle-weighted vertex normals from its triangles (see
+/// MeshOptions::compute_missing_normals).
+void ComputeVertexNormals(MeshSoA* mesh);
+
+/// Applies `options` to a finished mesh, in the order face_normals, compute_missing_normals,
+/// flip_normals (so computed normals flip with the winding), flip_tex_coords.
 void ApplyMeshOptions(const MeshOptions& options, MeshSoA* mesh);
 
 }  // namespace lanes
