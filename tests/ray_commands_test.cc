@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -244,6 +245,56 @@ TEST(RayCommands, BvhTakesSimdAndWidth) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("\"bvh_width\""), std::string::npos) << r.output;
   EXPECT_EQ(JsonValue(r.output, "triangles"), "1200");
+}
+
+/// `mesh` as a big-endian binary PLY (so the byte swapping is on the path too).
+std::string BinaryPly(const MeshSoA& mesh) {
+  std::string out = "ply\nformat binary_big_endian 1.0\nelement vertex " + std::to_string(mesh.VertexCount()) +
+                    "\nproperty float x\nproperty float y\nproperty float z\nelement face " +
+                    std::to_string(mesh.TriangleCount()) + "\nproperty list uchar uint vertex_indices\nend_header\n";
+  auto put = [&](auto value) {
+    char b[sizeof value];
+    std::memcpy(b, &value, sizeof value);
+    for (size_t i = sizeof value; i-- > 0;) out += b[i];
+  };
+  for (size_t i = 0; i < mesh.VertexCount(); ++i) {
+    put(mesh.px[i]);
+    put(mesh.py[i]);
+    put(mesh.pz[i]);
+  }
+  for (size_t t = 0; t < mesh.TriangleCount(); ++t) {
+    put(uint8_t(3));
+    put(mesh.i0[t]);
+    put(mesh.i1[t]);
+    put(mesh.i2[t]);
+  }
+  return out;
+}
+
+// The same triangles as PLY: rays, hits and the tree as from the OBJ.
+TEST(RayCommands, PlyMeshGivesTheObjsRaysHitsAndTree) {
+  const auto& env = RayCommandsEnv::Get();
+  ASSERT_TRUE(env.ok()) << env.error();
+  const std::string ply = env.File("mesh.ply");
+  testing::WriteFile(ply, BinaryPly(env.mesh()));
+  for (RayKind kind : kKinds) {
+    const std::string rays = env.File(std::string("ply-") + RayKindName(kind) + ".rays");
+    const std::string hits = env.File(std::string("ply-") + RayKindName(kind) + ".hits");
+    const auto r = RunLanesBinary("rays " + Quote(ply) + " --kind " + RayKindName(kind) +
+                                  " --width 24 --height 16 -o " + Quote(rays));
+    ASSERT_EQ(r.status, 0) << r.output;
+    EXPECT_EQ(testing::ReadFile(rays), testing::ReadFile(env.RaysFile(kind))) << RayKindName(kind);
+    const auto t = RunLanesBinary("trace " + Quote(ply) + " " + Quote(env.RaysFile(kind)) + " --min-time 0 -o " +
+                                  Quote(hits));
+    ASSERT_EQ(t.status, 0) << t.output;
+    ExpectHitsMatch(ReadHitFile(hits), env.expected(kind), std::string("ply ") + RayKindName(kind));
+  }
+  const auto obj = RunLanesBinary("bvh " + Quote(env.File("mesh.obj")) + " --json");
+  const auto bvh = RunLanesBinary("bvh " + Quote(ply) + " --json");
+  ASSERT_EQ(bvh.status, 0) << bvh.output;
+  EXPECT_EQ(JsonValue(bvh.output, "triangles"), "1200");
+  EXPECT_EQ(JsonValue(bvh.output, "sah_cost"), JsonValue(obj.output, "sah_cost"));
+  EXPECT_EQ(JsonValue(bvh.output, "interior_nodes"), JsonValue(obj.output, "interior_nodes"));
 }
 
 // Without --bvh-width, trace and bvh measure the tree the renderer uses, not the binary one.
