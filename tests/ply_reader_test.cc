@@ -114,6 +114,10 @@ TEST(PlyReader, AsciiMatchesObj) {
   EXPECT_EQ(ply.name, "m.ply");
   EXPECT_FALSE(ply.HasNormals());
   EXPECT_FALSE(ply.HasUvs());
+  // Windows line ends, in the header and the body.
+  std::string crlf;
+  for (char c : AsciiPyramid()) crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+  ExpectSameMesh(Ply(crlf), obj);
 }
 
 TEST(PlyReader, BinaryOfEveryByteOrderAndTypeMatchesObj) {
