@@ -96,6 +96,29 @@ TEST(MitsubaScene, ParametersReachTheObjects) {
   EXPECT_EQ(s.TriangleCount(), 16u);
 }
 
+TEST(MitsubaScene, MeshShapesTakeMitsubasOptions) {
+  TempDir dir;
+  WriteFile(dir.File("tri.ply"), "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                 "property float z\nproperty float u\nproperty float v\nelement face 2\n"
+                                 "property list uchar int vertex_indices\nend_header\n"
+                                 "0 0 0 0 0.25\n1 0 0 1 0.25\n1 1 0 1 1\n0 1 1 0 1\n3 0 1 2\n3 0 2 3\n");
+  WriteFile(dir.File("tri.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0.25\nvt 1 0.25\nvt 1 1\nf 1/1 2/2 3/3\n");
+  Scene s = LoadMitsuba(dir, std::string(kSensor) + R"(
+<shape type="ply"><string name="filename" value="tri.ply"/></shape>
+<shape type="ply"><string name="filename" value="tri.ply"/><boolean name="face_normals" value="true"/></shape>
+<shape type="obj"><string name="filename" value="tri.obj"/></shape>
+<shape type="obj"><string name="filename" value="tri.obj"/><boolean name="flip_tex_coords" value="false"/></shape>)");
+  ASSERT_EQ(s.meshes.size(), 4u);
+  // Mitsuba smooths a mesh that has no normals, unless face_normals.
+  EXPECT_TRUE(s.meshes[0].HasNormals());
+  EXPECT_FALSE(s.meshes[1].HasNormals());
+  // lanes' textures put v = 0 at the bottom row, Mitsuba's at the top: lanes flips where Mitsuba
+  // does not (its ply by default, its obj when flip_tex_coords is false).
+  EXPECT_FLOAT_EQ(s.meshes[0].v[0], 0.75f);
+  EXPECT_FLOAT_EQ(s.meshes[2].v[0], 0.25f);
+  EXPECT_FLOAT_EQ(s.meshes[3].v[0], 0.75f);
+}
+
 TEST(MitsubaScene, PrimitiveMeshesFaceOutwards) {
   TempDir dir;
   Scene s = LoadMitsuba(dir, std::string(kSensor) + R"(<shape type="cube"/>

@@ -3,8 +3,7 @@
 #include <optional>
 
 #include "core/error.h"
-#include "geometry/mesh_edits.h"
-#include "geometry/obj_loader.h"
+#include "geometry/mesh_file.h"
 #include "geometry/primitive_meshes.h"
 #include "render/assembly/assembly_checks.h"
 #include "render/assembly/mitsuba_families.h"
@@ -12,24 +11,42 @@
 namespace lanes {
 namespace {
 
+/// Mitsuba's mesh options for the shape. Texture coordinates: Mitsuba puts v = 0 at an image's
+/// top row and lanes' textures at the bottom row (render/materials/texture.h), so lanes flips
+/// exactly where Mitsuba does not (Mitsuba's obj flips by default, its ply and built-in shapes
+/// do not).
+MeshOptions ShapeMeshOptions(const SceneNode& node) {
+  const PropertyList& p = node.properties;
+  MeshOptions options;
+  options.face_normals = p.GetBoolean("face_normals", false);
+  // Mitsuba gives a mesh without normals smooth ones unless face_normals asks for flat shading.
+  options.compute_missing_normals = !options.face_normals && node.type != "rectangle" && node.type != "cube";
+  options.flip_normals = p.GetBoolean("flip_normals", false);
+  const bool mitsuba_flips = (node.type == "obj" || node.type == "ply" || node.type == "serialized")
+                                 ? p.GetBoolean("flip_tex_coords", node.type == "obj")
+                                 : false;
+  options.flip_tex_coords = !mitsuba_flips;
+  return options;
+}
+
 MeshSoA LoadShapeMesh(const SceneNode& node, const Transform& to_world) {
   const PropertyList& p = node.properties;
-  if (node.type == "rectangle") return RectangleMesh(to_world);
-  if (node.type == "cube") return CubeMesh(to_world);
-  if (node.type != "obj") UnknownType(node, "obj, rectangle or cube");
+  const MeshOptions options = ShapeMeshOptions(node);
+  MeshSoA mesh;
+  if (node.type == "rectangle" || node.type == "cube") {
+    mesh = node.type == "rectangle" ? RectangleMesh(to_world) : CubeMesh(to_world);
+    ApplyMeshOptions(options, &mesh);
+    return mesh;
+  }
+  if (node.type != "obj" && node.type != "ply" && node.type != "serialized")
+    UnknownType(node, "obj, ply, serialized, rectangle or cube");
   // The reader has resolved the file name against the scene's directory and <path>s.
   const std::string file = p.GetString("filename");
-  MeshSoA mesh;
+  const int shape_index = node.type == "serialized" ? p.GetInteger("shape_index", 0) : 0;
+  if (shape_index < 0) throw Error(p.LocationOf("shape_index"), "'shape_index' must be at least 0");
   try {
-    if (node.type == "obj") {
-      mesh = LoadObj(file, to_world);
-      // Mitsuba flips OBJ's v by default to put v = 0 at an image's top row; lanes' textures put
-      // v = 0 at the bottom row (texture.h), so its default is not to flip, and flip_tex_coords
-      // = false is the one that flips.
-      if (!p.GetBoolean("flip_tex_coords", true)) FlipTextureV(&mesh);
-    } else {
-      UnknownType(node, "obj, rectangle or cube");
-    }
+    mesh = node.type == "serialized" ? LoadSerialized(file, uint32_t(shape_index), to_world, options)
+                                     : LoadMeshFile(file, to_world, options);
   } catch (const Error& e) {
     throw Error(std::string(e.what()) + "\n  (shape declared at " + node.location.ToString() + ")");
   }
@@ -53,8 +70,6 @@ void LoadMitsubaShape(const SceneNode& node, Scene* scene) {
     }
   }
   MeshSoA mesh = LoadShapeMesh(node, to_world);
-  if (p.GetBoolean("face_normals", false)) DropVertexNormals(&mesh);
-  if (p.GetBoolean("flip_normals", false)) FlipNormals(&mesh);
   RejectUnread(node);
   scene->meshes.push_back(std::move(mesh));
   scene->bsdfs.push_back(std::move(bsdf));
