@@ -24,9 +24,10 @@ HWY_INLINE void RaysAt(D d, const PinholeCamera& c, const float* samples, const 
   hn::LoadInterleaved2(d, samples + 2 * i, sx, sy);
   const auto one = hn::Set(d, 1.0f), two = hn::Set(d, 2.0f), inv_cot = hn::Set(d, c.inv_cot);
   // Camera-space direction with z = 1, in GenerateRay's order of operations.
-  const auto x = hn::Mul(hn::Sub(one, hn::Div(hn::Mul(two, sx), hn::Set(d, c.width))), inv_cot);
-  const auto y = hn::Div(hn::Mul(hn::Sub(one, hn::Div(hn::Mul(two, sy), hn::Set(d, c.height))), inv_cot),
-                         hn::Set(d, c.aspect));
+  const auto u = hn::Add(hn::Div(sx, hn::Set(d, c.width)), hn::Set(d, c.offset_x));
+  const auto v = hn::Add(hn::Div(sy, hn::Set(d, c.height)), hn::Set(d, c.offset_y));
+  const auto x = hn::Mul(hn::Sub(one, hn::Mul(two, u)), inv_cot);
+  const auto y = hn::Div(hn::Mul(hn::Sub(one, hn::Mul(two, v)), inv_cot), hn::Set(d, c.aspect));
   const auto length = hn::Sqrt(hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(one, one)));
   const auto inv_length = hn::Div(one, length);
   const auto ux = hn::Mul(x, inv_length), uy = hn::Mul(y, inv_length), uz = hn::Mul(one, inv_length);

@@ -14,6 +14,7 @@ struct PinholeCamera {
   float width = 1, height = 1;  ///< image size in pixels
   float inv_cot = 1;            ///< tan(fov / 2)
   float aspect = 1;             ///< width / height
+  float offset_x = 0, offset_y = 0;  ///< principal point offset, fractions of the image
   float linear[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< camera-to-world 3x3, row-major
   float origin[3] = {0, 0, 0};
   float near_clip = 0, far_clip = 0;

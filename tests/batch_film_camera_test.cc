@@ -95,7 +95,10 @@ TEST_P(BatchPerTarget, PutBatchMatchesPutForEveryFilter) {
       ReconstructionFilter::Mitchell(5.0f), ReconstructionFilter::Gaussian(9.5f, 3.0f),
       // Every side of the block a run of samples adds to in registers (2 to 8 pixels).
       ReconstructionFilter::Gaussian(1.5f, 0.4f), ReconstructionFilter::Gaussian(2.5f, 0.7f),
-      ReconstructionFilter::Mitchell(3.5f)};
+      ReconstructionFilter::Mitchell(3.5f),
+      // Mitsuba's: lanczos' negative lobes, radii for box and tent, the 4-sigma gaussian.
+      ReconstructionFilter::Lanczos(), ReconstructionFilter::Lanczos(2), ReconstructionFilter::Lanczos(7),
+      ReconstructionFilter::Box(1.5f), ReconstructionFilter::Tent(2.5f), ReconstructionFilter::MitsubaGaussian()};
   struct Tile { int x0, y0, w, h; };
   // A full tile, a ragged edge tile (stored width not a multiple of 4) and a 1-pixel tile.
   const Tile tiles[] = {{64, 32, 32, 32}, {736, 96, 31, 13}, {5, 7, 1, 1}};
@@ -195,7 +198,10 @@ TEST_P(BatchPerTarget, GenerateRaysMatchesGenerateRayBitForBit) {
   const PerspectiveCamera cameras[] = {
       PerspectiveCamera(768, 768, 40.0f, 1e-4f, 1e4f, rigid),
       PerspectiveCamera(1280, 720, 90.0f, 0.5f, 100.0f, Transform()),
-      PerspectiveCamera(33, 517, 12.5f, 1e-3f, 1e3f, stretched)};
+      PerspectiveCamera(33, 517, 12.5f, 1e-3f, 1e3f, stretched),
+      // Mitsuba's principal point offsets, which the kernel adds as the scalar path does.
+      PerspectiveCamera(640, 480, 55.0f, 1e-2f, 1e4f, rigid, Vec2(0.125f, -0.3f)),
+      PerspectiveCamera(99, 101, 20.0f, 1e-2f, 1e4f, stretched, Vec2(-0.01f, 0.07f))};
   for (const PerspectiveCamera& cam : cameras) {
     // Odd counts exercise the kernel's tail; corners and centres the exact values.
     for (size_t count : {size_t(1), size_t(7), size_t(4099)}) {

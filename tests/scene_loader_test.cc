@@ -30,9 +30,9 @@ TEST(SceneLoader, NoriDefaults) {
   Scene s = LoadXml(dir, R"(<integrator type="normals"/><camera type="perspective"/>)");
   EXPECT_EQ(s.camera.width(), 1280);
   EXPECT_EQ(s.camera.height(), 720);
-  EXPECT_FLOAT_EQ(s.camera.fov(), 30.0f);
-  EXPECT_FLOAT_EQ(s.camera.near_clip(), 1e-4f);
-  EXPECT_FLOAT_EQ(s.camera.far_clip(), 1e4f);
+  EXPECT_FLOAT_EQ(s.camera.perspective().fov(), 30.0f);
+  EXPECT_FLOAT_EQ(s.camera.perspective().near_clip(), 1e-4f);
+  EXPECT_FLOAT_EQ(s.camera.perspective().far_clip(), 1e4f);
   EXPECT_EQ(s.sample_count, 1);
   EXPECT_EQ(s.filter.kind(), ReconstructionFilter::Kind::kGaussian);
   EXPECT_FLOAT_EQ(s.filter.radius(), 2.0f);
@@ -97,7 +97,7 @@ TEST(SceneLoader, StructuralErrorsNameTheLine) {
       {integrator + R"(<camera type="perspective"><transform name="toWorld"><scale value="0 1 1"/></transform></camera>)", "not invertible"},
       {integrator + kCamera + R"(<sampler type="independent"><integer name="sampleCount" value="0"/></sampler>)", "'sampleCount' must be between 1 and"},
       {integrator + kCamera + R"(<sampler type="independent"><integer name="sampleCount" value="2000000000"/></sampler>)", "'sampleCount' must be between 1 and"},
-      {integrator + R"(<camera type="perspective"><rfilter type="lanczos"/></camera>)", "unknown rfilter type"},
+      {integrator + R"(<camera type="perspective"><rfilter type="catmullrom"/></camera>)", "unknown rfilter type"},
       {integrator + R"(<camera type="perspective"><rfilter type="gaussian"><float name="radius" value="40"/></rfilter></camera>)", "'radius' must be in"},
       {R"(<integrator type="simple"/>)" + std::string(kCamera), "missing required property 'position'"},
       {R"(<integrator type="av"><float name="length" value="-1"/></integrator>)" + std::string(kCamera), "must be positive"},

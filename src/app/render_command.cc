@@ -27,6 +27,7 @@
 #include "render/assembly/scene_loader.h"
 #include "render/integrators/integrator.h"
 #include "render/renderer.h"
+#include "render/result_layers.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 #include "simd/simd_targets.h"
@@ -172,10 +173,8 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
   RenderResult result = team.Render(scene, options, ActiveThreadCount(), args.tile_dispatch);
   if (!result.cancelled) bar.Finish();  // a cancelled bar stays where it stopped, not at 100%
   // The requested AOVs go into the EXR, the partial one included.
-  std::vector<ImageLayer> layers;
-  if (args.aovs.albedo) layers.push_back({"albedo", {"R", "G", "B"}, std::move(result.albedo)});
-  if (args.aovs.normal) layers.push_back({"normal", {"X", "Y", "Z"}, std::move(result.normal)});
-  if (args.aovs.depth) layers.push_back({"depth", {"Z"}, std::move(result.depth)});
+  // An rgba film's alpha and a moment integrator's moments go there too.
+  const std::vector<ImageLayer> layers = TakeResultLayers(&result, args.aovs);
   // What `lanes merge` checks: the crop's place in the frame and the render it belongs to.
   const ExrHeader header{PixelWindow{0, 0, result.width, result.height}, result.window,
                          RenderStamp{scene.input_hash, result.spp, args.seed, result.cancelled}};

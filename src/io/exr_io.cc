@@ -93,6 +93,11 @@ auto WithExrErrors(const std::string& path, const char* verb, F&& f) -> decltype
   }
 }
 
+/// "layer.channel", or the channel alone for the unnamed layer (alpha's A).
+std::string ChannelName(const std::string& layer, const std::string& channel) {
+  return layer.empty() ? channel : layer + "." + channel;
+}
+
 }  // namespace
 
 void WriteExr(const std::string& path, const RgbImage& image, std::span<const ImageLayer> layers,
@@ -113,7 +118,7 @@ void WriteExr(const std::string& path, const RgbImage& image, std::span<const Im
       if (layer.values.size() != layer.channels.size() * size_t(image.width) * image.height)
         throw Error(SourceLocation{path}, "layer '" + layer.name + "' does not match the image size");
       for (size_t c = 0; c < layer.channels.size(); ++c) {
-        const std::string channel = layer.name + "." + layer.channels[c];
+        const std::string channel = ChannelName(layer.name, layer.channels[c]);
         header.channels().insert(channel, Imf::Channel(Imf::FLOAT));
         fb.insert(channel, InterleavedSlice(layer.values.data(), layer.channels.size(), c, data));
       }
@@ -160,20 +165,22 @@ ExrImage ReadExrImage(const std::string& path) {
       out.channels.push_back(name);
       if (name == "R" || name == "G" || name == "B") continue;
       const size_t dot = name.rfind('.');
-      if (dot == std::string::npos || dot == 0 || dot + 1 == name.size())
-        throw Error(SourceLocation{path}, "channel '" + name + "' is neither R, G, B nor 'layer.channel'");
-      const std::string layer_name = name.substr(0, dot);
+      // A bare channel (A) goes to the unnamed layer.
+      const bool bare = dot == std::string::npos && !name.empty();
+      if (!bare && (dot == std::string::npos || dot == 0 || dot + 1 == name.size()))
+        throw Error(SourceLocation{path}, "channel '" + name + "' is neither a plain name nor 'layer.channel'");
+      const std::string layer_name = bare ? std::string() : name.substr(0, dot);
       auto layer = std::find_if(out.layers.begin(), out.layers.end(),
                                 [&](const ImageLayer& l) { return l.name == layer_name; });
       if (layer == out.layers.end()) layer = out.layers.insert(layer, {layer_name, {}, {}});
-      layer->channels.push_back(name.substr(dot + 1));
+      layer->channels.push_back(bare ? name : name.substr(dot + 1));
     }
     Imf::FrameBuffer fb;
     InsertRgbSlices(out.image.rgb.data(), data, &fb);
     for (ImageLayer& layer : out.layers) {
       layer.values.assign(layer.channels.size() * pixels, 0.0f);
       for (size_t c = 0; c < layer.channels.size(); ++c)
-        fb.insert(layer.name + "." + layer.channels[c],
+        fb.insert(ChannelName(layer.name, layer.channels[c]),
                   InterleavedSlice(layer.values.data(), layer.channels.size(), c, data));
     }
     file.setFrameBuffer(fb);

@@ -13,7 +13,8 @@
 namespace lanes {
 
 /// Extra channels written beside R, G, B in an EXR (render passes for denoisers): channel
-/// names are "<name>.<channel>", values interleaved per pixel like rgb.
+/// names are "<name>.<channel>", or the channel's alone for the unnamed layer (name "": an
+/// rgba film's A), values interleaved per pixel like rgb.
 struct ImageLayer {
   std::string name;                   ///< e.g. "albedo"
   std::vector<std::string> channels;  ///< e.g. {"R", "G", "B"} or {"Z"}
@@ -67,7 +68,8 @@ void WriteExr(const std::string& path, const RgbImage& image, std::span<const Im
               const ExrHeader& header = {});
 /// Reads R, G, B of the data window (missing channels read as 0). Throws Error on failure.
 RgbImage ReadExr(const std::string& path);
-/// Reads every channel and the header. Channels must be R, G, B or "layer.channel". Throws
+/// Reads every channel and the header. Channels must be R, G, B, "layer.channel" or a bare
+/// name (A; read into the unnamed layer). Throws
 /// Error naming the file when it cannot be read, or its lanes.* attributes are malformed.
 ExrImage ReadExrImage(const std::string& path);
 /// Reads one float channel by its full name (e.g. "albedo.R"), width × height values, row-major.

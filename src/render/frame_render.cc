@@ -9,6 +9,7 @@
 #include "core/rng.h"
 #include "render/assembly/scene.h"
 #include "render/integrators/integrator.h"
+#include "render/integrators/moment_integrator.h"
 #include "simd/camera_samples.h"
 
 namespace lanes {
@@ -26,6 +27,9 @@ struct TileWorkspace {
   std::vector<Vec2> positions;
   std::vector<Vec3> radiance;
   std::vector<Vec3> albedo, normal, depth;
+  std::vector<Vec2> lens;               ///< thinlens aperture samples
+  std::vector<uint8_t> covered;         ///< per camera ray: it hits geometry (rgba films)
+  std::vector<Vec3> alpha, moment2;     ///< per sample: (coverage, 0, 0); squared radiance
   std::vector<uint64_t> sample_mix;  ///< SampleStreamMix of the pass's sample indices
   std::vector<uint64_t> pixel_state, pixel_index;  ///< per pixel of a batch
   std::vector<float> pixel_x, pixel_y;
@@ -35,6 +39,16 @@ struct TileWorkspace {
 
 /// A pass gives every pixel of a tile up to this many more samples.
 constexpr int kSamplesPerPass = 32;
+
+/// The camera's lens sample of each camera sample (thinlens), the one place a render draws
+/// it: for now the next two floats of the sample's own generator, after its pixel offset, so
+/// every other integrator draw moves on by two. A sampler stream replaces this function.
+void DrawLensSamples(std::span<Pcg32> rngs, std::span<Vec2> lens) {
+  for (size_t i = 0; i < lens.size(); ++i) {
+    const float u = rngs[i].NextFloat();
+    lens[i] = Vec2(u, rngs[i].NextFloat());
+  }
+}
 
 /// Renders one tile's samples in batches of about batch_samples and splats them into its
 /// blocks. Pass by pass, each pass giving every pixel up to kSamplesPerPass more samples; in
@@ -102,12 +116,34 @@ uint64_t RenderTileSamples(const Scene& scene, const RenderOptions& options, int
       // Sample s of a pixel: SampleRngForPixel's generator, its first two floats the offset
       // within the pixel.
       GenerateCameraSamples(request, positions.data(), rngs.data());
-      scene.camera.GenerateRays(positions, &rays);
+      const std::span<Pcg32> batch_rngs(rngs.data(), n);
+      if (scene.camera.needs_lens_samples()) {
+        workspace.lens.resize(n);
+        DrawLensSamples(batch_rngs, workspace.lens);
+      }
+      scene.camera.GenerateRays(positions, workspace.lens, &rays);
       TraceOptions camera_trace;
       camera_trace.coherent_run = uint32_t(s1 - s0);  // a pixel's samples, next to each other
-      const std::span<Pcg32> batch_rngs(rngs.data(), n);
       traced += scene.integrator->Li(scene, rays, camera_trace, batch_rngs, scratch, radiance);
       blocks.image->PutBatch(positions, radiance);
+      if (blocks.alpha) {
+        // Coverage by an any-hit trace of the camera rays: integrators keep their one output,
+        // at the price of these rays, traced only for rgba films.
+        std::vector<Vec3>& alpha = workspace.alpha;
+        alpha.assign(n, Vec3(1.0f, 0.0f, 0.0f));
+        if (!scene.lights.HasEnvironment()) {
+          scene.accel->Occluded(rays, &workspace.covered, camera_trace);
+          for (size_t k = 0; k < n; ++k) alpha[k].x = workspace.covered[k] ? 1.0f : 0.0f;
+          traced += n;
+        }
+        blocks.alpha->PutBatch(positions, alpha);
+      }
+      if (blocks.moment2) {
+        std::vector<Vec3>& m2 = workspace.moment2;
+        m2.resize(n);
+        for (size_t k = 0; k < n; ++k) m2[k] = radiance[k] * radiance[k];
+        blocks.moment2->PutBatch(positions, m2);
+      }
       if (options.aovs.any()) {
         albedo.resize(n);
         normal.resize(n);
@@ -126,7 +162,7 @@ uint64_t RenderTileSamples(const Scene& scene, const RenderOptions& options, int
 
 std::vector<ImageBlock*> RenderedTile::Blocks() const {
   std::vector<ImageBlock*> blocks;
-  for (ImageBlock* b : {image.get(), albedo.get(), normal.get(), depth.get()})
+  for (ImageBlock* b : {image.get(), albedo.get(), normal.get(), depth.get(), alpha.get(), moment2.get()})
     if (b) blocks.push_back(b);
   return blocks;
 }
@@ -137,8 +173,8 @@ struct FrameRender::Workspaces {
 
 namespace {
 
-PixelWindow CheckedWindow(const PixelWindow& crop, int width, int height) {
-  if (crop == PixelWindow{}) return PixelWindow{0, 0, width, height};
+PixelWindow CheckedWindow(const PixelWindow& crop, const FilmDesc& film, int width, int height) {
+  if (crop == PixelWindow{}) return film.CropWindow(width, height);
   if (crop.x0 < 0 || crop.y0 < 0 || crop.x1 > width || crop.y1 > height || crop.empty())
     throw Error("crop window " + std::to_string(crop.x0) + "," + std::to_string(crop.y0) + "," +
                 std::to_string(crop.x1) + "," + std::to_string(crop.y1) + " is not a non-empty part of the " +
@@ -153,7 +189,7 @@ FrameRender::FrameRender(const Scene& scene, const RenderOptions& options)
       options_(options),
       spp_(options.spp > 0 ? options.spp : scene.sample_count),
       grid_(scene.camera.width(), scene.camera.height()),
-      window_(CheckedWindow(options.crop, scene.camera.width(), scene.camera.height())),
+      window_(CheckedWindow(options.crop, scene.film, scene.camera.width(), scene.camera.height())),
       tiles_(grid_.TilesReaching(window_, ImageBlock::BorderFor(scene.filter))),
       image_(scene.camera.width(), scene.camera.height(), int(tiles_.size()), scene.filter),
       workspaces_(std::make_unique<Workspaces>()) {
@@ -161,6 +197,9 @@ FrameRender::FrameRender(const Scene& scene, const RenderOptions& options)
   if (options.aovs.albedo) albedo_ = std::make_unique<Film>(w, h, n, scene.filter);
   if (options.aovs.normal) normal_ = std::make_unique<Film>(w, h, n, scene.filter);
   if (options.aovs.depth) depth_ = std::make_unique<Film>(w, h, n, scene.filter);
+  if (scene.film.pixel_format == PixelFormat::kRgba) alpha_ = std::make_unique<Film>(w, h, n, scene.filter);
+  if (dynamic_cast<const MomentIntegrator*>(scene.integrator.get()))
+    moment2_ = std::make_unique<Film>(w, h, n, scene.filter);
 }
 
 FrameRender::~FrameRender() = default;
@@ -172,6 +211,8 @@ RenderedTile FrameRender::EmptyTile(int i) {
   if (albedo_) tile.albedo = albedo_->NewBlock(r.x0, r.y0, r.width, r.height);
   if (normal_) tile.normal = normal_->NewBlock(r.x0, r.y0, r.width, r.height);
   if (depth_) tile.depth = depth_->NewBlock(r.x0, r.y0, r.width, r.height);
+  if (alpha_) tile.alpha = alpha_->NewBlock(r.x0, r.y0, r.width, r.height);
+  if (moment2_) tile.moment2 = moment2_->NewBlock(r.x0, r.y0, r.width, r.height);
   return tile;
 }
 
@@ -194,6 +235,8 @@ void FrameRender::Merge(int i, RenderedTile tile) {
   if (albedo_) albedo_->MergeInOrder(i, std::move(tile.albedo));
   if (normal_) normal_->MergeInOrder(i, std::move(tile.normal));
   if (depth_) depth_->MergeInOrder(i, std::move(tile.depth));
+  if (alpha_) alpha_->MergeInOrder(i, std::move(tile.alpha));
+  if (moment2_) moment2_->MergeInOrder(i, std::move(tile.moment2));
 }
 
 void FrameRender::Recycle(RenderedTile tile) {
@@ -201,6 +244,8 @@ void FrameRender::Recycle(RenderedTile tile) {
   if (albedo_) albedo_->Recycle(std::move(tile.albedo));
   if (normal_) normal_->Recycle(std::move(tile.normal));
   if (depth_) depth_->Recycle(std::move(tile.depth));
+  if (alpha_) alpha_->Recycle(std::move(tile.alpha));
+  if (moment2_) moment2_->Recycle(std::move(tile.moment2));
 }
 
 RenderResult FrameRender::Resolve(bool cancelled, double render_ms) {
@@ -214,7 +259,7 @@ RenderResult FrameRender::Resolve(bool cancelled, double render_ms) {
   result.complete_tiles = complete_tiles_;
   result.rays = merged_rays_;
   result.render_ms = render_ms;
-  for (Film* film : {&image_, albedo_.get(), normal_.get(), depth_.get()})
+  for (Film* film : {&image_, albedo_.get(), normal_.get(), depth_.get(), alpha_.get(), moment2_.get()})
     if (film) film->MergeWhatCame();
   result.rgb = image_.Resolve(window_);
   if (albedo_) result.albedo = albedo_->Resolve(window_);
@@ -223,6 +268,15 @@ RenderResult FrameRender::Resolve(bool cancelled, double render_ms) {
     const std::vector<float> rgb = depth_->Resolve(window_);
     result.depth.resize(rgb.size() / 3);
     for (size_t k = 0; k < result.depth.size(); ++k) result.depth[k] = rgb[3 * k];
+  }
+  if (alpha_) {
+    const std::vector<float> rgb = alpha_->Resolve(window_);
+    result.alpha.resize(rgb.size() / 3);
+    for (size_t k = 0; k < result.alpha.size(); ++k) result.alpha[k] = rgb[3 * k];
+  }
+  if (moment2_) {
+    result.moment2 = moment2_->Resolve(window_);
+    result.moment_label = static_cast<const MomentIntegrator&>(*scene_.integrator).label();
   }
   return result;
 }

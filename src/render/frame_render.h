@@ -14,18 +14,22 @@
 
 namespace lanes {
 
-/// A tile's filtered sample sums: the image, and each requested AOV (null when not requested).
+/// A tile's filtered sample sums: the image, and each requested AOV (null when not requested);
+/// alpha holds (coverage, 0, 0) of an rgba film, moment2 the squared radiance of a moment
+/// integrator's samples.
 struct RenderedTile {
-  std::unique_ptr<ImageBlock> image, albedo, normal, depth;
+  std::unique_ptr<ImageBlock> image, albedo, normal, depth, alpha, moment2;
   bool complete = false;  ///< every sample of every pixel (false: stopped by a cancel, or skipped)
   uint64_t rays = 0;      ///< rays traced for it
-  /// The blocks in a fixed order (image, albedo, normal, depth), the absent ones left out.
+  /// The blocks in a fixed order (image, albedo, normal, depth, alpha, moment2), the absent
+  /// ones left out.
   std::vector<ImageBlock*> Blocks() const;
 };
 
 class FrameRender {
  public:
-  /// Throws Error when options.crop does not lie in the frame.
+  /// Renders options.crop, or else the scene film's crop window. Throws Error when the crop
+  /// does not lie in the frame.
   FrameRender(const Scene& scene, const RenderOptions& options);
   ~FrameRender();
   FrameRender(const FrameRender&) = delete;
@@ -63,7 +67,7 @@ class FrameRender {
   PixelWindow window_;
   std::vector<int> tiles_;  // grid indices of the visited tiles
   Film image_;
-  std::unique_ptr<Film> albedo_, normal_, depth_;
+  std::unique_ptr<Film> albedo_, normal_, depth_, alpha_, moment2_;
   std::unique_ptr<Workspaces> workspaces_;
   std::atomic<int> merged_tiles_{0}, complete_tiles_{0};
   std::atomic<uint64_t> merged_rays_{0};

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "render/camera/pixel_window.h"
@@ -27,7 +28,8 @@ struct RenderOptions {
   /// Camera samples traced together (the wavefront's width). 1 makes every path a plain
   /// single-ray loop, which the path benchmark compares against.
   int batch_samples = 4096;
-  /// The pixels to render and return; empty means the whole frame. The crop's pixels come out
+  /// The pixels to render and return; empty means the scene film's crop window (by default
+  /// the whole frame). The crop's pixels come out
   /// bit for bit as in the whole frame's render (render/tile_grid.h).
   PixelWindow crop;
 };
@@ -38,6 +40,12 @@ struct RenderResult {
   std::vector<float> rgb;  ///< linear RGB of the window's pixels, row-major, top row first
   /// The requested AOVs, laid out like rgb (depth: 1 float per pixel); empty if not requested.
   std::vector<float> albedo, normal, depth;
+  /// An rgba film's alpha (coverage), 1 float per pixel; empty for rgb films.
+  std::vector<float> alpha;
+  /// A moment integrator's second moment of the samples (filtered Σ w·L² / Σ w), laid out
+  /// like rgb, and the nested integrator's label; empty otherwise.
+  std::vector<float> moment2;
+  std::string moment_label;
   uint64_t rays = 0;       ///< all rays traced, camera and shadow
   double render_ms = 0;
   bool cancelled = false;

@@ -9,7 +9,8 @@
 #include "accel/accel.h"
 #include "core/rank_group.h"
 #include "geometry/mesh_soa.h"
-#include "render/camera/camera.h"
+#include "render/camera/camera_model.h"
+#include "render/camera/film_desc.h"
 #include "render/camera/filter.h"
 #include "render/materials/bsdf.h"
 #include "render/lights/emitter.h"
@@ -35,8 +36,11 @@ struct Scene {
   /// bytes agree on it, and a different copy anywhere disagrees. 0 until the loader sets it
   /// (LoadScene, or a caller holding an InputRecorder across the load).
   uint64_t input_hash = 0;
-  PerspectiveCamera camera;
+  Camera camera;
   ReconstructionFilter filter = ReconstructionFilter::Gaussian();
+  /// What the film outputs: its crop window (the render's, unless RenderOptions::crop is
+  /// set) and pixel format. Its width and height must be the camera's.
+  FilmDesc film;
   int sample_count = 1;
   std::unique_ptr<Integrator> integrator;
   std::vector<MeshSoA> meshes;

@@ -76,12 +76,20 @@ ReconstructionFilter MakeFilter(const SceneNode& node) {
   const PropertyList& p = node.properties;
   if (node.type == "gaussian")
     return ReconstructionFilter::Gaussian(PositiveFloat(p, "radius", 2.0f, 7.0f), PositiveFloat(p, "stddev", 0.5f, 1e3f));
-  if (node.type == "box") return ReconstructionFilter::Box();
-  if (node.type == "tent") return ReconstructionFilter::Tent();
+  // lanes' extensions to Nori: box and tent radii, and Mitsuba's lanczos.
+  if (node.type == "box") return ReconstructionFilter::Box(PositiveFloat(p, "radius", 0.5f, 7.0f));
+  if (node.type == "tent") return ReconstructionFilter::Tent(PositiveFloat(p, "radius", 1.0f, 7.0f));
   if (node.type == "mitchell")
     return ReconstructionFilter::Mitchell(PositiveFloat(p, "radius", 2.0f, 7.0f), p.GetFloat("B", 1.0f / 3),
                                           p.GetFloat("C", 1.0f / 3));
-  UnknownType(node, "gaussian, box, tent or mitchell");
+  if (node.type == "lanczos") {
+    const int lobes = p.GetInteger("lobes", 3);
+    if (lobes < 1 || lobes > 7)
+      throw Error(p.Has("lobes") ? p.LocationOf("lobes") : node.location,
+                  "'lobes' must be between 1 and 7, got " + std::to_string(lobes));
+    return ReconstructionFilter::Lanczos(lobes);
+  }
+  UnknownType(node, "gaussian, box, tent, mitchell or lanczos");
 }
 
 void LoadCamera(const SceneNode& node, Scene* scene) {
@@ -106,7 +114,9 @@ void LoadCamera(const SceneNode& node, Scene* scene) {
   if (!(near_clip > 0) || !(far_clip > near_clip))
     throw Error(node.location, "camera needs 0 < nearClip < farClip");
   const Transform to_world = CheckedTransform(p, "toWorld");
-  scene->camera = PerspectiveCamera(width, height, fov, near_clip, far_clip, to_world);
+  scene->camera = Camera(PerspectiveCamera(width, height, fov, near_clip, far_clip, to_world));
+  scene->film.width = width;
+  scene->film.height = height;
   for (const auto& child : node.children) {
     scene->filter = MakeFilter(*child);
     WarnUnread(*child);

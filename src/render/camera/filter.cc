@@ -5,11 +5,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "core/error.h"
+#include "core/vec.h"
 
 namespace lanes {
 
 ReconstructionFilter::ReconstructionFilter(Kind kind, float radius, float p0, float p1)
     : kind_(kind), radius_(radius), p0_(p0), p1_(p1) {
+  if (!(radius_ > 0 && std::isfinite(radius_)))
+    throw Error(std::string(name()) + " filter: radius " + std::to_string(radius_) + " is not positive");
   table_scale_ = float(kTableCells) / radius_;
   base_.resize(kTableCells);
   slope_.resize(kTableCells);
@@ -32,8 +38,13 @@ float ReconstructionFilter::EvalTabulated(float x) const {
 ReconstructionFilter ReconstructionFilter::Gaussian(float radius, float stddev) {
   return ReconstructionFilter(Kind::kGaussian, radius, stddev, 0);
 }
-ReconstructionFilter ReconstructionFilter::Box() { return ReconstructionFilter(Kind::kBox, 0.5f, 0, 0); }
-ReconstructionFilter ReconstructionFilter::Tent() { return ReconstructionFilter(Kind::kTent, 1.0f, 0, 0); }
+ReconstructionFilter ReconstructionFilter::MitsubaGaussian(float stddev) { return Gaussian(4.0f * stddev, stddev); }
+ReconstructionFilter ReconstructionFilter::Box(float radius) { return ReconstructionFilter(Kind::kBox, radius, 0, 0); }
+ReconstructionFilter ReconstructionFilter::Tent(float radius) { return ReconstructionFilter(Kind::kTent, radius, 0, 0); }
+ReconstructionFilter ReconstructionFilter::Lanczos(int lobes) {
+  if (lobes < 1) throw Error("lanczos filter: lobes must be at least 1, got " + std::to_string(lobes));
+  return ReconstructionFilter(Kind::kLanczos, float(lobes), 0, 0);
+}
 ReconstructionFilter ReconstructionFilter::Mitchell(float radius, float b, float c) {
   return ReconstructionFilter(Kind::kMitchell, radius, b, c);
 }
@@ -44,6 +55,7 @@ const char* ReconstructionFilter::name() const {
     case Kind::kBox: return "box";
     case Kind::kTent: return "tent";
     case Kind::kMitchell: return "mitchell";
+    case Kind::kLanczos: return "lanczos";
   }
   return "?";
 }
@@ -59,7 +71,13 @@ float ReconstructionFilter::Eval(float x) const {
     case Kind::kBox:
       return 1.0f;
     case Kind::kTent:
-      return std::max(0.0f, 1.0f - ax);
+      return std::max(0.0f, 1.0f - ax / radius_);  // radius 1: Nori's 1 − |x|, bit for bit
+    case Kind::kLanczos: {
+      // Below float epsilon the quotient is 0/0; its limit is 1.
+      if (ax < 0x1p-24f) return 1.0f;
+      const float x1 = kPi * ax, x2 = x1 / radius_;
+      return std::sin(x1) * std::sin(x2) / (x1 * x2);
+    }
     case Kind::kMitchell: {
       // Mitchell & Netravali 1988, "Reconstruction Filters in Computer Graphics", of |2x/r|.
       const float b = p0_, c = p1_;
