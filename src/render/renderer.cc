@@ -7,11 +7,16 @@
 #include <mutex>
 
 #include "core/timer.h"
+#include "render/assembly/scene.h"
 #include "render/frame_render.h"
+#include "render/integrators/particle_tracer.h"
 
 namespace lanes {
 
 RenderResult Render(const Scene& scene, const RenderOptions& options) {
+  // The particle tracer splats light paths anywhere on the film: no tiles of camera rays.
+  if (const auto* ptracer = dynamic_cast<const ParticleTracer*>(scene.integrator.get()))
+    return ptracer->RenderFrame(scene, options);
   Timer timer;
   FrameRender frame(scene, options);
   const int tile_count = frame.tile_count();
