@@ -93,6 +93,50 @@ TEST(FilmOutput, AlphaIsCoverageAndMomentsAreThoseOfTheSamples) {
   }
 }
 
+/// Column means of an alpha image.
+std::vector<double> ColumnMeans(const std::vector<float>& alpha) {
+  std::vector<double> out(kSide, 0.0);
+  for (size_t p = 0; p < alpha.size(); ++p) out[p % kSide] += alpha[p] / kSide;
+  return out;
+}
+
+TEST(FilmOutput, ThinLensKeepsThePlaneInFocusSharpAndBlursItOutOfFocus) {
+  TempDir dir;
+  Scene scene = HalfCoveredScene(dir, 64);
+  scene.film.pixel_format = PixelFormat::kRgba;
+  scene.BuildAccel();
+  CameraDesc d;
+  d.kind = CameraKind::kThinLens;
+  d.width = d.height = kSide;
+  d.fov = 90.0f;
+  d.aperture_radius = 0.2f;
+  Matrix4 look;
+  ASSERT_TRUE(LookAtMatrix({0, 0, 1}, {0, 0, 0}, {0, 1, 0}, &look));
+  ASSERT_TRUE(Transform::FromMatrix(look, &d.to_world));
+  RenderOptions options;
+  options.seed = 8;
+  // Focused on the plane, every lens ray of a film position meets it where the pinhole ray
+  // does: the coverage is the pinhole's, whole columns 0 or 1 but the edge's.
+  d.focus_distance = 1.0f;
+  scene.camera = Camera::FromDesc(d);
+  const std::vector<double> sharp = ColumnMeans(Render(scene, options).alpha);
+  EXPECT_EQ(sharp[7], 0.0);
+  EXPECT_EQ(sharp[9], 1.0);
+  EXPECT_NEAR(sharp[8], 0.5, 0.07);
+  // Focused at 0.5, a point of the plane spreads over a disk of radius 0.2 (1.6 pixels): the
+  // edge's neighbours are partly covered, and the mean coverage stays a half.
+  d.focus_distance = 0.5f;
+  scene.camera = Camera::FromDesc(d);
+  const std::vector<double> blurred = ColumnMeans(Render(scene, options).alpha);
+  EXPECT_GT(blurred[7], 0.02);
+  EXPECT_LT(blurred[9], 0.98);
+  EXPECT_EQ(blurred[4], 0.0);
+  EXPECT_EQ(blurred[12], 1.0);
+  double mean = 0;
+  for (double c : blurred) mean += c / kSide;
+  EXPECT_NEAR(mean, 7.5 / 16, 0.01);  // columns 9 to 15 and half of 8, as in focus
+}
+
 TEST(FilmOutput, FilmCropIsTheFullFramesPixels) {
   TempDir dir;
   Scene scene = LoadScene(testing::WriteSmallCornell(dir.path(), "path_mis"));
