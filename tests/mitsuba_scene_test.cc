@@ -35,13 +35,38 @@ TEST(MitsubaScene, MitsubaDefaults) {
   Scene s = LoadMitsuba(dir, R"(<sensor type="perspective"/>)");
   EXPECT_EQ(s.camera.width(), 768);
   EXPECT_EQ(s.camera.height(), 576);
-  // A 50 mm lens on 36 mm film: 2·atan(18/50).
-  EXPECT_NEAR(s.camera.fov(), 2 * std::atan(18.0 / 50) * 180 / M_PI, 1e-4);
-  EXPECT_FLOAT_EQ(s.camera.near_clip(), 1e-2f);
+  // A 50 mm lens: Mitsuba measures its field of view along the diagonal of 36 x 24 mm film,
+  // here on a 768 x 576 image.
+  const double tan_diagonal = std::sqrt(36.0 * 36 + 24 * 24) / 100;
+  EXPECT_NEAR(s.camera.perspective().fov(), 2 * std::atan(tan_diagonal * 768 / 960) * 180 / M_PI, 1e-4);
+  EXPECT_FLOAT_EQ(s.camera.perspective().near_clip(), 1e-2f);
   EXPECT_EQ(s.sample_count, 4);
   EXPECT_EQ(s.filter.kind(), ReconstructionFilter::Kind::kGaussian);
   EXPECT_FLOAT_EQ(s.filter.radius(), 2.0f);
   EXPECT_STREQ(s.integrator->name(), "path");
+}
+
+TEST(MitsubaScene, SensorsFilmsAndIntegratorsReachTheirObjects) {
+  TempDir dir;
+  const auto sensor = [](const std::string& type, const std::string& inner) {
+    return "<sensor type=\"" + type + "\">" + inner +
+           R"(<film type="hdrfilm"><integer name="width" value="20"/><integer name="height" value="10"/>
+  <integer name="crop_offset_x" value="4"/><integer name="crop_width" value="8"/>
+  <string name="pixel_format" value="rgba"/><rfilter type="lanczos"/></film></sensor>)";
+  };
+  Scene thin = LoadMitsuba(dir, sensor("thinlens", R"(<float name="aperture_radius" value="0.1"/>
+  <float name="focus_distance" value="3"/>)") + R"(<integrator type="moment"><integrator type="ptracer" name="pt"/></integrator>)");
+  EXPECT_EQ(thin.camera.kind(), CameraKind::kThinLens);
+  EXPECT_EQ(thin.film.pixel_format, PixelFormat::kRgba);
+  EXPECT_EQ(thin.film.CropWindow(20, 10), (PixelWindow{4, 0, 12, 10}));
+  EXPECT_EQ(thin.filter.kind(), ReconstructionFilter::Kind::kLanczos);
+  EXPECT_STREQ(thin.integrator->name(), "moment");
+  Scene ortho = LoadMitsuba(dir, sensor("orthographic", ""));
+  EXPECT_EQ(ortho.camera.kind(), CameraKind::kOrthographic);
+  ExpectErrorWith([&] { LoadMitsuba(dir, sensor("orthographic", R"(<float name="fov" value="30"/>)")); },
+                  dir.File("m.xml") + ":2:", "'fov' is not a parameter");
+  ExpectErrorWith([&] { LoadMitsuba(dir, sensor("perspective", R"(<float name="fov" value="30"/><string name="focal_length" value="35mm"/>)")); },
+                  dir.File("m.xml") + ":2:", "fov or focal_length, not both");
 }
 
 TEST(MitsubaScene, FovAxisConvertsToTheHorizontalFov) {
@@ -50,7 +75,7 @@ TEST(MitsubaScene, FovAxisConvertsToTheHorizontalFov) {
     return LoadMitsuba(dir, "<sensor type=\"perspective\"><float name=\"fov\" value=\"30\"/><string name=\"fov_axis\" value=\"" +
                                 axis + "\"/><film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(w) +
                                 "\"/><integer name=\"height\" value=\"" + std::to_string(h) + "\"/></film></sensor>")
-        .camera.fov();
+        .camera.perspective().fov();
   };
   const double t = std::tan(15 * M_PI / 180);
   auto deg = [](double tan_half) { return 2 * std::atan(tan_half) * 180 / M_PI; };

@@ -27,6 +27,7 @@
 #include "render/assembly/scene_loader.h"
 #include "render/integrators/integrator.h"
 #include "render/renderer.h"
+#include "render/result_layers.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 #include "simd/simd_targets.h"
@@ -183,15 +184,16 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
   RenderResult result = team.Render(scene, options, ActiveThreadCount(), args.tile_dispatch);
   if (!result.cancelled) bar.Finish();  // a cancelled bar stays where it stopped, not at 100%
   // The requested AOVs go into the EXR, the partial one included.
-  std::vector<ImageLayer> layers;
-  // A pass both ask for is written once, under the scene's name.
-  const AovNames lanes_names, &scene_names = scene.aov_names;
-  const auto& albedo = scene.aovs.albedo ? scene_names : lanes_names;
-  const auto& normal = scene.aovs.normal ? scene_names : lanes_names;
-  const auto& depth = scene.aovs.depth ? scene_names : lanes_names;
-  if (options.aovs.albedo) layers.push_back({albedo.albedo, {"R", "G", "B"}, std::move(result.albedo)});
-  if (options.aovs.normal) layers.push_back({normal.normal, {"X", "Y", "Z"}, std::move(result.normal)});
-  if (options.aovs.depth) layers.push_back({depth.depth, {depth.depth_channel}, std::move(result.depth)});
+  // A pass both the scene and --aov ask for is written once, under the scene's name. An rgba
+  // film's alpha and a moment integrator's moments go there too.
+  AovNames names;
+  if (scene.aovs.albedo) names.albedo = scene.aov_names.albedo;
+  if (scene.aovs.normal) names.normal = scene.aov_names.normal;
+  if (scene.aovs.depth) {
+    names.depth = scene.aov_names.depth;
+    names.depth_channel = scene.aov_names.depth_channel;
+  }
+  const std::vector<ImageLayer> layers = TakeResultLayers(&result, options.aovs, names);
   // What `lanes merge` checks: the crop's place in the frame and the render it belongs to.
   const ExrHeader header{PixelWindow{0, 0, result.width, result.height}, result.window,
                          RenderStamp{scene.input_hash, result.spp, args.seed, result.cancelled}};

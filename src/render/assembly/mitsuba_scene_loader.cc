@@ -6,6 +6,7 @@
 #include "render/assembly/mitsuba_families.h"
 #include "render/assembly/scene_loader.h"
 #include "render/integrators/integrator.h"
+#include "render/integrators/moment_integrator.h"
 #include "render/integrators/path_strategy.h"
 #include "scene/scene_node.h"
 
@@ -113,6 +114,24 @@ void LoadMitsubaIntegrator(const SceneNode& node, Scene* scene) {
     LoadAovIntegrator(node, scene);
     return;
   }
+  if (node.type == "moment") {
+    // The moments of one nested integrator's samples, its layers named after it.
+    if (node.children.size() != 1 || node.children[0]->tag != "integrator")
+      throw Error(node.location, "<integrator type=\"moment\"> needs exactly one nested <integrator>");
+    const SceneNode& nested = *node.children[0];
+    LoadMitsubaIntegrator(nested, scene);
+    const std::string label = !nested.name.empty() ? nested.name : !nested.id.empty() ? nested.id : nested.type;
+    scene->integrator = std::make_unique<MomentIntegrator>(std::move(scene->integrator), label);
+    RejectUnread(node);
+    return;
+  }
+  if (node.type == "ptracer") {
+    // The Nori-dialect loader already reads the particle tracer with Mitsuba's names.
+    CheckChildren(node, {});
+    scene->integrator = MakeIntegrator(node.type, node.properties, node.location);
+    RejectUnread(node);
+    return;
+  }
   CheckChildren(node, {});
   const PropertyList& p = node.properties;
   std::unique_ptr<Integrator> integrator;
@@ -146,7 +165,7 @@ void LoadMitsubaIntegrator(const SceneNode& node, Scene* scene) {
     strategy.hide_emitters = p.GetBoolean("hide_emitters", false);
     integrator = MakePathIntegrator(strategy);
   } else {
-    UnknownType(node, "path, direct or aov");
+    UnknownType(node, "path, direct, ptracer, aov or moment");
   }
   RejectUnread(node);
   scene->integrator = std::move(integrator);

@@ -1,18 +1,21 @@
 // Mitsuba's <sensor> with its <film>, <rfilter> and <sampler>.
 #include <cmath>
+#include <cstdlib>
 
 #include "core/error.h"
 #include "core/memory_budget.h"
-#include "core/vec.h"
 #include "render/assembly/assembly_checks.h"
 #include "render/assembly/mitsuba_families.h"
 #include "render/assembly/scene_loader.h"
+#include "render/camera/camera_desc.h"
 #include "render/camera/film.h"
 
 namespace lanes {
 namespace {
 
-constexpr double kPiDouble = 3.14159265358979323846;
+// Beyond this the filter's table is too coarse for its lobes, and the radius is likely a typo
+// (the Nori loader's limit too).
+constexpr float kMaxFilterRadius = 7.0f;
 
 const SourceLocation& WhereIs(const PropertyList& p, const char* name) {
   return p.Has(name) ? p.LocationOf(name) : p.object_location();
@@ -21,65 +24,67 @@ const SourceLocation& WhereIs(const PropertyList& p, const char* name) {
 ReconstructionFilter MitsubaFilter(const SceneNode& node) {
   CheckChildren(node, {});
   const PropertyList& p = node.properties;
-  ReconstructionFilter filter = ReconstructionFilter::Gaussian();
-  auto only_default_radius = [&](float radius) {
-    if (p.Has("radius") && p.GetFloat("radius") != radius)
-      throw Error(p.LocationOf("radius"), "a " + node.type + " filter radius other than " + std::to_string(radius) +
-                                              " is not supported yet");
-  };
+  ReconstructionFilter filter = ReconstructionFilter::MitsubaGaussian();
   if (node.type == "gaussian") {
-    // Mitsuba's gaussian reaches 4 standard deviations.
-    const float stddev = PositiveFloat(p, "stddev", 0.5f, 1e3f);
-    filter = ReconstructionFilter::Gaussian(4 * stddev, stddev);
+    filter = ReconstructionFilter::MitsubaGaussian(PositiveFloat(p, "stddev", 0.5f, kMaxFilterRadius / 4));
   } else if (node.type == "box") {
-    only_default_radius(0.5f);
-    filter = ReconstructionFilter::Box();
+    filter = ReconstructionFilter::Box(PositiveFloat(p, "radius", 0.5f, kMaxFilterRadius));
   } else if (node.type == "tent") {
-    only_default_radius(1.0f);
-    filter = ReconstructionFilter::Tent();
+    filter = ReconstructionFilter::Tent(PositiveFloat(p, "radius", 1.0f, kMaxFilterRadius));
   } else if (node.type == "mitchell") {
     filter = ReconstructionFilter::Mitchell(2.0f, p.GetFloat("B", 1.0f / 3), p.GetFloat("C", 1.0f / 3));
+  } else if (node.type == "lanczos") {
+    const int lobes = p.GetInteger("lobes", 3);
+    if (lobes < 1 || lobes > int(kMaxFilterRadius))
+      throw Error(WhereIs(p, "lobes"), "lanczos 'lobes' must be between 1 and 7, got " + std::to_string(lobes));
+    filter = ReconstructionFilter::Lanczos(lobes);
   } else {
-    UnknownType(node, "gaussian, box, tent or mitchell");
+    UnknownType(node, "gaussian, box, tent, mitchell or lanczos");
   }
   RejectUnread(node);
   return filter;
 }
 
-struct FilmSize {
-  int width = 768, height = 576;  // Mitsuba's hdrfilm defaults
-};
-
-FilmSize LoadFilm(const SceneNode& node, Scene* scene) {
+FilmDesc LoadFilm(const SceneNode& node, Scene* scene) {
   if (node.type != "hdrfilm") UnknownType(node, "hdrfilm");
   CheckChildren(node, {{"rfilter", 1}});
   const PropertyList& p = node.properties;
-  FilmSize size;
-  size.width = p.GetInteger("width", size.width);
-  size.height = p.GetInteger("height", size.height);
-  for (auto [name, v] : {std::pair{"width", size.width}, std::pair{"height", size.height}})
+  FilmDesc film;
+  film.width = p.GetInteger("width", film.width);
+  film.height = p.GetInteger("height", film.height);
+  for (auto [name, v] : {std::pair{"width", film.width}, std::pair{"height", film.height}})
     if (v < 1 || v > kMaxImageSide)
       throw Error(WhereIs(p, name), std::string("film '") + name + "' must be between 1 and " +
                                         std::to_string(kMaxImageSide) + ", got " + std::to_string(v));
-  if (uint64_t(size.width) * uint64_t(size.height) > kMaxImagePixels)
-    throw Error(node.location, "image of " + std::to_string(size.width) + "x" + std::to_string(size.height) +
+  if (uint64_t(film.width) * uint64_t(film.height) > kMaxImagePixels)
+    throw Error(node.location, "image of " + std::to_string(film.width) + "x" + std::to_string(film.height) +
                                    " pixels is too large");
-  CheckFitsInMemory(RenderImageBytes(size.width, size.height),
-                    "an image of " + std::to_string(size.width) + "x" + std::to_string(size.height) + " pixels",
+  CheckFitsInMemory(RenderImageBytes(film.width, film.height),
+                    "an image of " + std::to_string(film.width) + "x" + std::to_string(film.height) + " pixels",
                     node.location);
-  // lanes writes float EXR and a PNG beside it whatever these say; RGB is what both hold.
   const std::string format = p.GetString("pixel_format", "rgb");
-  if (format != "rgb")
-    throw Error(p.LocationOf("pixel_format"), "pixel_format '" + format + "' is not supported (lanes writes rgb)");
+  if (format == "rgba") {
+    film.pixel_format = PixelFormat::kRgba;
+  } else if (format != "rgb") {
+    throw Error(p.LocationOf("pixel_format"), "pixel_format '" + format + "' is not supported (rgb or rgba)");
+  }
+  // lanes writes float EXR and a PNG beside it whatever these say.
   p.GetString("file_format", "openexr");
   p.GetString("component_format", "float16");
   p.GetBoolean("sample_border", false);
-  for (const char* crop : {"crop_offset_x", "crop_offset_y", "crop_width", "crop_height"})
-    if (p.Has(crop)) throw Error(p.LocationOf(crop), "film crop windows are not supported yet");
+  film.crop_offset_x = p.GetInteger("crop_offset_x", 0);
+  film.crop_offset_y = p.GetInteger("crop_offset_y", 0);
+  film.crop_width = p.GetInteger("crop_width", 0);
+  film.crop_height = p.GetInteger("crop_height", 0);
+  try {
+    film.CropWindow(film.width, film.height);
+  } catch (const Error& e) {
+    throw Error(node.location, std::string("film crop window: ") + e.what());
+  }
+  scene->filter = ReconstructionFilter::MitsubaGaussian();
   for (const auto& child : node.children) scene->filter = MitsubaFilter(*child);
-  if (node.children.empty()) scene->filter = ReconstructionFilter::Gaussian(2.0f, 0.5f);
   RejectUnread(node);
-  return size;
+  return film;
 }
 
 void LoadSampler(const SceneNode& node, Scene* scene) {
@@ -95,63 +100,70 @@ void LoadSampler(const SceneNode& node, Scene* scene) {
   RejectUnread(node);
 }
 
-/// The horizontal field of view, in degrees, that Mitsuba's fov along `axis` gives.
-float HorizontalFov(const PropertyList& p, int width, int height) {
-  double fov;
-  if (p.Has("fov")) {
-    fov = p.GetFloat("fov");
-  } else {
-    // Mitsuba's default lens: a 50 mm focal length on a 36 mm wide (35 mm format) film.
-    const std::string focal = p.GetString("focal_length", "50mm");
-    const double mm = std::atof(focal.c_str());
-    if (!(mm > 0)) throw Error(p.LocationOf("focal_length"), "'focal_length' must be positive, e.g. 50mm");
-    fov = 2 * std::atan(18.0 / mm) * 180 / kPiDouble;
-  }
-  if (!(fov > 0 && fov < 180)) throw Error(WhereIs(p, "fov"), "'fov' must be in (0, 180) degrees");
+FovAxis ReadFovAxis(const PropertyList& p) {
   const std::string axis = p.GetString("fov_axis", "x");
-  const double t = std::tan(fov * kPiDouble / 360), w = width, h = height;
-  double tan_x;
-  if (axis == "x") {
-    tan_x = t;
-  } else if (axis == "y") {
-    tan_x = t * w / h;
-  } else if (axis == "diagonal") {
-    tan_x = t * w / std::sqrt(w * w + h * h);
-  } else if (axis == "smaller") {
-    tan_x = w <= h ? t : t * w / h;
-  } else if (axis == "larger") {
-    tan_x = w >= h ? t : t * w / h;
-  } else {
-    throw Error(p.LocationOf("fov_axis"), "'fov_axis' must be x, y, diagonal, smaller or larger, got '" + axis + "'");
-  }
-  const double fov_x = 2 * std::atan(tan_x) * 180 / kPiDouble;
-  if (!(fov_x < 180)) throw Error(WhereIs(p, "fov"), "the field of view is too wide");
-  return float(fov_x);
+  if (axis == "x") return FovAxis::kX;
+  if (axis == "y") return FovAxis::kY;
+  if (axis == "diagonal") return FovAxis::kDiagonal;
+  if (axis == "smaller") return FovAxis::kSmaller;
+  if (axis == "larger") return FovAxis::kLarger;
+  throw Error(p.LocationOf("fov_axis"), "'fov_axis' must be x, y, diagonal, smaller or larger, got '" + axis + "'");
 }
 
 }  // namespace
 
 void LoadMitsubaSensor(const SceneNode& node, Scene* scene) {
-  if (node.type != "perspective") UnknownType(node, "perspective");
+  CameraDesc desc;
+  if (node.type == "perspective") {
+    desc.kind = CameraKind::kPerspective;
+  } else if (node.type == "thinlens") {
+    desc.kind = CameraKind::kThinLens;
+  } else if (node.type == "orthographic") {
+    desc.kind = CameraKind::kOrthographic;
+  } else {
+    UnknownType(node, "perspective, thinlens or orthographic");
+  }
   CheckChildren(node, {{"film", 1}, {"sampler", 1}});
   const PropertyList& p = node.properties;
-  FilmSize size;
+  FilmDesc film;
+  scene->filter = ReconstructionFilter::MitsubaGaussian();
+  scene->sample_count = 4;  // Mitsuba's independent sampler's default
   for (const auto& child : node.children) {
-    if (child->tag == "film") size = LoadFilm(*child, scene);
+    if (child->tag == "film") film = LoadFilm(*child, scene);
     if (child->tag == "sampler") LoadSampler(*child, scene);
   }
-  bool has_sampler = false;
-  for (const auto& child : node.children) has_sampler = has_sampler || child->tag == "sampler";
-  if (!has_sampler) scene->sample_count = 4;  // Mitsuba's independent sampler's default
-  const float fov = HorizontalFov(p, size.width, size.height);
-  const float near_clip = p.GetFloat("near_clip", 1e-2f), far_clip = p.GetFloat("far_clip", 1e4f);
-  if (!(near_clip > 0) || !(far_clip > near_clip))
-    throw Error(node.location, "the sensor needs 0 < near_clip < far_clip");
-  for (const char* offset : {"principal_point_offset_x", "principal_point_offset_y"})
-    if (p.Has(offset) && p.GetFloat(offset) != 0)
-      throw Error(p.LocationOf(offset), "principal point offsets are not supported yet");
-  const Transform to_world = CheckedTransform(p, "to_world");
-  scene->camera = PerspectiveCamera(size.width, size.height, fov, near_clip, far_clip, to_world);
+  desc.width = film.width;
+  desc.height = film.height;
+  if (desc.kind != CameraKind::kOrthographic) {
+    if (p.Has("fov")) desc.fov = p.GetFloat("fov");
+    desc.fov_axis = ReadFovAxis(p);
+    if (p.Has("focal_length")) {
+      if (p.Has("fov")) throw Error(p.LocationOf("focal_length"), "give fov or focal_length, not both");
+      const std::string focal = p.GetString("focal_length");
+      char* end = nullptr;
+      const double mm = std::strtod(focal.c_str(), &end);
+      if (!(mm > 0) || (std::string(end) != "mm" && *end != '\0'))
+        throw Error(p.LocationOf("focal_length"), "'focal_length' must be a positive length in mm, e.g. 50mm");
+      desc.focal_length_mm = float(mm);
+    }
+  }
+  desc.near_clip = p.GetFloat("near_clip", desc.near_clip);
+  desc.far_clip = p.GetFloat("far_clip", desc.far_clip);
+  if (desc.kind == CameraKind::kPerspective) {
+    desc.principal_point_offset_x = p.GetFloat("principal_point_offset_x", 0);
+    desc.principal_point_offset_y = p.GetFloat("principal_point_offset_y", 0);
+  }
+  if (desc.kind == CameraKind::kThinLens) {
+    desc.aperture_radius = p.GetFloat("aperture_radius", 1.0f);
+    if (p.Has("focus_distance")) desc.focus_distance = p.GetFloat("focus_distance");
+  }
+  desc.to_world = CheckedTransform(p, "to_world");
+  try {
+    scene->camera = Camera::FromDesc(desc);
+  } catch (const Error& e) {
+    throw Error(node.location, e.what());
+  }
+  scene->film = film;
   RejectUnread(node);
 }
 
