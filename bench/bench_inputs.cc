@@ -11,14 +11,27 @@
 
 namespace lanes::bench {
 
+std::string SourceDir() {
+  namespace fs = std::filesystem;
+  // No compile definition carries the source directory into lanes_bench, but this file's own
+  // path does: <source>/bench/bench_inputs.cc. A compiler cache that rewrites paths (ccache's
+  // base_dir) makes it relative to the build directory, where the executable lives.
+  fs::path file(__FILE__);
+  if (file.is_relative()) {
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    file = (ec ? fs::current_path() : exe.parent_path()) / file;
+  }
+  return file.parent_path().parent_path().lexically_normal().string();
+}
+
 std::string SharedDir() {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (const char* env = std::getenv("LANES_SHARED_DIR"); env && *env)
     return fs::is_directory(fs::path(env) / "scenes", ec) ? std::string(env) : std::string();
-  // No compile definition carries the source directory into lanes_bench, but this file's own
-  // path does: <source>/bench/bench_inputs.cc, with the shared folder beside <source>.
-  const fs::path shared = fs::path(__FILE__).parent_path().parent_path().parent_path() / "shared";
+  // The shared folder lies beside the source tree.
+  const fs::path shared = fs::path(SourceDir()).parent_path() / "shared";
   return fs::is_directory(shared / "scenes", ec) ? shared.string() : std::string();
 }
 

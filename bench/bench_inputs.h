@@ -25,6 +25,8 @@ struct MeshSpec {
   std::string path;        ///< for files
 };
 
+/// The source tree (the folder holding bench/ and scenes/).
+std::string SourceDir();
 /// ../shared next to the source tree (or $LANES_SHARED_DIR); empty when it is not there.
 std::string SharedDir();
 /// Generated 10k, 100k, 1M and 4M blobs, then the shared meshes that are present.

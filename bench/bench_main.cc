@@ -1,8 +1,9 @@
 // lanes_bench: Google Benchmark families for BVH build and trace (with Embree 3 as the
-// yardstick when it was found), plus two modes that replace them:
+// yardstick when it was found), plus modes that replace them:
 //   lanes_bench --quick                     checks only, small inputs (what `make test` runs)
 //   lanes_bench --simd-table [MESH] [...]   the SIMD width table with Embree ratios
 //   lanes_bench --path-table [...]          path tracing: wavefront against a single-ray loop
+//   lanes_bench --sampler-table [...]       samplers' relMSE at equal spp
 // Any other arguments go to Google Benchmark (--benchmark_filter=..., --benchmark_min_time=...);
 // --rays=WxH sets the ray image per kind (default 512x512).
 #include <benchmark/benchmark.h>
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
     if (a == "--quick") return RunQuickMode();
     if (a == "--simd-table") return RunSimdTableMode(std::vector<std::string>(argv + i + 1, argv + argc));
     if (a == "--path-table") return RunPathTableMode(std::vector<std::string>(argv + i + 1, argv + argc));
+    if (a == "--sampler-table") return RunSamplerTableMode(std::vector<std::string>(argv + i + 1, argv + argc));
     if (a.rfind("--rays=", 0) == 0) {
       int w = 0, h = 0;
       if (std::sscanf(a.c_str() + 7, "%dx%d", &w, &h) != 2 || w < 1 || h < 1 || w > 8192 || h > 8192) {

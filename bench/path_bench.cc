@@ -11,6 +11,7 @@
 
 #include <tbb/global_control.h>
 
+#include "bench/bench_inputs.h"
 #include "bench/bench_modes.h"
 #include "core/error.h"
 #include "core/timer.h"
@@ -25,7 +26,7 @@ namespace {
 namespace fs = std::filesystem;
 
 /// The repository's scenes folder, found from this file's own path (<source>/bench/...).
-fs::path SourceScenes() { return fs::path(__FILE__).parent_path().parent_path() / "scenes"; }
+fs::path SourceScenes() { return fs::path(SourceDir()) / "scenes"; }
 
 /// The Cornell box with the two blocks replaced by the Stanford dragon (871k triangles),
 /// written to a temporary directory; empty if the shared meshes are absent.

@@ -11,6 +11,7 @@
 #include "render/renderer.h"
 #include "render/assembly/scene.h"
 #include "render/assembly/scene_loader.h"
+#include "render/samplers/sampler.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 
@@ -34,8 +35,9 @@ void FuzzSceneXml(std::span<const uint8_t> data) {
     LANES_CHECK(root != nullptr);
     if (root->tag != "scene") return;
     Scene scene = AssembleScene(*root, path);
-    const uint64_t samples =
-        uint64_t(scene.camera.width()) * uint64_t(scene.camera.height()) * uint64_t(scene.sample_count);
+    // The sampler's rounded count is what renders (an orthogonal array may need more).
+    const int spp = MakeSampler(scene.sampler, SamplerFrame{scene.camera.width(), scene.camera.height()})->sample_count();
+    const uint64_t samples = uint64_t(scene.camera.width()) * uint64_t(scene.camera.height()) * uint64_t(spp);
     if (samples > kMaxRenderedSamples || scene.meshes.empty()) return;
     // The photon map is traced in the build; a big one is only assembled, like a big image.
     for (const auto& child : root->children)

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <vector>
+
+#include "test_util.h"
 
 namespace lanes::testing {
 
@@ -69,5 +72,65 @@ inline double UnoccludedAo(double x, double y, double a, double h) {
   }
   return 1.0 - std::fabs(f) / (2 * kPiD);
 }
+
+/// Nori's integrator element of the given type.
+inline std::string IntegratorElement(const std::string& type) { return "<integrator type=\"" + type + "\"/>"; }
+
+/// A diffuse ground under a square area light, seen from straight above; its answer is
+/// Lambert's form factor (UnoccludedAo), its meshes ground.obj and light.obj.
+struct AreaLightScene {
+  double a = 0.5, h = 0.6, radiance = 2.0, albedo = 0.7;
+  double camera_height = 0.3, fov = 90;
+
+  std::string Body(const std::string& integrator) const {
+    char buf[1024];
+    std::snprintf(buf, sizeof buf, R"(
+        <mesh type="obj"><string name="filename" value="ground.obj"/>
+          <bsdf type="diffuse"><color name="albedo" value="%g,%g,%g"/></bsdf></mesh>
+        <mesh type="obj"><string name="filename" value="light.obj"/>
+          <bsdf type="diffuse"><color name="albedo" value="0,0,0"/></bsdf>
+          <emitter type="area"><color name="radiance" value="%g,%g,%g"/></emitter></mesh>)",
+                  albedo, albedo, albedo, radiance, radiance, radiance);
+    return IntegratorElement(integrator) + DownCamera(camera_height, fov) + buf;
+  }
+  /// Body at side x side pixels with a box filter, so each pixel is the mean of its own samples.
+  std::string BoxFilteredBody(const std::string& integrator, int side) const {
+    std::string body = Body(integrator);
+    body.replace(body.find("</camera>"), 9, R"(<rfilter type="box"/></camera>)");
+    for (const char* name : {"width", "height"}) {
+      const std::string from = std::string("name=\"") + name + "\" value=\"16\"";
+      body.replace(body.find(from), from.size(), std::string("name=\"") + name + "\" value=\"" + std::to_string(side) + "\"");
+    }
+    return body;
+  }
+  /// Each pixel's expected value in BoxFilteredBody's side x side image (quadrature over the
+  /// pixel), row-major. The scene is symmetric under x → −x and y → −y, so the image's
+  /// orientation does not matter.
+  std::vector<double> PixelMeans(int side) const {
+    std::vector<double> expected(size_t(side) * side);
+    const int q = 6;
+    for (int j = 0; j < side; ++j)
+      for (int i = 0; i < side; ++i) {
+        double sum = 0;
+        for (int b = 0; b < q; ++b)
+          for (int c = 0; c < q; ++c) {
+            double x, y;
+            PlanePoint((i + (c + 0.5) / q) / side, (j + (b + 0.5) / q) / side, camera_height, fov, &x, &y);
+            sum += albedo * radiance * (1.0 - UnoccludedAo(x, y, a, h));
+          }
+        expected[size_t(j) * side + i] = sum / (q * q);
+      }
+    return expected;
+  }
+  void Write(const TempDir& dir) const {
+    WriteFile(dir.File("ground.obj"), Square(100, 0, true));
+    WriteFile(dir.File("light.obj"), Square(a, h, false));
+  }
+  double Reference() const {
+    return ImageMean(camera_height, fov, [&](double x, double y) {
+      return albedo * radiance * (1.0 - UnoccludedAo(x, y, a, h));
+    });
+  }
+};
 
 }  // namespace lanes::testing

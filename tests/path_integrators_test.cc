@@ -62,8 +62,6 @@ std::string InwardSphere(double r, int rings, int segments) {
   return obj;
 }
 
-std::string Integrator(const std::string& type) { return "<integrator type=\"" + type + "\"/>"; }
-
 std::string FurnaceBody(const std::string& integrator, double albedo) {
   char buf[1024];
   std::snprintf(buf, sizeof buf, R"(
@@ -73,7 +71,7 @@ std::string FurnaceBody(const std::string& integrator, double albedo) {
         <bsdf type="diffuse"><color name="albedo" value="%g,%g,%g"/></bsdf>
         <emitter type="area"><color name="radiance" value="1,1,1"/></emitter></mesh>)",
                 albedo, albedo, albedo);
-  return Integrator(integrator) + buf;
+  return IntegratorElement(integrator) + buf;
 }
 
 TEST(PathIntegrators, FurnaceGivesOneOverOneMinusAlbedo) {
@@ -136,32 +134,6 @@ TEST(PathIntegrators, MaxDepthTruncatesTheFurnaceSeries) {
 /// A square light of half-size a at height h facing down over a ground plane of albedo ρ,
 /// seen by a camera under the light. The light's own BSDF is black, so nothing bounces back
 /// and every integrator's answer is the direct light Lo = ρ·L·F, F from Lambert's formula.
-struct AreaLightScene {
-  double a = 0.5, h = 0.6, radiance = 2.0, albedo = 0.7;
-  double camera_height = 0.3, fov = 90;
-
-  std::string Body(const std::string& integrator) const {
-    char buf[1024];
-    std::snprintf(buf, sizeof buf, R"(
-        <mesh type="obj"><string name="filename" value="ground.obj"/>
-          <bsdf type="diffuse"><color name="albedo" value="%g,%g,%g"/></bsdf></mesh>
-        <mesh type="obj"><string name="filename" value="light.obj"/>
-          <bsdf type="diffuse"><color name="albedo" value="0,0,0"/></bsdf>
-          <emitter type="area"><color name="radiance" value="%g,%g,%g"/></emitter></mesh>)",
-                  albedo, albedo, albedo, radiance, radiance, radiance);
-    return Integrator(integrator) + DownCamera(camera_height, fov) + buf;
-  }
-  void Write(const TempDir& dir) const {
-    WriteFile(dir.File("ground.obj"), Square(100, 0, true));
-    WriteFile(dir.File("light.obj"), Square(a, h, false));
-  }
-  double Reference() const {
-    return ImageMean(camera_height, fov, [&](double x, double y) {
-      return albedo * radiance * (1.0 - UnoccludedAo(x, y, a, h));
-    });
-  }
-};
-
 TEST(PathIntegrators, SquareLightMatchesLambertsFormula) {
   TempDir dir;
   const AreaLightScene scene;
@@ -199,14 +171,14 @@ TEST(PathIntegrators, EmitterSamplingBsdfSamplingAndMisAgree) {
       <mesh type="obj"><string name="filename" value="wall.obj"/><bsdf type="diffuse"><color name="albedo" value="0.85,0.8,0.75"/></bsdf></mesh>
       <mesh type="obj"><string name="filename" value="light.obj"/><emitter type="area"><color name="radiance" value="5,5,5"/></emitter></mesh>)";
   const uint64_t n = 60000;
-  const TTestOutcome mis = RunScene(dir, Integrator("path_mis") + scene, 0, n);
-  const TTestOutcome ems = RunScene(dir, Integrator("path_ems") + scene, 0, n);
-  const TTestOutcome mats = RunScene(dir, Integrator("path_mats") + scene, 0, n);
+  const TTestOutcome mis = RunScene(dir, IntegratorElement("path_mis") + scene, 0, n);
+  const TTestOutcome ems = RunScene(dir, IntegratorElement("path_ems") + scene, 0, n);
+  const TTestOutcome mats = RunScene(dir, IntegratorElement("path_mats") + scene, 0, n);
   EXPECT_GT(mis.mean, 0.01);
   EXPECT_GT(WelchPValue(mis, ems, n), kAlpha) << mis.mean << " vs " << ems.mean;
   EXPECT_GT(WelchPValue(mis, mats, n), kAlpha) << mis.mean << " vs " << mats.mean;
   EXPECT_LT(mis.variance, mats.variance) << "MIS should beat BSDF sampling on a small light";
-  const TTestOutcome direct = RunScene(dir, Integrator("direct_mis") + scene, 0, n);
+  const TTestOutcome direct = RunScene(dir, IntegratorElement("direct_mis") + scene, 0, n);
   EXPECT_LT(WelchPValue(mis, direct, n), kAlpha) << "the test must see that direct lighting misses the bounces: " << mis.mean << " vs " << direct.mean << " var " << mis.variance;
 }
 
@@ -250,27 +222,8 @@ TEST(PathIntegrators, SampleCountDoesNotChangeTheExpectedImage) {
   const AreaLightScene s;
   s.Write(dir);
   const int side = 32;
-  std::string body = s.Body("path_mis");
-  body.replace(body.find("</camera>"), 9, R"(<rfilter type="box"/></camera>)");
-  for (const char* name : {"width", "height"}) {
-    const std::string from = std::string("name=\"") + name + "\" value=\"16\"";
-    body.replace(body.find(from), from.size(), std::string("name=\"") + name + "\" value=\"" + std::to_string(side) + "\"");
-  }
-  WriteFile(dir.File("scene.xml"), "<scene>" + body + "</scene>");
-  // The scene is symmetric under x → −x and y → −y, so the image's orientation does not matter.
-  std::vector<double> expected(side * side);
-  const int q = 6;
-  for (int j = 0; j < side; ++j)
-    for (int i = 0; i < side; ++i) {
-      double sum = 0;
-      for (int b = 0; b < q; ++b)
-        for (int a = 0; a < q; ++a) {
-          double x, y;
-          PlanePoint((i + (a + 0.5) / q) / side, (j + (b + 0.5) / q) / side, s.camera_height, s.fov, &x, &y);
-          sum += s.albedo * s.radiance * (1.0 - UnoccludedAo(x, y, s.a, s.h));
-        }
-      expected[j * side + i] = sum / (q * q);
-    }
+  WriteFile(dir.File("scene.xml"), "<scene>" + s.BoxFilteredBody("path_mis", side) + "</scene>");
+  const std::vector<double> expected = s.PixelMeans(side);
   const double level = SidakLevel(kAlpha, 3);
   for (int spp : {1, 4, 16}) {
     const RenderResult image = RenderFile(dir.File("scene.xml"), spp, 2);

@@ -33,7 +33,7 @@ TEST(SceneLoader, NoriDefaults) {
   EXPECT_FLOAT_EQ(s.camera.fov(), 30.0f);
   EXPECT_FLOAT_EQ(s.camera.near_clip(), 1e-4f);
   EXPECT_FLOAT_EQ(s.camera.far_clip(), 1e4f);
-  EXPECT_EQ(s.sample_count, 1);
+  EXPECT_EQ(s.sampler.sample_count, 1);
   EXPECT_EQ(s.filter.kind(), ReconstructionFilter::Kind::kGaussian);
   EXPECT_FLOAT_EQ(s.filter.radius(), 2.0f);
   EXPECT_STREQ(s.integrator->name(), "normals");
@@ -52,7 +52,7 @@ TEST(SceneLoader, FullSceneWithRelativeMeshPath) {
       <bsdf type="microfacet"><float name="alpha" value="0.3"/></bsdf>
       <emitter type="area"><color name="radiance" value="1 2 3"/></emitter></mesh>
     <emitter type="point"><point name="position" value="0 0 0"/><color name="power" value="1 1 1"/></emitter>)"));
-  EXPECT_EQ(s.sample_count, 7);
+  EXPECT_EQ(s.sampler.sample_count, 7);
   EXPECT_EQ(s.filter.kind(), ReconstructionFilter::Kind::kMitchell);
   ASSERT_EQ(s.meshes.size(), 1u);
   EXPECT_EQ(s.TriangleCount(), 2u);
@@ -79,7 +79,7 @@ TEST(SceneLoader, StructuralErrorsNameTheLine) {
       {integrator + integrator + kCamera, "at most 1 <integrator>"},
       {integrator + R"(<camera type="orthographic"/>)", "unknown camera type 'orthographic'"},
       {R"(<integrator type="path_tracer"/>)" + std::string(kCamera), "unknown integrator type 'path_tracer'"},
-      {integrator + kCamera + R"(<sampler type="stratified"/>)", "unknown sampler type"},
+      {integrator + kCamera + R"(<sampler type="halton"/>)", "unknown sampler type"},
       {integrator + kCamera + R"(<bsdf type="diffuse"/>)", "<bsdf> is not allowed inside <scene>"},
       {integrator + R"(<camera type="perspective"><mesh type="obj"/></camera>)", "<mesh> is not allowed inside <camera>"},
       {integrator + kCamera + R"(<mesh type="ply"><string name="filename" value="a.ply"/></mesh>)", "unknown mesh type 'ply'"},

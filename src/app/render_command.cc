@@ -27,6 +27,7 @@
 #include "render/assembly/scene_loader.h"
 #include "render/integrators/integrator.h"
 #include "render/renderer.h"
+#include "render/samplers/sampler_desc.h"
 #include "scene/scene_node.h"
 #include "scene/xml_reader.h"
 #include "simd/simd_targets.h"
@@ -76,6 +77,7 @@ struct RenderArgs {
   std::string scene, output, stats_json;
   int spp = 0, threads = 0;
   uint64_t seed = 0;
+  std::optional<SamplerKind> sampler;  ///< --sampler: instead of the scene's
   bool quiet = false;
   AovRequest aovs;
   PixelWindow crop;  ///< empty: the whole frame
@@ -91,6 +93,11 @@ RenderArgs ParseRenderArgs(const std::vector<std::string>& args) {
     else if (a == "--threads") r.threads = int(ParseIntegerOption(a, TakeArgValue(args, i), 1, 4096));
     else if (a == "--seed") r.seed = ParseSeedOption(a, TakeArgValue(args, i));
     else if (a == "--stats-json") r.stats_json = TakeArgValue(args, i);
+    else if (a == "--sampler") {
+      const std::string v = TakeArgValue(args, i);
+      r.sampler = ParseSamplerKind(v);
+      if (!r.sampler) throw UsageError{"--sampler: '" + v + "' is none of " + SamplerKindNames()};
+    }
     else if (a == "--crop") r.crop = ParseCropOption(a, TakeArgValue(args, i));
     else if (a == "--tile-dispatch") {
       const std::string v = TakeArgValue(args, i);
@@ -165,6 +172,7 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
   RenderOptions options;
   options.spp = args.spp;
   options.seed = args.seed;
+  options.sampler = args.sampler;
   options.cancel = &g_interrupted;
   options.aovs = args.aovs;
   options.crop = args.crop;
@@ -213,6 +221,7 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
   json.Add("width", result.width);
   json.Add("height", result.height);
   json.Add("spp", result.spp);
+  json.Add("sampler", SamplerKindName(args.sampler.value_or(scene.sampler.kind)));
   json.Add("seed", args.seed);
   json.Add("integrator", scene.integrator->name());
   json.Add("filter", scene.filter.name());
@@ -232,8 +241,9 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
                 scene.meshes.size(), scene.meshes.size() == 1 ? "" : "es",
                 GroupDigits(scene.TriangleCount()).c_str(), GroupDigits(dropped).c_str());
     std::printf("build    %9.1f ms  %s\n", bvh.build_ms, FormatBvhStats(bvh).c_str());
-    std::printf("render   %9.1f ms  %dx%d, %d spp, %s, %s filter, %d threads, SIMD %s (%d float lanes)\n",
-                result.render_ms, result.width, result.height, result.spp, scene.integrator->name(),
+    std::printf("render   %9.1f ms  %dx%d, %d spp (%s), %s, %s filter, %d threads, SIMD %s (%d float lanes)\n",
+                result.render_ms, result.width, result.height, result.spp,
+                SamplerKindName(args.sampler.value_or(scene.sampler.kind)), scene.integrator->name(),
                 scene.filter.name(), ActiveThreadCount(), simd.name.c_str(), simd.float_lanes);
     std::printf("rays     %s rays, %.2f Mrays/s\n", GroupDigits(result.rays).c_str(), mrays);
     if (team.distributed()) std::printf("ranks    %s\n", team.Summary().c_str());

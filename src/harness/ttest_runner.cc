@@ -30,18 +30,18 @@ RunningStats SampleScene(const Scene& scene, uint64_t sample_count, uint64_t see
     const size_t n = size_t(end - begin);
     RayBatch rays;
     rays.Resize(n);
-    std::vector<Pcg32> rngs;
-    rngs.reserve(n);
+    std::vector<SampleStream> samples;
+    samples.reserve(n);
     for (uint64_t k = begin; k < end; ++k) {
       // Stream by sample index alone: the result does not depend on how samples are chunked.
       Pcg32 rng = SampleRng(seed, 0xC0FFEEull, k);
       const Vec2 pos(rng.NextFloat() * float(scene.camera.width()), rng.NextFloat() * float(scene.camera.height()));
       rays.Set(size_t(k - begin), scene.camera.GenerateRay(pos));
-      rngs.push_back(rng);
+      samples.emplace_back(rng);
     }
     std::vector<Vec3> radiance(n);
     const std::unique_ptr<IntegratorScratch> scratch = scene.integrator->NewScratch();
-    scene.integrator->Li(scene, rays, TraceOptions{}, rngs, *scratch, radiance);
+    scene.integrator->Li(scene, rays, TraceOptions{}, samples, *scratch, radiance);
     for (const Vec3& l : radiance) per_chunk[c].Add(Luminance(l));
   });
   RunningStats total;

@@ -22,7 +22,8 @@ bool CancelRequested(const RenderOptions& options) {
 /// fault per 4 KiB touched, which on these VMs is as slow as tracing.
 struct TileWorkspace {
   RayBatch rays;
-  std::vector<Pcg32> rngs;
+  std::vector<Pcg32> rngs;             ///< the camera kernel's generators (independent sampler)
+  std::vector<SampleStream> samples;
   std::vector<Vec2> positions;
   std::vector<Vec3> radiance;
   std::vector<Vec3> albedo, normal, depth;
@@ -44,15 +45,17 @@ constexpr int kSamplesPerPass = 32;
 /// it between batches (a high-spp tile can take long), setting *complete to false; the
 /// blocks then hold fewer samples for some pixels, which the film's weight normalisation
 /// turns into a noisier but unbiased estimate, and no pixel is left without samples.
-uint64_t RenderTileSamples(const Scene& scene, const RenderOptions& options, int spp, int x0, int y0, int tw, int th,
-                           RenderedTile& blocks, TileWorkspace& workspace, bool* complete) {
-  const uint64_t seed = options.seed;
+uint64_t RenderTileSamples(const Scene& scene, const RenderOptions& options, const Sampler& sampler, int spp, int x0,
+                           int y0, int tw, int th, RenderedTile& blocks, TileWorkspace& workspace, bool* complete) {
+  const uint64_t seed = options.seed + scene.sampler.seed;
+  const bool independent = sampler.kind() == SamplerKind::kIndependent;
   const int pixels = tw * th;
   const int batch_samples = std::max(1, options.batch_samples);
   const int samples_per_pass = std::min({spp, kSamplesPerPass, batch_samples});
   const int pixels_per_batch = std::max(1, batch_samples / std::max(1, samples_per_pass));
   RayBatch& rays = workspace.rays;
   std::vector<Pcg32>& rngs = workspace.rngs;
+  std::vector<SampleStream>& samples = workspace.samples;
   std::vector<Vec2>& positions = workspace.positions;
   std::vector<Vec3>& radiance = workspace.radiance;
   std::vector<Vec3>&albedo = workspace.albedo, &normal = workspace.normal, &depth = workspace.depth;
@@ -76,7 +79,8 @@ uint64_t RenderTileSamples(const Scene& scene, const RenderOptions& options, int
       const size_t n = size_t(p1 - p0) * (s1 - s0);
       rays.Resize(n);
       // Pcg32 has no default state to resize with cheaply; the loop below overwrites all.
-      if (rngs.size() < n) rngs.resize(n, Pcg32(0, 0));
+      if (independent && rngs.size() < n) rngs.resize(n, Pcg32(0, 0));
+      samples.resize(n);
       positions.resize(n);
       radiance.resize(n);
       CameraSampleRequest request;
@@ -99,14 +103,35 @@ uint64_t RenderTileSamples(const Scene& scene, const RenderOptions& options, int
       request.pixels = size_t(p1 - p0);
       request.sample_mix = sample_mix.data();
       request.count = size_t(s1 - s0);
-      // Sample s of a pixel: SampleRngForPixel's generator, its first two floats the offset
-      // within the pixel.
-      GenerateCameraSamples(request, positions.data(), rngs.data());
+      if (independent) {
+        // Sample s of a pixel: SampleRngForPixel's generator, its first two floats the offset
+        // within the pixel.
+        GenerateCameraSamples(request, positions.data(), rngs.data());
+        for (size_t i = 0; i < n; ++i) samples[i] = SampleStream(rngs[i]);
+      } else {
+        // The sampler's first dimensions are the offset within the pixel; the stream goes on
+        // from there. The generator is the same SampleRng, for the jitter and the fallback.
+        for (int p = p0; p < p1; ++p) {
+          PixelSample key;
+          key.x = uint32_t(x0 + p % tw);
+          key.y = uint32_t(y0 + p / tw);
+          key.seed = seed;
+          key.pixel_hash = workspace.pixel_state[p - p0];
+          for (int s = s0; s < s1; ++s) {
+            const size_t i = size_t(p - p0) * (s1 - s0) + (s - s0);
+            key.index = uint32_t(s);
+            Pcg32 rng = SampleRngFromMix(key.pixel_hash, workspace.pixel_index[p - p0], sample_mix[s - s0]);
+            const Vec2 offset = sampler.Get2D(key, 0, rng);
+            positions[i] = Vec2(float(key.x) + offset.x, float(key.y) + offset.y);
+            samples[i] = SampleStream(sampler, key, rng, sampler.dimensions_per_2d());
+          }
+        }
+      }
       scene.camera.GenerateRays(positions, &rays);
       TraceOptions camera_trace;
       camera_trace.coherent_run = uint32_t(s1 - s0);  // a pixel's samples, next to each other
-      const std::span<Pcg32> batch_rngs(rngs.data(), n);
-      traced += scene.integrator->Li(scene, rays, camera_trace, batch_rngs, scratch, radiance);
+      const std::span<SampleStream> batch_streams(samples.data(), n);
+      traced += scene.integrator->Li(scene, rays, camera_trace, batch_streams, scratch, radiance);
       blocks.image->PutBatch(positions, radiance);
       if (options.aovs.any()) {
         albedo.resize(n);
@@ -137,6 +162,14 @@ struct FrameRender::Workspaces {
 
 namespace {
 
+/// The scene's sampler with the options' overrides: the count asked for, the kind.
+SamplerDesc RenderSampler(const Scene& scene, const RenderOptions& options) {
+  SamplerDesc desc = scene.sampler;
+  if (options.spp > 0) desc.sample_count = options.spp;
+  if (options.sampler) desc.kind = *options.sampler;
+  return desc;
+}
+
 PixelWindow CheckedWindow(const PixelWindow& crop, int width, int height) {
   if (crop == PixelWindow{}) return PixelWindow{0, 0, width, height};
   if (crop.x0 < 0 || crop.y0 < 0 || crop.x1 > width || crop.y1 > height || crop.empty())
@@ -151,7 +184,8 @@ PixelWindow CheckedWindow(const PixelWindow& crop, int width, int height) {
 FrameRender::FrameRender(const Scene& scene, const RenderOptions& options)
     : scene_(scene),
       options_(options),
-      spp_(options.spp > 0 ? options.spp : scene.sample_count),
+      sampler_(MakeSampler(RenderSampler(scene, options), SamplerFrame{scene.camera.width(), scene.camera.height()})),
+      spp_(sampler_->sample_count()),
       grid_(scene.camera.width(), scene.camera.height()),
       window_(CheckedWindow(options.crop, scene.camera.width(), scene.camera.height())),
       tiles_(grid_.TilesReaching(window_, ImageBlock::BorderFor(scene.filter))),
@@ -181,7 +215,7 @@ RenderedTile FrameRender::RenderTile(int i) {
   // their next batch.
   if (CancelRequested(options_)) return tile;
   const TileRect r = Tile(i);
-  tile.rays = RenderTileSamples(scene_, options_, spp_, r.x0, r.y0, r.width, r.height, tile,
+  tile.rays = RenderTileSamples(scene_, options_, *sampler_, spp_, r.x0, r.y0, r.width, r.height, tile,
                                 workspaces_->per_thread.local(), &tile.complete);
   return tile;
 }

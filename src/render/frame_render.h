@@ -10,6 +10,7 @@
 
 #include "render/camera/film.h"
 #include "render/renderer.h"
+#include "render/samplers/sampler.h"
 #include "render/tile_grid.h"
 
 namespace lanes {
@@ -32,6 +33,7 @@ class FrameRender {
   FrameRender& operator=(const FrameRender&) = delete;
 
   int spp() const { return spp_; }
+  const Sampler& sampler() const { return *sampler_; }
   const PixelWindow& window() const { return window_; }
   /// Tiles this render visits (the frame's tiles reaching the window), numbered 0..count-1.
   int tile_count() const { return int(tiles_.size()); }
@@ -58,6 +60,7 @@ class FrameRender {
   struct Workspaces;
   const Scene& scene_;
   const RenderOptions& options_;
+  std::unique_ptr<Sampler> sampler_;
   int spp_;
   TileGrid grid_;
   PixelWindow window_;

@@ -4,18 +4,24 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "render/camera/pixel_window.h"
 #include "render/integrators/aov.h"
+#include "render/samplers/sampler_desc.h"
 
 namespace lanes {
 
 struct Scene;
 
 struct RenderOptions {
-  int spp = 0;          ///< samples per pixel; 0 means the scene's sampler sampleCount
-  uint64_t seed = 0;    ///< mixed into every sample's generator
+  /// Samples per pixel asked for; 0 means the scene's sampler sampleCount. The sampler rounds
+  /// it up to what its pattern needs (RenderResult::spp says what was rendered).
+  int spp = 0;
+  uint64_t seed = 0;    ///< mixed into every sample's generator and every sampler's scrambles
+  /// The sampler kind to use instead of the scene's (its count and options kept).
+  std::optional<SamplerKind> sampler;
   /// Called now and then with the fraction of tiles done (from worker threads, serialised).
   std::function<void(double)> progress;
   /// When set and becomes true, tiles not started are skipped, tiles in flight stop after

@@ -13,6 +13,7 @@
 #include "render/camera/filter.h"
 #include "render/materials/bsdf.h"
 #include "render/lights/emitter.h"
+#include "render/samplers/sampler_desc.h"
 
 namespace lanes {
 
@@ -37,7 +38,7 @@ struct Scene {
   uint64_t input_hash = 0;
   PerspectiveCamera camera;
   ReconstructionFilter filter = ReconstructionFilter::Gaussian();
-  int sample_count = 1;
+  SamplerDesc sampler;  ///< the <sampler>: kind, sampleCount and options
   std::unique_ptr<Integrator> integrator;
   std::vector<MeshSoA> meshes;
   std::vector<Bsdf> bsdfs;                 ///< one per mesh

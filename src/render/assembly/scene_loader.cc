@@ -174,14 +174,16 @@ Scene AssembleScene(const SceneNode& root, const std::string& path) {
       CheckChildren(c, {});
       scene.integrator = MakeIntegrator(c.type, c.properties, c.location);
     } else if (c.tag == "sampler") {
-      if (c.type != "independent") UnknownType(c, "independent");
+      const std::optional<SamplerKind> kind = ParseSamplerKind(c.type);
+      if (!kind) UnknownType(c, SamplerKindNames());
       CheckChildren(c, {});
       const int spp = c.properties.GetInteger("sampleCount", 1);
       if (spp < 1 || spp > kMaxSampleCount)
         throw Error(c.properties.Has("sampleCount") ? c.properties.LocationOf("sampleCount") : c.location,
                     "sampler 'sampleCount' must be between 1 and " + std::to_string(kMaxSampleCount) +
                         ", got " + std::to_string(spp));
-      scene.sample_count = spp;
+      scene.sampler.kind = *kind;
+      scene.sampler.sample_count = spp;
     } else if (c.tag == "mesh") {
       LoadMesh(c, root.base_directory, &scene);
     } else if (c.tag == "emitter") {

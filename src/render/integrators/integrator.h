@@ -11,7 +11,7 @@
 #include "core/ray_batch.h"
 #include "core/error.h"
 #include "core/rank_group.h"
-#include "core/rng.h"
+#include "render/samplers/sample_stream.h"
 #include "core/vec.h"
 
 namespace lanes {
@@ -36,12 +36,13 @@ class Integrator {
   virtual void Preprocess(const Scene& scene, const RankGroup& ranks) { (void)scene, (void)ranks; }
   /// Empty buffers of the kind Li needs; one per thread, kept from batch to batch.
   virtual std::unique_ptr<IntegratorScratch> NewScratch() const = 0;
-  /// radiance[i] = Li for camera ray i; rngs[i] is that sample's own generator. scratch
+  /// radiance[i] = Li for camera ray i; samples[i] is that pixel sample's stream of dimensions
+  /// (its camera position already taken). scratch
   /// comes from this integrator's NewScratch. camera_trace is how the camera rays are traced
   /// (the renderer states their order there); later segments use the defaults. Returns the
   /// number of rays traced (camera rays included).
   virtual uint64_t Li(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace,
-                      std::span<Pcg32> rngs, IntegratorScratch& scratch, std::span<Vec3> radiance) const = 0;
+                      std::span<SampleStream> samples, IntegratorScratch& scratch, std::span<Vec3> radiance) const = 0;
 };
 
 /// An integrator whose buffers are a Buffers (default-constructible): it implements
@@ -50,17 +51,17 @@ template <typename Buffers>
 class IntegratorWith : public Integrator {
  public:
   std::unique_ptr<IntegratorScratch> NewScratch() const final { return std::make_unique<Holder>(); }
-  uint64_t Li(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32> rngs,
+  uint64_t Li(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<SampleStream> samples,
               IntegratorScratch& scratch, std::span<Vec3> radiance) const final {
     Holder* holder = dynamic_cast<Holder*>(&scratch);
     LANES_CHECK(holder && "scratch from another kind of integrator");
-    return Radiance(scene, rays, camera_trace, rngs, holder->buffers, radiance);
+    return Radiance(scene, rays, camera_trace, samples, holder->buffers, radiance);
   }
 
  protected:
   /// Li with this integrator's own buffers.
   virtual uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace,
-                            std::span<Pcg32> rngs, Buffers& buffers, std::span<Vec3> radiance) const = 0;
+                            std::span<SampleStream> samples, Buffers& buffers, std::span<Vec3> radiance) const = 0;
 
  private:
   struct Holder final : IntegratorScratch {

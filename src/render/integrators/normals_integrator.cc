@@ -15,7 +15,7 @@ class NormalsIntegrator final : public IntegratorWith<NormalsBuffers> {
   const char* name() const override { return "normals"; }
 
  protected:
-  uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32>,
+  uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<SampleStream>,
                     NormalsBuffers& buffers, std::span<Vec3> radiance) const override {
     scene.accel->Intersect(rays, &buffers.hits, camera_trace);
     const HitBatch& h = buffers.hits;

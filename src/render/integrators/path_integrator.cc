@@ -65,12 +65,12 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
 
  protected:
   uint64_t Radiance(const Scene& scene, const RayBatch& camera_rays, const TraceOptions& camera_trace,
-                    std::span<Pcg32> rngs, PathBuffers& b, std::span<Vec3> radiance) const override {
+                    std::span<SampleStream> samples, PathBuffers& b, std::span<Vec3> radiance) const override {
     std::fill(radiance.begin(), radiance.end(), Vec3(0.0f));
     b.paths.StartCamera(camera_rays);
     uint64_t traced = 0;
     for (int depth = 0; b.paths.size() > 0; ++depth) {
-      traced += Bounce(scene, depth, depth == 0 ? camera_trace : TraceOptions{}, rngs, b, radiance);
+      traced += Bounce(scene, depth, depth == 0 ? camera_trace : TraceOptions{}, samples, b, radiance);
       std::swap(b.paths, b.next_paths);
     }
     return traced;
@@ -79,14 +79,14 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
  private:
   /// Traces the live paths' current segment (the depth-th, from 0) with `trace`, runs the
   /// stages, and leaves the paths that continue in b.next_paths. Returns the rays traced.
-  uint64_t Bounce(const Scene& scene, int depth, const TraceOptions& trace, std::span<Pcg32> rngs, PathBuffers& b,
+  uint64_t Bounce(const Scene& scene, int depth, const TraceOptions& trace, std::span<SampleStream> samples, PathBuffers& b,
                   std::span<Vec3> radiance) const {
     const PathQueue& paths = b.paths;
     scene.accel->Intersect(paths.rays, &b.hits, trace);
     SortHits(scene, paths, b.hits, &b.escaped, &b.surfaces);
     AddEscapedEmission(scene.lights, paths, b.escaped, radiance);
     AddSurfaceEmission(scene.lights, paths, b.surfaces, radiance);
-    SampleMaterials(scene, depth, paths, b.surfaces, rngs, &b.shadow, &b.next_paths);
+    SampleMaterials(scene, depth, paths, b.surfaces, samples, &b.shadow, &b.next_paths);
     TraceShadowRays(scene, &b.shadow);
     for (size_t j = 0; j < b.shadow.size(); ++j)
       if (!b.shadow.occluded[j]) Accumulate(radiance[b.shadow.owner[j]], b.shadow.value[j]);
@@ -141,7 +141,7 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
   /// if it would add any, rides a shadow ray; then the BSDF sample, if the strategy goes
   /// on from there, whose survivors of Russian roulette are the next bounce's paths.
   void SampleMaterials(const Scene& scene, int depth, const PathQueue& paths, const SurfaceHitQueue& surfaces,
-                       std::span<Pcg32> rngs, ShadowQueue* shadow, PathQueue* next) const {
+                       std::span<SampleStream> samples, ShadowQueue* shadow, PathQueue* next) const {
     const bool sample_emitters = s_.emitter_sampling && !scene.lights.empty() && Allows(depth + 2);
     const bool continue_paths = s_.bsdf_continuation && Allows(depth + 2);
     shadow->Reset(surfaces.size());
@@ -153,19 +153,19 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       const bool bounce = continue_paths && (!s_.delta_continuation_only || delta);
       if (!emitter && !bounce) continue;
       const ShadingPoint at = ShadingPointAt(paths, surfaces, i);
-      Pcg32& rng = rngs[at.owner];
-      if (emitter) SampleEmitter(scene, paths, at, bsdf, rng, shadow);
-      if (bounce) SampleBsdf(scene, depth, paths, at, bsdf, rng, next);
+      SampleStream& sample = samples[at.owner];
+      if (emitter) SampleEmitter(scene, paths, at, bsdf, sample, shadow);
+      if (bounce) SampleBsdf(scene, depth, paths, at, bsdf, sample, next);
     }
     next->Close();
   }
 
   /// An emitter sample at `at`; pushes its shadow ray if it would add light.
   void SampleEmitter(const Scene& scene, const PathQueue& paths, const ShadingPoint& at, const Bsdf& bsdf,
-                     Pcg32& rng, ShadowQueue* shadow) const {
+                     SampleStream& sample, ShadowQueue* shadow) const {
     const SurfacePoint& sp = at.sp;
-    const float u_select = rng.NextFloat();
-    const Vec2 u(rng.NextFloat(), rng.NextFloat());
+    const float u_select = sample.Next1D();
+    const Vec2 u = sample.Next2D();
     const LightSample ls = scene.lights.Sample(sp.p, u_select, u);
     if (IsBlack(ls.value)) return;
     const Vec3 wo = at.frame.ToLocal(ls.wi);
@@ -180,9 +180,9 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
   /// A BSDF sample at `at`, with Russian roulette from roulette_depth on; pushes the
   /// path's next segment if it survives.
   void SampleBsdf(const Scene& scene, int depth, const PathQueue& paths, const ShadingPoint& at, const Bsdf& bsdf,
-                  Pcg32& rng, PathQueue* next) const {
+                  SampleStream& sample, PathQueue* next) const {
     BsdfSample bs;
-    if (!bsdf.Sample(at.wi, Vec2(rng.NextFloat(), rng.NextFloat()), at.sp.uv, &bs)) return;
+    if (!bsdf.Sample(at.wi, sample.Next2D(), at.sp.uv, &bs)) return;
     Vec3 throughput = paths.throughput[at.slot] * bs.weight;
     if (IsBlack(throughput) || !IsFinite(throughput)) return;
     const float eta_scale = paths.eta_scale[at.slot] * bs.eta;
@@ -190,7 +190,7 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       // Survive with probability ∝ throughput, undoing the radiance scaling of refraction
       // so paths inside glass are not killed for a factor that cancels on the way out.
       const float survive = std::min(MaxComponent(throughput) * eta_scale * eta_scale, 0.99f);
-      if (!(rng.NextFloat() < survive)) return;
+      if (!(sample.Next1D() < survive)) return;
       throughput = throughput / survive;
     }
     const Vec3 wo = at.frame.ToWorld(bs.wo);

@@ -167,7 +167,7 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
 
  protected:
   uint64_t Radiance(const Scene& scene, const RayBatch& camera_rays, const TraceOptions& camera_trace,
-                    std::span<Pcg32> rngs, PhotonMapperBuffers& b, std::span<Vec3> radiance) const override {
+                    std::span<SampleStream> samples, PhotonMapperBuffers& b, std::span<Vec3> radiance) const override {
     std::fill(radiance.begin(), radiance.end(), Vec3(0.0f));
     b.paths.StartCamera(camera_rays);
     const double density_scale = map_ && emitted_ > 0 ? 1.0 / (kPi * double(map_->radius()) * map_->radius() * double(emitted_)) : 0.0;
@@ -196,11 +196,11 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
               map_->ForEachNear(sp.p, [&](const Photon& ph) { sum = sum + bsdf.Eval(wi, frame.ToLocal(ph.wi), sp.uv) * ph.power; });
             add = add + sum * float(density_scale);
           } else if (depth + 1 < kMaxPhotonBounces) {
-            Pcg32& rng = rngs[owner];
+            SampleStream& sample = samples[owner];
             BsdfSample bs;
-            if (bsdf.Sample(wi, Vec2(rng.NextFloat(), rng.NextFloat()), sp.uv, &bs)) {
+            if (bsdf.Sample(wi, sample.Next2D(), sp.uv, &bs)) {
               Vec3 t = cur.throughput[k] * bs.weight;
-              const bool survives = depth < 3 || rng.NextFloat() < 0.95f;  // Nori's whitted-style roulette
+              const bool survives = depth < 3 || sample.Next1D() < 0.95f;  // Nori's whitted-style roulette
               if (depth >= 3) t = t / 0.95f;
               if (survives && !IsBlack(t) && IsFinite(t)) {
                 PathItem item;

@@ -22,7 +22,7 @@ class SimpleIntegrator final : public IntegratorWith<SimpleBuffers> {
   const char* name() const override { return "simple"; }
 
  protected:
-  uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32>,
+  uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<SampleStream>,
                     SimpleBuffers& s, std::span<Vec3> radiance) const override {
     scene.accel->Intersect(rays, &s.hits, camera_trace);
     s.shadow.Reset(rays.size());

@@ -26,7 +26,7 @@ class VisibilityIntegrator final : public IntegratorWith<VisibilityBuffers> {
   const char* name() const override { return name_; }
 
  protected:
-  uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32> rngs,
+  uint64_t Radiance(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<SampleStream> samples,
                     VisibilityBuffers& s, std::span<Vec3> radiance) const override {
     scene.accel->Intersect(rays, &s.hits, camera_trace);
     s.shadow.Reset(rays.size());
@@ -36,7 +36,7 @@ class VisibilityIntegrator final : public IntegratorWith<VisibilityBuffers> {
         continue;
       }
       const SurfacePoint sp = scene.Surface(s.hits.prim[i], s.hits.u[i], s.hits.v[i]);
-      const Vec2 u(rngs[i].NextFloat(), rngs[i].NextFloat());
+      const Vec2 u = samples[i].Next2D();
       const Vec3 local = cosine_weighted_ ? SquareToCosineHemisphere(u) : SquareToUniformHemisphere(u);
       const Vec3 dir = Frame(sp.ns).ToWorld(local);
       s.shadow.Push(SpawnRay(sp, dir, scene.scale(), length_), uint32_t(i), Vec3(1.0f));
