@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -71,22 +72,29 @@ std::vector<float> RenderImage(const Scene& scene, SamplerKind kind, int spp, ui
 }  // namespace
 
 int RunSamplerTableMode(const std::vector<std::string>& args) {
-  int threads = 2, spp = 16, reference_spp = 16384, size = 64, seeds = 4;
+  int threads = 2, reference_spp = 16384, size = 64, seeds = 16;
+  std::vector<int> spps = {16};
   for (size_t i = 0; i < args.size(); ++i) {
     const auto value = [&]() { return i + 1 < args.size() ? std::stoi(args[++i]) : 0; };
     if (args[i] == "--threads") threads = value();
-    else if (args[i] == "--spp") spp = value();
+    else if (args[i] == "--spp" && i + 1 < args.size()) {  // one count or several, comma-separated
+      spps.clear();
+      std::stringstream list(args[++i]);
+      for (std::string item; std::getline(list, item, ',');) spps.push_back(std::stoi(item));
+    }
     else if (args[i] == "--reference-spp") reference_spp = value();
     else if (args[i] == "--size") size = value();
     else if (args[i] == "--seeds") seeds = value();
     else {
       std::fprintf(stderr,
-                   "lanes_bench --sampler-table [--threads N] [--spp N] [--reference-spp N] [--size N] [--seeds N]: "
+                   "lanes_bench --sampler-table [--threads N] [--spp N[,N...]] [--reference-spp N] [--size N] [--seeds N]: "
                    "unknown argument '%s'\n", args[i].c_str());
       return 2;
     }
   }
-  if (threads < 1 || spp < 1 || reference_spp < 1 || size < 1 || seeds < 1) return 2;
+  if (threads < 1 || reference_spp < 1 || size < 1 || seeds < 1 || spps.empty()) return 2;
+  for (int spp : spps)
+    if (spp < 1) return 2;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
   const fs::path tmp = fs::temp_directory_path() / ("lanes-sampler-bench-" + std::to_string(::getpid()));
   fs::create_directories(tmp);
@@ -107,12 +115,14 @@ int RunSamplerTableMode(const std::vector<std::string>& args) {
         for (int s = 0; s < seeds; ++s) sum += RelMse(RenderImage(scene, kind, count, uint64_t(s + 1)), reference);
         return sum / seeds;
       };
-      for (SamplerKind kind : kinds) {
-        const int count = MakeSampler(SamplerDesc{kind, spp}, SamplerFrame{size, size})->sample_count();
-        if (!independent.count(count)) independent[count] = mean_rel_mse(SamplerKind::kIndependent, count);
-        const double rel_mse = kind == SamplerKind::kIndependent ? independent[count] : mean_rel_mse(kind, count);
-        std::printf("%-14s %-12s %5d %12.5f %16.5f %6.2fx\n", name, SamplerKindName(kind), count, rel_mse,
-                    independent[count], independent[count] / rel_mse);
+      for (int spp : spps) {
+        for (SamplerKind kind : kinds) {
+          const int count = MakeSampler(SamplerDesc{kind, spp}, SamplerFrame{size, size})->sample_count();
+          if (!independent.count(count)) independent[count] = mean_rel_mse(SamplerKind::kIndependent, count);
+          const double rel_mse = kind == SamplerKind::kIndependent ? independent[count] : mean_rel_mse(kind, count);
+          std::printf("%-14s %-12s %5d %12.5f %16.5f %6.2fx\n", name, SamplerKindName(kind), count, rel_mse,
+                      independent[count], independent[count] / rel_mse);
+        }
       }
     } catch (const Error& e) {
       std::fprintf(stderr, "%s\n", e.what());

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/vec.h"
+#include "harness/statistics.h"
 #include "test_util.h"
 
 namespace lanes::testing {
@@ -71,6 +73,14 @@ inline double UnoccludedAo(double x, double y, double a, double h) {
     f += angle * cr[2] / lc;  // n = +z
   }
   return 1.0 - std::fabs(f) / (2 * kPiD);
+}
+
+/// Luminance of each pixel of an RGB image minus its expected value, as running statistics.
+inline RunningStats LuminanceResiduals(const std::vector<float>& rgb, const std::vector<double>& expected) {
+  RunningStats residual;
+  for (size_t p = 0; p < expected.size(); ++p)
+    residual.Add(Luminance(Vec3(rgb[3 * p], rgb[3 * p + 1], rgb[3 * p + 2])) - expected[p]);
+  return residual;
 }
 
 /// Nori's integrator element of the given type.

@@ -228,9 +228,7 @@ TEST(PathIntegrators, SampleCountDoesNotChangeTheExpectedImage) {
   for (int spp : {1, 4, 16}) {
     const RenderResult image = RenderFile(dir.File("scene.xml"), spp, 2);
     ASSERT_EQ(image.rgb.size(), size_t(3 * side * side));
-    RunningStats residual;
-    for (int p = 0; p < side * side; ++p)
-      residual.Add(Luminance(Vec3(image.rgb[3 * p], image.rgb[3 * p + 1], image.rgb[3 * p + 2])) - expected[p]);
+    const RunningStats residual = LuminanceResiduals(image.rgb, expected);
     const double t = std::fabs(residual.mean) / std::sqrt(residual.Variance() / double(residual.count));
     EXPECT_GT(StudentTTwoSidedPValue(t, double(residual.count - 1)), level)
         << spp << " spp: mean residual " << residual.mean;

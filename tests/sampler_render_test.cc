@@ -61,33 +61,40 @@ TEST(SamplerRender, ImagesDoNotDependOnThreadsOrCrops) {
   }
 }
 
-TEST(SamplerRender, EverySamplerRendersWithoutBias) {
-  // Box-filtered renders of the square-light scene, so each pixel is the mean of its own
-  // samples: the residuals against each pixel's analytic value must average to zero
-  // (Student's t with their own variance), and each sampler's per-pixel values must agree
-  // with the independent sampler's (Welch's t on the two images' residuals).
+/// The square-light scene box-filtered at side x side pixels, so each pixel is the mean of
+/// its own samples, with each pixel's analytic value.
+struct BoxFilteredAreaLight {
+  static constexpr int kSide = 32;
   TempDir dir;
-  const AreaLightScene s;
-  s.Write(dir);
-  const int side = 32;
-  WriteFile(dir.File("scene.xml"), "<scene>" + s.BoxFilteredBody("path_mis", side) + "</scene>");
-  const std::vector<double> expected = s.PixelMeans(side);
-  Scene scene = LoadScene(dir.File("scene.xml"));
-  const double level = SidakLevel(0.01, 2 * int(std::size(kAllKinds)));
-  RunningStats independent;
-  for (SamplerKind kind : kAllKinds) {
+  std::vector<double> expected;
+  Scene scene;
+  BoxFilteredAreaLight() {
+    const AreaLightScene s;
+    s.Write(dir);
+    WriteFile(dir.File("scene.xml"), "<scene>" + s.BoxFilteredBody("path_mis", kSide) + "</scene>");
+    expected = s.PixelMeans(kSide);
+    scene = LoadScene(dir.File("scene.xml"));
+  }
+  RunningStats Residuals(SamplerKind kind) {
     const RenderResult image = RenderWith(scene, kind, 16, 2);
-    ASSERT_EQ(image.rgb.size(), size_t(3 * side * side));
-    RunningStats residual;
-    for (int p = 0; p < side * side; ++p)
-      residual.Add(Luminance(Vec3(image.rgb[3 * p], image.rgb[3 * p + 1], image.rgb[3 * p + 2])) - expected[p]);
+    EXPECT_EQ(image.rgb.size(), 3 * expected.size());
+    return testing::LuminanceResiduals(image.rgb, expected);
+  }
+};
+
+TEST(SamplerRender, EverySamplerRendersWithoutBias) {
+  // The residuals against each pixel's analytic value must average to zero (Student's t with
+  // their own variance), and each sampler's must agree with the independent sampler's
+  // (Welch's t on the two images' residuals).
+  BoxFilteredAreaLight box;
+  const double level = SidakLevel(0.01, 2 * int(std::size(kAllKinds)));
+  const RunningStats independent = box.Residuals(SamplerKind::kIndependent);
+  for (SamplerKind kind : kAllKinds) {
+    const RunningStats residual = kind == SamplerKind::kIndependent ? independent : box.Residuals(kind);
     const double n = double(residual.count);
     const double t = std::fabs(residual.mean) / std::sqrt(residual.Variance() / n);
     EXPECT_GT(StudentTTwoSidedPValue(t, n - 1), level) << SamplerKindName(kind) << ": mean residual " << residual.mean;
-    if (kind == SamplerKind::kIndependent) {
-      independent = residual;
-      continue;
-    }
+    if (kind == SamplerKind::kIndependent) continue;
     const double se = std::sqrt(residual.Variance() / n + independent.Variance() / n);
     EXPECT_GT(StudentTTwoSidedPValue(std::fabs(residual.mean - independent.mean) / se, 2 * n - 2), level)
         << SamplerKindName(kind) << " against independent: " << residual.mean << " vs " << independent.mean;
@@ -96,22 +103,11 @@ TEST(SamplerRender, EverySamplerRendersWithoutBias) {
 
 TEST(SamplerRender, SpreadsAreSmallerThanIndependent) {
   // The point of the stratified kinds: on the same scene and spp their pixels scatter less
-  // around the answer than the independent sampler's.
-  TempDir dir;
-  const AreaLightScene s;
-  s.Write(dir);
-  const int side = 32;
-  WriteFile(dir.File("scene.xml"), "<scene>" + s.BoxFilteredBody("path_mis", side) + "</scene>");
-  const std::vector<double> expected = s.PixelMeans(side);
-  Scene scene = LoadScene(dir.File("scene.xml"));
+  // around the answer than the independent sampler's (mean squared residual).
+  BoxFilteredAreaLight box;
   const auto mse = [&](SamplerKind kind) {
-    const RenderResult image = RenderWith(scene, kind, 16, 2);
-    double sum = 0;
-    for (int p = 0; p < side * side; ++p) {
-      const double d = Luminance(Vec3(image.rgb[3 * p], image.rgb[3 * p + 1], image.rgb[3 * p + 2])) - expected[p];
-      sum += d * d;
-    }
-    return sum / (side * side);
+    const RunningStats r = box.Residuals(kind);
+    return r.Variance() + r.mean * r.mean;
   };
   const double independent = mse(SamplerKind::kIndependent);
   for (SamplerKind kind : {SamplerKind::kStratified, SamplerKind::kMultijitter, SamplerKind::kLdsampler, SamplerKind::kZSobol})

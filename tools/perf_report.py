@@ -101,6 +101,14 @@ def path_table(bench, spp):
     return lines[0], rows
 
 
+def sampler_table(bench, spps, reference_spp):
+    """Parses `lanes_bench --sampler-table`: its first line and one row per scene and sampler."""
+    out = run([bench, "--sampler-table", "--spp", spps, "--reference-spp", str(reference_spp), "--threads", "2"])
+    lines = out.splitlines()
+    rows = [line.split() for line in lines[2:] if len(line.split()) == 6]
+    return lines[0], rows
+
+
 def bench_command(bench_filter, repetitions):
     return f"`build/lanes_bench --benchmark_filter='{bench_filter}' --benchmark_repetitions={repetitions}`"
 
@@ -211,6 +219,22 @@ def main():
                "|---|---|---|---|---|---|---|"]
         md += ["| " + " | ".join(r) + " |" for r in prows]
         md.append("")
+
+        # Convergence per sampler: relMSE does not depend on load, only on the estimator.
+        sampler_ref = 1024 if args.quick else 16384
+        header, srows = sampler_table(bench, "16,64", sampler_ref)
+        md += ["## Samplers", "",
+               f"`build/lanes_bench --sampler-table --spp 16,64 --reference-spp {sampler_ref} --threads 2`: {header}. "
+               "The glossy scene is `scenes/cornell/cornell_glossy.xml`. Each sampler renders at its own count "
+               "(16 or 64, or the next count its pattern allows) and is set beside the independent sampler at that "
+               "count; gain is the independent relMSE over the sampler's.", "",
+               "| scene | sampler | spp | relMSE | independent relMSE | gain |", "|---|---|---|---|---|---|"]
+        md += ["| " + " | ".join(r) + " |" for r in srows]
+        md.append("")
+        for r in srows:
+            if r[1] == "zsobol":
+                summary.append((f"relMSE gain of zsobol over independent, {r[0]}, {r[2]} spp", r[5].replace("x", "×"),
+                                "[samplers](docs/performance.md#samplers)"))
 
         if have_dragon:
             counts = walk_counts(lanes, dragon_mesh, tmp)

@@ -36,7 +36,7 @@
 	</mesh>
 	<mesh type="obj">
 		<string name="filename" value="tall_block.obj"/>
-		<bsdf type="microfacet"><float name="alpha" value="0.05"/><color name="kd" value="0.05, 0.05, 0.05"/></bsdf>
+		<bsdf type="microfacet"><float name="alpha" value="0.2"/><color name="kd" value="0.05, 0.05, 0.05"/></bsdf>
 	</mesh>
 	<mesh type="obj">
 		<string name="filename" value="light.obj"/>

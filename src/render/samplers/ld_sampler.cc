@@ -14,7 +14,7 @@ namespace lanes {
 namespace {
 
 using sampling::BitsToUnit;
-using sampling::DimensionSeed;
+using sampling::DimensionKey;
 using sampling::Hash32;
 using sampling::PermuteIndex;
 using sampling::Sobol0Bits;
@@ -27,16 +27,16 @@ class LdSampler final : public Sampler {
   float Get1D(const PixelSample& s, uint32_t dim, Pcg32& rng) const override {
     const uint32_t n = uint32_t(sample_count());
     if (s.index >= n) return rng.NextFloat();
-    const uint32_t i = PermuteIndex(s.index, n, DimensionSeed(s.pixel_hash, dim, 1u));
+    const uint32_t i = PermuteIndex(s.index, n, DimensionKey(s.pixel_hash, dim, 1u));
     return BitsToUnit(Sobol0Bits(i) ^ Hash32(s.pixel_hash ^ 0x1d0000000ull));
   }
 
   Vec2 Get2D(const PixelSample& s, uint32_t dim, Pcg32& rng) const override {
     const uint32_t n = uint32_t(sample_count());
     if (s.index >= n) return IndependentPair(rng);
-    const uint32_t i = PermuteIndex(s.index, n, DimensionSeed(s.pixel_hash, dim, 1u));
-    return Vec2(BitsToUnit(Sobol0Bits(i) ^ Hash32(s.pixel_hash ^ 0x2d0000000ull)),
-                BitsToUnit(Sobol1Bits(i) ^ Hash32(s.pixel_hash ^ 0x2d1000000ull)));
+    const uint32_t i = PermuteIndex(s.index, n, DimensionKey(s.pixel_hash, dim, 1u));
+    const uint64_t scramble = MixBits(s.pixel_hash ^ 0x2d0000000ull);  // x's in the low half, y's in the high
+    return Vec2(BitsToUnit(Sobol0Bits(i) ^ uint32_t(scramble)), BitsToUnit(Sobol1Bits(i) ^ uint32_t(scramble >> 32)));
   }
 };
 

@@ -15,7 +15,7 @@ namespace lanes {
 namespace {
 
 using sampling::BelowOne;
-using sampling::DimensionSeed;
+using sampling::DimensionKey;
 using sampling::PermuteIndex;
 
 class MultijitterSampler final : public Sampler {
@@ -24,22 +24,18 @@ class MultijitterSampler final : public Sampler {
       : Sampler(SamplerKind::kMultijitter, int(rx * ry), 1), rx_(rx), ry_(ry), jitter_(jitter) {}
 
   float Get1D(const PixelSample& s, uint32_t dim, Pcg32& rng) const override {
-    const uint32_t n = uint32_t(sample_count());
-    if (s.index >= n) return rng.NextFloat();
-    const uint32_t p = PermuteIndex(s.index, n, DimensionSeed(s.pixel_hash, dim, 1u));
-    const float j = jitter_ ? rng.NextFloat() : 0.5f;
-    return BelowOne((float(p) + j) / float(n));
+    return sampling::Stratified1D(s.index, uint32_t(sample_count()), DimensionKey(s.pixel_hash, dim, 1u), jitter_, rng);
   }
 
   Vec2 Get2D(const PixelSample& s, uint32_t dim, Pcg32& rng) const override {
     const uint32_t n = uint32_t(sample_count());
     if (s.index >= n) return IndependentPair(rng);
-    const uint32_t c = PermuteIndex(s.index, n, DimensionSeed(s.pixel_hash, dim, 2u));
+    const uint32_t c = PermuteIndex(s.index, n, DimensionKey(s.pixel_hash, dim, 2u));
     const uint32_t x = c % rx_, y = c / rx_;  // the cell
     // The sub-cell: column x's samples spread over the ry sub-columns, row y's over the rx
     // sub-rows, by one permutation of the columns and one of the rows.
-    const uint32_t sx = PermuteIndex(x, rx_, DimensionSeed(s.pixel_hash, dim, 3u));
-    const uint32_t sy = PermuteIndex(y, ry_, DimensionSeed(s.pixel_hash, dim, 4u));
+    const uint32_t sx = PermuteIndex(x, rx_, DimensionKey(s.pixel_hash, dim, 3u));
+    const uint32_t sy = PermuteIndex(y, ry_, DimensionKey(s.pixel_hash, dim, 4u));
     float jx = 0.5f, jy = 0.5f;
     if (jitter_) {
       jx = rng.NextFloat();

@@ -16,7 +16,7 @@ namespace lanes {
 namespace {
 
 using sampling::BelowOne;
-using sampling::DimensionSeed;
+using sampling::DimensionKey;
 using sampling::PermuteIndex;
 
 bool IsPrime(uint32_t v) {
@@ -43,7 +43,7 @@ class OrthogonalSampler final : public Sampler {
     if (s.index >= n || dim >= columns) return rng.NextFloat();
     // The array's rows in a random order per pixel (one permutation for all its columns, so
     // the columns stay an orthogonal array of the same rows).
-    const uint32_t row = PermuteIndex(s.index, n, DimensionSeed(s.pixel_hash, 0, 1u));
+    const uint32_t row = PermuteIndex(s.index, n, DimensionKey(s.pixel_hash, 0, 1u));
     uint32_t stratum, sub_stratum, subdivisions;
     if (strength_ == 2) {
       Bose(row, dim, &stratum, &sub_stratum);
@@ -53,8 +53,8 @@ class OrthogonalSampler final : public Sampler {
       subdivisions = n / p_;
     }
     // Shuffle the strata of each column and the sub-strata within them.
-    stratum = PermuteIndex(stratum, p_, DimensionSeed(s.pixel_hash, dim, 2u));
-    sub_stratum = PermuteIndex(sub_stratum, subdivisions, DimensionSeed(s.pixel_hash, dim, 3u));
+    stratum = PermuteIndex(stratum, p_, DimensionKey(s.pixel_hash, dim, 2u));
+    sub_stratum = PermuteIndex(sub_stratum, subdivisions, DimensionKey(s.pixel_hash, dim, 3u));
     const float j = jitter_ ? rng.NextFloat() : 0.5f;
     return BelowOne((float(stratum) + (float(sub_stratum) + j) / float(subdivisions)) / float(p_));
   }

@@ -16,21 +16,23 @@ inline uint32_t Hash32(uint64_t key) {
   return uint32_t(h ^ (h >> 32));
 }
 
-/// The seed of dimension `dim` of a sequence keyed by `sequence` (a pixel hash or a seed), so
-/// that every dimension's permutation and scramble are independent of every other's.
-inline uint32_t DimensionSeed(uint64_t sequence, uint32_t dim, uint32_t salt) {
-  return Hash32(sequence ^ (uint64_t(dim) << 32 | salt));
+/// The key of dimension `dim` of a sequence keyed by `sequence` (a pixel hash or a seed), so
+/// that every dimension's permutation and scramble are independent of every other's; `salt`
+/// tells apart the several keys one dimension needs. Well mixed in all 64 bits.
+inline uint64_t DimensionKey(uint64_t sequence, uint32_t dim, uint32_t salt) {
+  return MixBits(sequence ^ (uint64_t(dim) << 32 | salt));
 }
 
-/// The element at i of a permutation of [0, n) chosen by seed (Kensler 2013, "Correlated
-/// Multi-Jittered Sampling": an invertible hash on the next power of two, cycle-walked until
-/// it lands below n, so every i < n gets a distinct value without storing the permutation).
-inline uint32_t PermuteIndex(uint32_t i, uint32_t n, uint32_t seed) {
+/// The element at i of a permutation of [0, n) chosen by `key` (well mixed, as DimensionKey
+/// gives): Kensler 2013, "Correlated Multi-Jittered Sampling": an invertible hash on the next
+/// power of two, cycle-walked until it lands below n, so every i < n gets a distinct value
+/// without storing the permutation.
+inline uint32_t PermuteIndex(uint32_t i, uint32_t n, uint64_t key) {
   if (n <= 1) return 0;
   const int bits = std::bit_width(n - 1);
   const uint32_t mask = uint32_t((uint64_t(1) << bits) - 1);
   const int shift = (bits + 1) / 2;
-  const uint32_t s0 = Hash32(seed), s1 = Hash32(uint64_t(seed) << 32 | 0x5bd1e995u), s2 = Hash32(seed ^ 0xa0761d65u);
+  const uint32_t s0 = uint32_t(key), s1 = uint32_t(key >> 32), s2 = s0 ^ std::rotl(s1, 16);
   do {
     // Each step is a bijection of [0, mask]: xor and add of a constant, multiplication by an
     // odd number modulo 2^bits, and an xor with the value's own high bits shifted down.
@@ -78,6 +80,16 @@ inline uint32_t OwenScramble(uint32_t v, uint32_t seed) {
   v ^= v * 0xc7afe638u;
   v ^= v * 0x8d22f6e6u;
   return ReverseBits32(v);
+}
+
+/// A 1D draw stratified into n strata (Mitsuba's stratified and multijitter samplers): sample
+/// `index` of a pixel's n takes stratum PermuteIndex(index, n, key), at a jittered place in it
+/// (its centre without jitter); past the pattern (index ≥ n) a plain PCG32 float.
+inline float Stratified1D(uint32_t index, uint32_t n, uint64_t key, bool jitter, Pcg32& rng) {
+  if (index >= n) return rng.NextFloat();
+  const uint32_t stratum = PermuteIndex(index, n, key);
+  const float j = jitter ? rng.NextFloat() : 0.5f;
+  return std::min((float(stratum) + j) / float(n), 0x1.fffffep-1f);
 }
 
 /// 32 bits as a float in [0, 1): the top 24 (exact, never 1).

@@ -13,7 +13,7 @@ namespace lanes {
 namespace {
 
 using sampling::BelowOne;
-using sampling::DimensionSeed;
+using sampling::DimensionKey;
 using sampling::PermuteIndex;
 
 class StratifiedSampler final : public Sampler {
@@ -22,17 +22,13 @@ class StratifiedSampler final : public Sampler {
       : Sampler(SamplerKind::kStratified, resolution * resolution, 1), resolution_(uint32_t(resolution)), jitter_(jitter) {}
 
   float Get1D(const PixelSample& s, uint32_t dim, Pcg32& rng) const override {
-    const uint32_t n = uint32_t(sample_count());
-    if (s.index >= n) return rng.NextFloat();  // beyond the pattern: independent, as the PCG32 underneath
-    const uint32_t p = PermuteIndex(s.index, n, DimensionSeed(s.pixel_hash, dim, 1u));
-    const float j = jitter_ ? rng.NextFloat() : 0.5f;
-    return BelowOne((float(p) + j) / float(n));
+    return sampling::Stratified1D(s.index, uint32_t(sample_count()), DimensionKey(s.pixel_hash, dim, 1u), jitter_, rng);
   }
 
   Vec2 Get2D(const PixelSample& s, uint32_t dim, Pcg32& rng) const override {
     const uint32_t n = uint32_t(sample_count());
-    if (s.index >= n) return IndependentPair(rng);
-    const uint32_t p = PermuteIndex(s.index, n, DimensionSeed(s.pixel_hash, dim, 1u));
+    if (s.index >= n) return IndependentPair(rng);  // beyond the pattern: as the PCG32 underneath
+    const uint32_t p = PermuteIndex(s.index, n, DimensionKey(s.pixel_hash, dim, 1u));
     const uint32_t x = p % resolution_, y = p / resolution_;
     float jx = 0.5f, jy = 0.5f;
     if (jitter_) {

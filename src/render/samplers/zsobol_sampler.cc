@@ -44,21 +44,25 @@ uint64_t Morton2(uint32_t x, uint32_t y) {
   return spread(x) | (spread(y) << 1);
 }
 
-/// Digit d (0..3) under permutation number `which` (0..23) of {0, 1, 2, 3}, decoded from its
-/// factorial-base (Lehmer) digits.
-uint32_t PermuteDigit(uint32_t d, uint32_t which) {
-  uint32_t items[4] = {0, 1, 2, 3};
-  uint32_t perm[4];
-  uint32_t radix = 6;
-  for (int k = 0, left = 4; k < 4; ++k, --left) {
-    const uint32_t pick = left > 1 ? which / radix : 0;
-    which = left > 1 ? which % radix : 0;
-    radix = left > 2 ? radix / uint32_t(left - 1) : 1;
-    perm[k] = items[pick];
-    for (int m = int(pick); m + 1 < left; ++m) items[m] = items[m + 1];
+/// The 24 permutations of {0, 1, 2, 3}, permutation k decoded from k's factorial-base
+/// (Lehmer) digits: perm[k][d] is digit d's image.
+struct DigitPermutations {
+  uint8_t perm[24][4];
+  constexpr DigitPermutations() : perm() {
+    for (uint32_t k = 0; k < 24; ++k) {
+      uint8_t items[4] = {0, 1, 2, 3};
+      uint32_t which = k, radix = 6;
+      for (int slot = 0, left = 4; slot < 4; ++slot, --left) {
+        const uint32_t pick = which / radix;
+        which %= radix;
+        if (left > 1) radix /= uint32_t(left - 1);
+        perm[k][slot] = items[pick];
+        for (int m = int(pick); m + 1 < left; ++m) items[m] = items[m + 1];
+      }
+    }
   }
-  return perm[d];
-}
+};
+constexpr DigitPermutations kDigitPermutations;
 
 class ZSobolSampler final : public Sampler {
  public:
@@ -76,9 +80,9 @@ class ZSobolSampler final : public Sampler {
 
   Vec2 Get2D(const PixelSample& s, uint32_t dim, Pcg32&) const override {
     const uint32_t i = SampleIndex(s, dim);
-    const uint64_t key = s.seed ^ (uint64_t(dim) << 32 | 0x0d2u);
-    return Vec2(BitsToUnit(OwenScramble(Sobol0Bits(i), Hash32(key))),
-                BitsToUnit(OwenScramble(Sobol1Bits(i), Hash32(key ^ 0xa5a5a5a5ull))));
+    const uint64_t seeds = MixBits(s.seed ^ (uint64_t(dim) << 32 | 0x0d2u));  // x's in the low half, y's in the high
+    return Vec2(BitsToUnit(OwenScramble(Sobol0Bits(i), uint32_t(seeds))),
+                BitsToUnit(OwenScramble(Sobol1Bits(i), uint32_t(seeds >> 32))));
   }
 
  private:
@@ -96,7 +100,7 @@ class ZSobolSampler final : public Sampler {
       const uint32_t digit = uint32_t(morton >> shift) & 3u;
       const uint64_t higher = morton >> (shift + 2);
       const uint32_t which = uint32_t(MixBits(higher ^ salt) >> 40) % 24u;
-      index |= uint64_t(PermuteDigit(digit, which)) << shift;
+      index |= uint64_t(kDigitPermutations.perm[which][digit]) << shift;
     }
     if (odd) index |= (morton & 1u) ^ (MixBits((morton >> 1) ^ salt) & 1u);
     return uint32_t(index);
