@@ -122,6 +122,7 @@ int RunSamplerTableMode(const std::vector<std::string>& args) {
           const double rel_mse = kind == SamplerKind::kIndependent ? independent[count] : mean_rel_mse(kind, count);
           std::printf("%-14s %-12s %5d %12.5f %16.5f %6.2fx\n", name, SamplerKindName(kind), count, rel_mse,
                       independent[count], independent[count] / rel_mse);
+          std::fflush(stdout);  // a row at a time: the whole table takes minutes
         }
       }
     } catch (const Error& e) {
