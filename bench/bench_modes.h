@@ -27,9 +27,10 @@ int RunSimdTableMode(const std::vector<std::string>& args);
 /// --path-table [--threads N] [--spp N]: path-tracing time and rays/s on the bundled Cornell box
 /// and the dragon in it (when ../shared is there), wavefront against a single-ray loop.
 int RunPathTableMode(const std::vector<std::string>& args);
-/// --sampler-table [--threads N] [--spp N] [--reference-spp N] [--size N] [--seeds N]: relMSE
-/// of every sampler against a high-spp reference at equal spp on the bundled Cornell box and
-/// its glossy variant, beside the independent sampler's (sampler_bench.cc).
+/// --sampler-table [--threads N] [--spp N,...] [--scenes A,...] [--reference-spp N] [--size N]
+/// [--seeds N]: relMSE of every sampler against a high-spp reference at equal spp on the
+/// bundled Cornell box and its glossy variant, beside the independent sampler's
+/// (sampler_bench.cc).
 int RunSamplerTableMode(const std::vector<std::string>& args);
 
 }  // namespace lanes::bench

@@ -74,6 +74,7 @@ std::vector<float> RenderImage(const Scene& scene, SamplerKind kind, int spp, ui
 int RunSamplerTableMode(const std::vector<std::string>& args) {
   int threads = 2, reference_spp = 16384, size = 64, seeds = 16;
   std::vector<int> spps = {16};
+  std::vector<std::string> scenes = {"cornell", "cornell_glossy"};  // in scenes/cornell/
   for (size_t i = 0; i < args.size(); ++i) {
     const auto value = [&]() { return i + 1 < args.size() ? std::stoi(args[++i]) : 0; };
     if (args[i] == "--threads") threads = value();
@@ -82,17 +83,22 @@ int RunSamplerTableMode(const std::vector<std::string>& args) {
       std::stringstream list(args[++i]);
       for (std::string item; std::getline(list, item, ',');) spps.push_back(std::stoi(item));
     }
+    else if (args[i] == "--scenes" && i + 1 < args.size()) {  // names in scenes/cornell/, comma-separated
+      scenes.clear();
+      std::stringstream list(args[++i]);
+      for (std::string item; std::getline(list, item, ',');) scenes.push_back(item);
+    }
     else if (args[i] == "--reference-spp") reference_spp = value();
     else if (args[i] == "--size") size = value();
     else if (args[i] == "--seeds") seeds = value();
     else {
       std::fprintf(stderr,
-                   "lanes_bench --sampler-table [--threads N] [--spp N[,N...]] [--reference-spp N] [--size N] [--seeds N]: "
+                   "lanes_bench --sampler-table [--threads N] [--spp N[,N...]] [--scenes A[,B...]] [--reference-spp N] [--size N] [--seeds N]: "
                    "unknown argument '%s'\n", args[i].c_str());
       return 2;
     }
   }
-  if (threads < 1 || reference_spp < 1 || size < 1 || seeds < 1 || spps.empty()) return 2;
+  if (threads < 1 || reference_spp < 1 || size < 1 || seeds < 1 || spps.empty() || scenes.empty()) return 2;
   for (int spp : spps)
     if (spp < 1) return 2;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, size_t(threads));
@@ -104,7 +110,8 @@ int RunSamplerTableMode(const std::vector<std::string>& args) {
               size, seeds, reference_spp);
   std::printf("%-14s %-12s %5s %12s %16s %7s\n", "scene", "sampler", "spp", "relMSE", "independent", "gain");
   int status = 0;
-  for (const char* name : {"cornell", "cornell_glossy"}) {
+  for (const std::string& name_string : scenes) {
+    const char* name = name_string.c_str();
     try {
       Scene scene = LoadScene(WriteSmallCornell(tmp, name, size));
       scene.BuildAccel();
