@@ -107,7 +107,7 @@ uint64_t RenderTileSamples(const Scene& scene, const RenderOptions& options, con
         // Sample s of a pixel: SampleRngForPixel's generator, its first two floats the offset
         // within the pixel.
         GenerateCameraSamples(request, positions.data(), rngs.data());
-        for (size_t i = 0; i < n; ++i) samples[i] = SampleStream(rngs[i]);
+        for (size_t i = 0; i < n; ++i) samples[i].ResetIndependent(rngs[i]);
       } else {
         // The sampler's first dimensions are the offset within the pixel; the stream goes on
         // from there. The generator is the same SampleRng, for the jitter and the fallback.

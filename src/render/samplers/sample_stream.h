@@ -22,6 +22,13 @@ class SampleStream {
   SampleStream(const Sampler& sampler, const PixelSample& s, const Pcg32& rng, uint32_t first_dimension)
       : rng_(rng), sampler_(&sampler), sample_(s), dimension_(first_dimension) {}
 
+  /// Makes this the independent sampler's stream of rng, writing only what that stream reads
+  /// (the renderer refills a batch of them per pass).
+  void ResetIndependent(const Pcg32& rng) {
+    rng_ = rng;
+    sampler_ = nullptr;
+  }
+
   /// The next dimension, in [0, 1).
   float Next1D() {
     if (!sampler_) return rng_.NextFloat();
