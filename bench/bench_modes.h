@@ -33,4 +33,10 @@ int RunPathTableMode(const std::vector<std::string>& args);
 /// different mesh.
 int RunMeshLoadTableMode(const std::vector<std::string>& args);
 
+/// --sampler-table [--threads N] [--spp N,...] [--scenes A,...] [--reference-spp N] [--size N]
+/// [--seeds N]: relMSE of every sampler against a high-spp reference at equal spp on the
+/// bundled Cornell box and its glossy variant, beside the independent sampler's
+/// (sampler_bench.cc).
+int RunSamplerTableMode(const std::vector<std::string>& args);
+
 }  // namespace lanes::bench

@@ -40,7 +40,8 @@ TEST(MitsubaScene, MitsubaDefaults) {
   const double tan_diagonal = std::sqrt(36.0 * 36 + 24 * 24) / 100;
   EXPECT_NEAR(s.camera.perspective().fov(), 2 * std::atan(tan_diagonal * 768 / 960) * 180 / M_PI, 1e-4);
   EXPECT_FLOAT_EQ(s.camera.perspective().near_clip(), 1e-2f);
-  EXPECT_EQ(s.sample_count, 4);
+  EXPECT_EQ(s.sampler.sample_count, 4);
+  EXPECT_EQ(s.sampler.kind, SamplerKind::kIndependent);
   EXPECT_EQ(s.filter.kind(), ReconstructionFilter::Kind::kGaussian);
   EXPECT_FLOAT_EQ(s.filter.radius(), 2.0f);
   EXPECT_STREQ(s.integrator->name(), "path");
@@ -67,6 +68,26 @@ TEST(MitsubaScene, SensorsFilmsAndIntegratorsReachTheirObjects) {
                   dir.File("m.xml") + ":2:", "'fov' is not a parameter");
   ExpectErrorWith([&] { LoadMitsuba(dir, sensor("perspective", R"(<float name="fov" value="30"/><string name="focal_length" value="35mm"/>)")); },
                   dir.File("m.xml") + ":2:", "fov or focal_length, not both");
+}
+
+TEST(MitsubaScene, SamplersMapOntoTheSamplerFamily) {
+  TempDir dir;
+  auto sampler = [&](const std::string& inner) {
+    return LoadMitsuba(dir, "<sensor type=\"perspective\">" + inner + "</sensor>").sampler;
+  };
+  const SamplerDesc mj = sampler(R"(<sampler type="multijitter"><integer name="sample_count" value="10"/>
+  <boolean name="jitter" value="false"/><integer name="seed" value="7"/></sampler>)");
+  EXPECT_EQ(mj.kind, SamplerKind::kMultijitter);
+  EXPECT_EQ(mj.sample_count, 10);
+  EXPECT_FALSE(mj.jitter);
+  EXPECT_EQ(mj.seed, 7u);
+  EXPECT_EQ(sampler(R"(<sampler type="orthogonal"><integer name="strength" value="3"/></sampler>)").strength, 3);
+  EXPECT_EQ(sampler(R"(<sampler type="ldsampler"/>)").kind, SamplerKind::kLdsampler);
+  EXPECT_EQ(sampler(R"(<sampler type="zsobol"/>)").kind, SamplerKind::kZSobol);
+  ExpectErrorWith([&] { sampler(R"(<sampler type="ldsampler"><boolean name="jitter" value="true"/></sampler>)"); },
+                  dir.File("m.xml") + ":2:", "'jitter' is not a parameter");
+  ExpectErrorWith([&] { sampler(R"(<sampler type="halton"/>)"); }, dir.File("m.xml") + ":2:",
+                  "unknown sampler type 'halton'");
 }
 
 TEST(MitsubaScene, FovAxisConvertsToTheHorizontalFov) {

@@ -9,6 +9,7 @@
 #include "render/assembly/scene_loader.h"
 #include "render/camera/camera_desc.h"
 #include "render/camera/film.h"
+#include "render/samplers/sampler_desc.h"
 
 namespace lanes {
 namespace {
@@ -89,14 +90,28 @@ FilmDesc LoadFilm(const SceneNode& node, Scene* scene) {
 
 void LoadSampler(const SceneNode& node, Scene* scene) {
   CheckChildren(node, {});
-  if (node.type != "independent") UnknownType(node, "independent");
   const PropertyList& p = node.properties;
-  const int spp = p.GetInteger("sample_count", 4);
-  if (spp < 1 || spp > kMaxSampleCount)
+  const std::optional<SamplerKind> kind = ParseSamplerKind(node.type);
+  if (!kind) UnknownType(node, SamplerKindNames());
+  SamplerDesc desc;
+  desc.kind = *kind;
+  desc.sample_count = p.GetInteger("sample_count", 4);
+  if (desc.sample_count < 1 || desc.sample_count > kMaxSampleCount)
     throw Error(WhereIs(p, "sample_count"), "sampler 'sample_count' must be between 1 and " +
-                                                std::to_string(kMaxSampleCount) + ", got " + std::to_string(spp));
-  scene->sample_count = spp;
-  if (p.Has("seed")) p.GetInteger("seed");  // lanes' --seed decides; per-pixel streams need no other
+                                                std::to_string(kMaxSampleCount) + ", got " +
+                                                std::to_string(desc.sample_count));
+  const int seed = p.GetInteger("seed", 0);
+  if (seed < 0) throw Error(p.LocationOf("seed"), "sampler 'seed' must be at least 0");
+  desc.seed = uint64_t(seed);  // added to --seed
+  if (desc.kind == SamplerKind::kStratified || desc.kind == SamplerKind::kMultijitter ||
+      desc.kind == SamplerKind::kOrthogonal)
+    desc.jitter = p.GetBoolean("jitter", true);
+  if (desc.kind == SamplerKind::kOrthogonal) {
+    desc.strength = p.GetInteger("strength", 2);
+    if (desc.strength < 2 || desc.strength > 8)
+      throw Error(p.LocationOf("strength"), "orthogonal 'strength' must be between 2 and 8");
+  }
+  scene->sampler = desc;
   RejectUnread(node);
 }
 
@@ -127,7 +142,8 @@ void LoadMitsubaSensor(const SceneNode& node, Scene* scene) {
   const PropertyList& p = node.properties;
   FilmDesc film;
   scene->filter = ReconstructionFilter::MitsubaGaussian();
-  scene->sample_count = 4;  // Mitsuba's independent sampler's default
+  scene->sampler = SamplerDesc{};
+  scene->sampler.sample_count = 4;  // Mitsuba's default sampler: independent, 4 samples
   for (const auto& child : node.children) {
     if (child->tag == "film") film = LoadFilm(*child, scene);
     if (child->tag == "sampler") LoadSampler(*child, scene);

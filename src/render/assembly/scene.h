@@ -15,6 +15,7 @@
 #include "render/integrators/aov.h"
 #include "render/materials/bsdf.h"
 #include "render/lights/emitter.h"
+#include "render/samplers/sampler_desc.h"
 
 namespace lanes {
 
@@ -42,7 +43,7 @@ struct Scene {
   /// What the film outputs: its crop window (the render's, unless RenderOptions::crop is
   /// set) and pixel format. Its width and height must be the camera's.
   FilmDesc film;
-  int sample_count = 1;
+  SamplerDesc sampler;  ///< the <sampler>: kind, sampleCount and options
   std::unique_ptr<Integrator> integrator;
   /// Passes the scene itself asks for (Mitsuba's aov integrator), written beside --aov's, and
   /// their names.

@@ -25,9 +25,9 @@ class MomentIntegrator final : public Integrator {
 
   void Preprocess(const Scene& scene, const RankGroup& ranks) override { nested_->Preprocess(scene, ranks); }
   std::unique_ptr<IntegratorScratch> NewScratch() const override { return nested_->NewScratch(); }
-  uint64_t Li(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32> rngs,
+  uint64_t Li(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<SampleStream> samples,
               IntegratorScratch& scratch, std::span<Vec3> radiance) const override {
-    return nested_->Li(scene, rays, camera_trace, rngs, scratch, radiance);
+    return nested_->Li(scene, rays, camera_trace, samples, scratch, radiance);
   }
 
  private:

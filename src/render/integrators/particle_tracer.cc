@@ -191,7 +191,7 @@ uint64_t TraceUnit(const Scene& scene, const ParticleTracerOptions& opt, const P
 
 }  // namespace
 
-uint64_t ParticleTracer::Li(const Scene&, const RayBatch&, const TraceOptions&, std::span<Pcg32>, IntegratorScratch&,
+uint64_t ParticleTracer::Li(const Scene&, const RayBatch&, const TraceOptions&, std::span<SampleStream>, IntegratorScratch&,
                             std::span<Vec3>) const {
   throw Error("the particle tracer (ptracer) renders whole frames on one process, not tiles of camera rays");
 }
@@ -209,7 +209,7 @@ RenderResult ParticleTracer::RenderFrame(const Scene& scene, const RenderOptions
   RenderResult result;
   result.width = w;
   result.height = h;
-  result.spp = options.spp > 0 ? options.spp : scene.sample_count;
+  result.spp = options.spp > 0 ? options.spp : scene.sampler.sample_count;
   result.window = window;
   const uint64_t paths = uint64_t(result.spp) * uint64_t(w) * uint64_t(h);
   const uint64_t units = (paths + kPathsPerUnit - 1) / kPathsPerUnit;

@@ -32,7 +32,7 @@ class ParticleTracer final : public Integrator {
   const ParticleTracerOptions& options() const { return options_; }
 
   std::unique_ptr<IntegratorScratch> NewScratch() const override { return std::make_unique<IntegratorScratch>(); }
-  uint64_t Li(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<Pcg32> rngs,
+  uint64_t Li(const Scene& scene, const RayBatch& rays, const TraceOptions& camera_trace, std::span<SampleStream> samples,
               IntegratorScratch& scratch, std::span<Vec3> radiance) const override;
 
   /// Traces spp·W·H light paths (spp from options, else the scene's) and returns the image of
