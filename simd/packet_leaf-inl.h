@@ -12,6 +12,7 @@
 
 #include "simd/hit_epilog-inl.h"
 #include "simd/packet-inl.h"
+#include "simd/packet_frustum-inl.h"
 #include "simd/single_leaf-inl.h"
 #include "simd/traverse_common-inl.h"
 #include "simd/triangle_test-inl.h"
@@ -77,6 +78,74 @@ HWY_INLINE void SparseLeaf(const TriBlock* blocks, uint32_t ref, uint32_t active
     SingleHit hit = LaneHit(*p, l);
     const bool done = SingleLeaf<kAny>(blocks, ref, RayOfLane(*p, l), &hit);
     HitEpilog<kAny>::Lane(done, hit, l, p);
+  }
+}
+
+/// The packet's `active` rays against triangle leaf `ref`: the triangles its frustum leaves
+/// (one-octant packets), one triangle against all rays at a time (PacketLeaf) or, when few
+/// rays are left, each ray against all of them (SparseLeaf), whichever takes fewer vector
+/// tests. Returns false if the frustum culled every triangle (nothing was tested).
+template <int K, bool kAny, bool kOneOctant>
+HWY_INLINE bool PacketTriangles(const TriBlock* blocks, uint32_t ref, uint32_t active,
+                                const float* dist, Packet<K>* p) {
+  const size_t lanes = hn::Lanes(hn::CappedTag<float, K>());
+  const uint32_t count = LeafTriangleCount(ref);
+  uint32_t triangles = count >= 32 ? ~0u : (1u << count) - 1;
+  if constexpr (kOneOctant) {
+    if (p->frustum) {
+      triangles = FrustumTriangles(blocks, ref, p->octant, *p);
+      if (triangles == 0) return false;
+    }
+  }
+  // Vector tests either way: per ray, one per vector of the leaf's rows; per triangle,
+  // one per vector of the packet's lanes.
+  if (uint32_t(__builtin_popcount(active)) * SingleLeafSteps(ref) <
+      uint32_t(__builtin_popcount(triangles)) * uint32_t(size_t(K) / lanes)) {
+    // Few rays left: one vector test per ray and block beats one per triangle.
+    SparseLeaf<K, kAny>(blocks, ref, active, p);
+  } else {
+    PacketLeaf<K, kAny>(blocks, ref, triangles, dist, p);
+  }
+  return true;
+}
+
+/// The packet against each shape of leaf `ref` (header `header`) in turn: each ray that
+/// entered the leaf (`dist`, as PacketLeaf) tested alone in double precision
+/// (IntersectShape), the lanes' hits then going through the epilog a vector at a time.
+template <int K, bool kAny>
+HWY_NOINLINE void PacketShapes(const TriBlock* blocks, uint32_t ref, const ShapeLeafHeader& header,
+                               const float* dist, Packet<K>* p) {
+  using D = hn::CappedTag<float, K>;
+  const D d;
+  const size_t lanes = hn::Lanes(d);
+  alignas(64) float ts[K], us[K], vs[K];
+  for (uint32_t k = 0; k < header.shape_count; ++k) {
+    const ShapeRecord shape = LeafShape(blocks, ref, header, k);
+    for (size_t c = 0; c < size_t(K); c += lanes) {
+      const hn::Vec<D> best = hn::Load(d, p->t + c);
+      const auto active = hn::Le(hn::Load(d, dist + c), Widen(d, best));
+      if (hn::AllFalse(d, active)) continue;
+      for (size_t l = c; l < c + lanes; ++l) ts[l] = kNaN;
+      for (uint32_t bits = MaskBits(d, active); bits != 0; bits &= bits - 1) {
+        const size_t l = c + size_t(__builtin_ctz(bits));
+        const float org[3] = {p->ox[l], p->oy[l], p->oz[l]};
+        const float inv[3] = {p->ix[l], p->iy[l], p->iz[l]};
+        const ShapeRay ray = ShapeRayOf(org, inv);
+        simd_detail::ShapeHitParams h;
+        if (simd_detail::IntersectShape(shape, ray.o, ray.d, p->tnear[l], p->t[l], &h)) {
+          ts[l] = h.t;
+          us[l] = h.u;
+          vs[l] = h.v;
+        }
+      }
+      LaneHits<D> h;
+      h.t = hn::Load(d, ts + c);
+      h.u = hn::Load(d, us + c);
+      h.v = hn::Load(d, vs + c);
+      h.hit = hn::Not(hn::IsNaN(h.t));
+      HitEpilog<kAny>::Lanes(d, h, best, shape.prim, c, p);
+    }
+    if (kAny && p->occluded == p->valid) return;
   }
 }
 

@@ -86,22 +86,14 @@ HWY_NOINLINE void PacketTraverse(const WideNode<N>* nodes, const TriBlock* block
 
     if (IsLeafRef(ref)) {
       stats.Leaf(ref);
-      const uint32_t count = LeafTriangleCount(ref);
-      uint32_t triangles = count >= 32 ? ~0u : (1u << count) - 1;
-      if constexpr (kOneOctant) {
-        if (p->frustum) {
-          triangles = FrustumTriangles(blocks, ref, octant, *p);
-          if (triangles == 0) continue;
+      if (HWY_UNLIKELY(HasShapes(ref))) {
+        const ShapeLeafHeader header = LeafHeader(blocks, ref);
+        if (header.triangles != 0) {
+          PacketTriangles<K, kAny, kOneOctant>(blocks, header.triangles, active_bits, dist, p);
         }
-      }
-      // Vector tests either way: per ray, one per vector of the leaf's rows; per triangle,
-      // one per vector of the packet's lanes.
-      if (uint32_t(__builtin_popcount(active_bits)) * SingleLeafSteps(ref) <
-          uint32_t(__builtin_popcount(triangles)) * uint32_t(size_t(K) / lanes)) {
-        // Few rays left: one vector test per ray and block beats one per triangle.
-        SparseLeaf<K, kAny>(blocks, ref, active_bits, p);
-      } else {
-        PacketLeaf<K, kAny>(blocks, ref, triangles, dist, p);
+        PacketShapes<K, kAny>(blocks, ref, header, dist, p);
+      } else if (!PacketTriangles<K, kAny, kOneOctant>(blocks, ref, active_bits, dist, p)) {
+        continue;
       }
       if constexpr (kAny) {
         if (p->occluded == p->valid) return;

@@ -11,6 +11,7 @@
 #include <hwy/highway.h>
 
 #include "simd/hit_epilog-inl.h"
+#include "simd/shape_test.h"
 #include "simd/traverse_common-inl.h"
 #include "simd/triangle_test-inl.h"
 
@@ -35,11 +36,12 @@ HWY_INLINE TriangleRay<D> BroadcastTriangleRay(D d, const PreparedRay& r) {
           hn::Set(d, r.tnear)};
 }
 
-/// One ray against a leaf's triangles, a LeafRowTag vector at a time, the hits going through
-/// HitEpilog<kAny>::OneRay. Returns whether the ray's query is done (kAny: a hit).
+/// One ray against the triangles of triangle leaf `ref`, a LeafRowTag vector at a time, the
+/// hits going through HitEpilog<kAny>::OneRay. Returns whether the ray's query is done (kAny:
+/// a hit).
 template <bool kAny>
-HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedRay& r,
-                           SingleHit* hit) {
+HWY_INLINE bool SingleTriangles(const TriBlock* blocks, uint32_t ref, const PreparedRay& r,
+                                SingleHit* hit) {
   using D = LeafRowTag;
   const D d;
   const TriangleRay<D> ray = BroadcastTriangleRay(d, r);
@@ -64,6 +66,69 @@ HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedR
     if (HitEpilog<kAny>::OneRay(d, h, prim_of, hit)) return true;
   }
   return false;
+}
+
+/// The ray's origin and direction (1 / inv_dir, see shape_test.h) in double, as
+/// IntersectShape takes them.
+struct ShapeRay {
+  double o[3], d[3];
+};
+HWY_INLINE ShapeRay ShapeRayOf(const float org[3], const float inv_dir[3]) {
+  ShapeRay s;
+  for (int a = 0; a < 3; ++a) {
+    s.o[a] = org[a];
+    s.d[a] = 1.0 / double(inv_dir[a]);
+  }
+  return s;
+}
+
+/// One ray against the triangles and shapes of leaf `ref` (HasShapes(ref)): the triangles
+/// through SingleTriangles, then the shapes a LeafRowTag vector of them at a time, their hits
+/// through the same epilog. Out of line: triangle leaves never come here.
+template <bool kAny>
+HWY_NOINLINE bool SingleShapeLeaf(const TriBlock* blocks, uint32_t ref, const PreparedRay& r,
+                                  SingleHit* hit) {
+  const ShapeLeafHeader header = LeafHeader(blocks, ref);
+  if (header.triangles != 0 && SingleTriangles<kAny>(blocks, header.triangles, r, hit)) return true;
+  using D = LeafRowTag;
+  const D d;
+  const uint32_t lanes = uint32_t(hn::Lanes(d));
+  const ShapeRay ray = ShapeRayOf(r.org, r.inv_dir);
+  alignas(64) float ts[kMaxFloatLanes], us[kMaxFloatLanes], vs[kMaxFloatLanes];
+  uint32_t prims[kMaxFloatLanes];
+  for (uint32_t j = 0; j < header.shape_count; j += lanes) {
+    for (uint32_t i = 0; i < lanes; ++i) {
+      ts[i] = kNaN;
+      us[i] = vs[i] = 0.0f;
+      prims[i] = kPaddingPrim;
+      if (j + i >= header.shape_count) continue;
+      const ShapeRecord shape = LeafShape(blocks, ref, header, j + i);
+      prims[i] = shape.prim;
+      simd_detail::ShapeHitParams h;
+      if (simd_detail::IntersectShape(shape, ray.o, ray.d, r.tnear, hit->t, &h)) {
+        ts[i] = h.t;
+        us[i] = h.u;
+        vs[i] = h.v;
+      }
+    }
+    LaneHits<D> h;
+    h.t = hn::Load(d, ts);
+    h.u = hn::Load(d, us);
+    h.v = hn::Load(d, vs);
+    h.hit = hn::Not(hn::IsNaN(h.t));
+    const auto prim_of = [&](uint32_t i) { return prims[i]; };
+    if (HitEpilog<kAny>::OneRay(d, h, prim_of, hit)) return true;
+  }
+  return false;
+}
+
+/// One ray against leaf `ref`: its triangles (SingleTriangles), or its triangles and shapes.
+/// Returns whether the ray's query is done (kAny: a hit).
+template <bool kAny>
+HWY_INLINE bool SingleLeaf(const TriBlock* blocks, uint32_t ref, const PreparedRay& r,
+                           SingleHit* hit) {
+  if (HWY_UNLIKELY(HasShapes(ref))) return SingleShapeLeaf<kAny>(blocks, ref, r, hit);
+  return SingleTriangles<kAny>(blocks, ref, r, hit);
 }
 
 /// Vector tests SingleLeaf() makes for leaf `ref` on this target.

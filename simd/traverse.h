@@ -74,7 +74,7 @@ struct TraceCounts {
   uint64_t rays = 0;       ///< valid rays walked
   uint64_t nodes = 0;      ///< interior nodes whose child boxes were tested
   uint64_t leaves = 0;     ///< leaves whose triangles were tested
-  uint64_t triangles = 0;  ///< triangles tested (padding lanes not counted)
+  uint64_t triangles = 0;  ///< triangles tested (padding lanes not counted; shapes count too)
 };
 
 /// TraceClosest through the single-ray kernel (SimdKernel::kSingle), adding what each valid

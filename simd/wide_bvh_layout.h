@@ -27,9 +27,12 @@ inline constexpr uint32_t kMaxLeafTriangles = 16;
 
 /// A child reference: an interior node index (leaf bit clear) or a leaf (leaf bit set) whose
 /// triangles fill blocks [first_block, first_block + ceil(count / kTriBlockSize)).
-/// Layout of a leaf: bit 31 set, bits 4..30 the first block, bits 0..3 count - 1.
+/// Layout of a leaf: bit 31 set, bit 30 the shape bit, bits 4..29 the first block, bits 0..3
+/// count - 1. A leaf with the shape bit holds analytic shapes (and maybe triangles): its first
+/// block is a ShapeLeafHeader, and count is its primitives, triangles and shapes together.
 inline constexpr uint32_t kLeafBit = 0x80000000u;
-inline constexpr uint32_t kMaxLeafBlock = (1u << 27) - 1;
+inline constexpr uint32_t kShapeLeafBit = 0x40000000u;
+inline constexpr uint32_t kMaxLeafBlock = (1u << 26) - 1;
 
 /// What an unused child slot refers to: a one-triangle leaf in block 0, which the builder
 /// fills with a never-hit triangle. Its box is inverted as well, so no ray gets there; if
@@ -39,13 +42,22 @@ inline constexpr uint32_t kEmptyChild = kLeafBit;
 /// Whether a child reference names a leaf (else an interior node index).
 inline constexpr bool IsLeafRef(uint32_t ref) { return (ref & kLeafBit) != 0; }
 /// The first storage unit of leaf `ref`.
-inline constexpr uint32_t LeafFirstBlock(uint32_t ref) { return (ref & ~kLeafBit) >> 4; }
-/// Triangles in leaf `ref`, 1..kMaxLeafTriangles.
+inline constexpr uint32_t LeafFirstBlock(uint32_t ref) {
+  return (ref & ~(kLeafBit | kShapeLeafBit)) >> 4;
+}
+/// Triangles in leaf `ref`, 1..kMaxLeafTriangles (for a leaf with shapes: its primitives).
 inline constexpr uint32_t LeafTriangleCount(uint32_t ref) { return (ref & 15u) + 1; }
+/// Whether leaf `ref` holds analytic shapes (its first block is a ShapeLeafHeader).
+inline constexpr bool HasShapes(uint32_t ref) { return (ref & kShapeLeafBit) != 0; }
 /// The reference of a leaf of `triangle_count` (1..16) triangles starting at unit
 /// `first_block` (at most kMaxLeafBlock).
 inline constexpr uint32_t MakeLeafRef(uint32_t first_block, uint32_t triangle_count) {
   return kLeafBit | (first_block << 4) | (triangle_count - 1);
+}
+/// The reference of a leaf of `primitive_count` (1..16) primitives of which some are shapes,
+/// its ShapeLeafHeader at unit `first_block`.
+inline constexpr uint32_t MakeShapeLeafRef(uint32_t first_block, uint32_t primitive_count) {
+  return MakeLeafRef(first_block, primitive_count) | kShapeLeafBit;
 }
 
 /// One N-wide node. bounds[a][i] is child i's minimum along axis a (a = 0, 1, 2) and
@@ -142,6 +154,47 @@ inline uint32_t LeafPrim(const TriBlock* blocks, uint32_t ref, uint32_t k) {
 
 /// The id of padding lanes, and of misses (the facade's kInvalidPrim).
 inline constexpr uint32_t kPaddingPrim = 0xFFFFFFFFu;
+
+/// Kinds of analytic shape (ShapeRecord::kind), each in its object space: the unit sphere at
+/// the origin; the unit disk in the plane z = 0; the open tube of radius 1 about the z axis
+/// from z = 0 to z = 1 (Mitsuba 3's sphere, disk and cylinder before their to_world).
+inline constexpr uint32_t kShapeSphere = 0;
+inline constexpr uint32_t kShapeDisk = 1;
+inline constexpr uint32_t kShapeCylinder = 2;
+
+/// One analytic shape as the kernels read it, in one storage unit: the world-to-object affine
+/// map (rows of a 3x4 matrix, in double so that the object-space ray is as exact as the
+/// double-precision test that follows), its kind and its scene-global primitive id.
+struct ShapeRecord {
+  double world_to_object[12];
+  uint32_t kind;
+  uint32_t prim;
+};
+static_assert(sizeof(ShapeRecord) <= sizeof(TriBlock), "a shape record fits one unit");
+
+/// The first unit of a leaf with shapes: its triangles, if any, as an ordinary leaf reference
+/// (the blocks right after this one), else 0, and its shape count; the shape records follow
+/// the triangle blocks, one unit each.
+struct ShapeLeafHeader {
+  uint32_t triangles;  ///< a triangle leaf reference, or 0 for none
+  uint32_t shape_count;
+};
+static_assert(sizeof(ShapeLeafHeader) <= sizeof(TriBlock), "a header fits one unit");
+
+/// The header of leaf `ref` (HasShapes(ref)).
+inline ShapeLeafHeader LeafHeader(const TriBlock* blocks, uint32_t ref) {
+  ShapeLeafHeader h;
+  std::memcpy(&h, blocks + LeafFirstBlock(ref), sizeof(h));
+  return h;
+}
+/// Shape record `k` of leaf `ref` whose header is `h` (copied out: the units are TriBlocks).
+inline ShapeRecord LeafShape(const TriBlock* blocks, uint32_t ref, const ShapeLeafHeader& h,
+                             uint32_t k) {
+  const uint32_t first = LeafFirstBlock(ref) + 1 + (h.triangles ? LeafBlocks(h.triangles) : 0);
+  ShapeRecord s;
+  std::memcpy(&s, blocks + first + k, sizeof(s));
+  return s;
+}
 
 /// What a kernel needs of a wide BVH: untyped node storage of the given width (an array of
 /// WideNode<width>, 64-byte aligned), the blocks, and the root reference (a node index, a

@@ -29,12 +29,24 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes) {
 }
 
 Accel Accel::Build(std::span<const MeshSoA* const> meshes, const AccelOptions& options) {
+  return Build(meshes, {}, options);
+}
+
+Accel Accel::Build(std::span<const MeshSoA* const> meshes, std::span<const AnalyticShape> shapes,
+                   const AccelOptions& options) {
   const int width = options.bvh_width;
   LANES_CHECK(width == 2 || width == 4 || width == 8 || width == 16);
+  if (width == 2 && !shapes.empty()) {
+    throw Error("analytic shapes need a wide BVH (width 4, 8 or 16), not the binary tree");
+  }
   Timer timer;
   auto impl = std::make_unique<AccelImpl>();
   const std::vector<uint32_t> offsets = MeshTriangleOffsets(meshes);
-  CheckFitsInMemory(SaturatingMul(offsets.back(), kBuildBytesPerTriangle),
+  // Global ids are uint32_t and kInvalidPrim must stay free.
+  if (uint64_t(offsets.back()) + shapes.size() >= 0xFFFFFFFFull) {
+    throw Error("too many primitives for 32-bit ids");
+  }
+  CheckFitsInMemory(SaturatingMul(offsets.back() + uint32_t(shapes.size()), kBuildBytesPerTriangle),
                     "building the BVH over " + std::to_string(offsets.back()) + " triangles");
   CollapseOptions collapse;
   collapse.width = width;
@@ -42,6 +54,7 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes, const AccelOptions& o
     TreeVector<BBox> boxes;
     TreeVector<Vec3> centroids;
     ComputePrimitiveBounds(meshes, offsets, &boxes, &centroids);
+    AppendShapeBounds(shapes, &boxes, &centroids);
     BinnedSahConfig config;
     // The collapse merges every subtree this small into one leaf, so building it is wasted.
     if (width > 2) config.leaf_threshold = collapse.merge_leaf_triangles;
@@ -56,11 +69,12 @@ Accel Accel::Build(std::span<const MeshSoA* const> meshes, const AccelOptions& o
   } else {
     // The leaf blocks are filled from the meshes directly: a leaf-ordered copy in between
     // would be written and read once, for nothing.
-    impl->wide = CollapseBvh(impl->bvh, meshes, offsets, collapse);
+    impl->wide = CollapseBvh(impl->bvh, meshes, offsets, collapse, shapes);
     impl->bvh = {};
     FillWideBvhStats(impl->wide, &stats);
   }
   stats.triangles = offsets.back();
+  stats.shapes = shapes.size();
   stats.build_ms = timer.Milliseconds();
   return Accel(std::move(impl));
 }

@@ -11,6 +11,7 @@
 
 #include "accel/trace_options.h"
 #include "core/ray_batch.h"
+#include "geometry/analytic_shape.h"
 #include "geometry/mesh_soa.h"
 
 namespace lanes {
@@ -18,6 +19,7 @@ namespace lanes {
 /// Figures about a built tree, for the statistics the command line prints.
 struct BvhStats {
   uint64_t triangles = 0;
+  uint64_t shapes = 0;  ///< analytic shapes
   uint64_t interior_nodes = 0;
   uint64_t leaf_nodes = 0;
   double avg_tris_per_leaf = 0;
@@ -35,7 +37,7 @@ struct WalkCounts {
   uint64_t rays = 0;       ///< valid rays walked
   uint64_t nodes = 0;      ///< interior nodes whose child boxes were tested
   uint64_t leaves = 0;     ///< leaves whose triangles were tested
-  uint64_t triangles = 0;  ///< triangles tested (padding lanes not counted)
+  uint64_t triangles = 0;  ///< triangles tested (padding lanes not counted; shapes count too)
 
   WalkCounts& operator+=(const WalkCounts& o) {
     rays += o.rays;
@@ -64,13 +66,19 @@ struct AccelOptions {
 bool ParseTraceKernel(const std::string& name, TraceKernel* out);
 const char* TraceKernelName(TraceKernel kernel);
 
-/// A BVH over triangles. Global primitive index = the mesh's triangle offset (meshes in the
-/// order given) + the triangle's index within its mesh.
+/// A BVH over triangles and analytic shapes. Global primitive index of a triangle = the
+/// mesh's triangle offset (meshes in the order given) + the triangle's index within its mesh;
+/// of shape k = the triangle count + k. A closest hit on a shape stores in (u, v) the hit
+/// parameters AnalyticShape::SurfaceAt takes.
 class Accel {
  public:
   /// Builds in parallel in the current oneTBB arena; the tree does not depend on the thread count.
   static Accel Build(std::span<const MeshSoA* const> meshes);
   static Accel Build(std::span<const MeshSoA* const> meshes, const AccelOptions& options);
+  /// The same over triangles and `shapes` in one tree (leaves may hold both). Shapes need a
+  /// wide tree: width 2 with shapes throws Error.
+  static Accel Build(std::span<const MeshSoA* const> meshes, std::span<const AnalyticShape> shapes,
+                     const AccelOptions& options = {});
 
   Accel(Accel&&) noexcept;
   Accel& operator=(Accel&&) noexcept;

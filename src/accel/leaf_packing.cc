@@ -5,8 +5,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+
+#include "core/error.h"
 
 namespace lanes {
 namespace {
@@ -34,6 +37,10 @@ class PackedCorners {
     std::memcpy(corner, c, sizeof(c));
     *prim = tris_.prim[j];
   }
+  // No shapes in a LeafTriangles copy.
+  bool IsShape(uint32_t) const { return false; }
+  const AnalyticShape& Shape(uint32_t) const { std::abort(); }
+  uint32_t Prim(uint32_t j) const { return tris_.prim[j]; }
   // Already sequential in leaf order: nothing to fetch ahead.
   void PrefetchIndices(uint32_t) const {}
   void PrefetchCorners(uint32_t) const {}
@@ -46,7 +53,15 @@ class PackedCorners {
 class MeshCorners {
  public:
   explicit MeshCorners(const LeafSource& source)
-      : meshes_(source.meshes()), offsets_(source.offsets()), order_(source.order()) {}
+      : meshes_(source.meshes()),
+        offsets_(source.offsets()),
+        order_(source.order()),
+        shapes_(source.shapes()),
+        first_shape_(source.first_shape()) {}
+  /// Whether primitive j of the leaf order is a shape (else a triangle, for Get).
+  bool IsShape(uint32_t j) const { return order_[j] >= first_shape_; }
+  const AnalyticShape& Shape(uint32_t j) const { return shapes_[order_[j] - first_shape_]; }
+  uint32_t Prim(uint32_t j) const { return order_[j]; }
   void Get(uint32_t j, float corner[9], uint32_t* prim) const {
     const uint32_t global = order_[j];
     const size_t k = MeshOf(global);
@@ -64,6 +79,7 @@ class MeshCorners {
   // the corners themselves.
   void PrefetchIndices(uint32_t j) const {
     const uint32_t global = order_[j];
+    if (global >= first_shape_) return;
     const size_t k = MeshOf(global);
     const uint32_t local = global - offsets_[k];
     const MeshSoA& mesh = *meshes_[k];
@@ -73,6 +89,7 @@ class MeshCorners {
   }
   void PrefetchCorners(uint32_t j) const {
     const uint32_t global = order_[j];
+    if (global >= first_shape_) return;
     const size_t k = MeshOf(global);
     const uint32_t local = global - offsets_[k];
     const MeshSoA& mesh = *meshes_[k];
@@ -95,7 +112,53 @@ class MeshCorners {
   std::span<const MeshSoA* const> meshes_;
   std::span<const uint32_t> offsets_;
   std::span<const uint32_t> order_;
+  std::span<const AnalyticShape> shapes_;
+  uint32_t first_shape_;
 };
+
+// The triangles of the leaf order's [first, first + count) that `take` accepts (all, or all
+// but the shapes), in order, into the leaf rows from `block` on: ceil(n / 4) blocks.
+template <typename Corners, typename Take>
+void PackTriangles(const Corners& tris, uint32_t first, uint32_t count, uint32_t n, Take take,
+                   TriBlock* block) {
+  const uint32_t units = (n + kTriBlockSize - 1) / kTriBlockSize;
+  const uint32_t width = units * kTriBlockSize;
+  FillNeverHit(block, units);
+  float* rows = block->data;
+  uint32_t lane = 0;
+  for (uint32_t j = first; j < first + count; ++j) {
+    if (!take(j)) continue;
+    float corner[9];
+    uint32_t prim;
+    tris.Get(j, corner, &prim);
+    for (int r = 0; r < 9; ++r) rows[r * width + lane] = corner[r];
+    std::memcpy(rows + kPrimRow * width + lane, &prim, sizeof(prim));
+    ++lane;
+  }
+}
+
+// A leaf with shapes: its header, its triangles (if any) as a triangle leaf in the blocks
+// after the header, then one record per shape.
+template <typename Corners>
+void PackShapeLeaf(const LeafRange& leaf, const Corners& prims, TreeVector<TriBlock>* blocks) {
+  const uint32_t triangles = leaf.count - leaf.shapes;
+  ShapeLeafHeader header{triangles ? MakeLeafRef(leaf.block + 1, triangles) : 0u, leaf.shapes};
+  TriBlock* out = blocks->data() + leaf.block;
+  std::memset(out, 0, sizeof(TriBlock));
+  std::memcpy(out, &header, sizeof(header));
+  if (triangles) {
+    PackTriangles(prims, leaf.first, leaf.count, triangles,
+                  [&](uint32_t j) { return !prims.IsShape(j); }, out + 1);
+  }
+  TriBlock* record = out + 1 + (triangles ? LeafBlocks(header.triangles) : 0);
+  for (uint32_t j = leaf.first; j < leaf.first + leaf.count; ++j) {
+    if (!prims.IsShape(j)) continue;
+    const ShapeRecord r = MakeShapeRecord(prims.Shape(j), prims.Prim(j));
+    std::memset(record, 0, sizeof(TriBlock));
+    std::memcpy(record, &r, sizeof(r));
+    ++record;
+  }
+}
 
 template <typename Corners>
 void PackLeaves(std::span<const LeafRange> leaves, const Corners& tris, TreeVector<TriBlock>* blocks) {
@@ -114,16 +177,11 @@ void PackLeaves(std::span<const LeafRange> leaves, const Corners& tris, TreeVect
                           for (uint32_t j = 0; j < next.count; ++j) tris.PrefetchCorners(next.first + j);
                         }
                         const LeafRange& leaf = leaves[i];
-                        const uint32_t units = (leaf.count + kTriBlockSize - 1) / kTriBlockSize;
-                        const uint32_t width = units * kTriBlockSize;
-                        FillNeverHit(blocks->data() + leaf.block, units);
-                        float* rows = (*blocks)[leaf.block].data;
-                        for (uint32_t j = 0; j < leaf.count; ++j) {
-                          float corner[9];
-                          uint32_t prim;
-                          tris.Get(leaf.first + j, corner, &prim);
-                          for (int r = 0; r < 9; ++r) rows[r * width + j] = corner[r];
-                          std::memcpy(rows + kPrimRow * width + j, &prim, sizeof(prim));
+                        if (leaf.shapes != 0) {
+                          PackShapeLeaf(leaf, tris, blocks);
+                        } else {
+                          PackTriangles(tris, leaf.first, leaf.count, leaf.count,
+                                        [](uint32_t) { return true; }, blocks->data() + leaf.block);
                         }
                       }
                     });
@@ -137,6 +195,15 @@ void RangeBounds(const Corners& tris, uint32_t first, uint32_t count, float lo[3
     hi[a] = -kInf;
   }
   for (uint32_t t = first; t < first + count; ++t) {
+    if (tris.IsShape(t)) {
+      const BBox box = tris.Shape(t).Bounds();
+      const float blo[3] = {box.min.x, box.min.y, box.min.z}, bhi[3] = {box.max.x, box.max.y, box.max.z};
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], blo[a]);
+        hi[a] = std::max(hi[a], bhi[a]);
+      }
+      continue;
+    }
     float p[3][3];
     uint32_t prim;
     tris.Get(t, &p[0][0], &prim);
@@ -153,6 +220,20 @@ void RangeBounds(const Corners& tris, uint32_t first, uint32_t count, float lo[3
 }
 
 }  // namespace
+
+static_assert(uint32_t(ShapeKind::kSphere) == kShapeSphere && uint32_t(ShapeKind::kDisk) == kShapeDisk &&
+                  uint32_t(ShapeKind::kCylinder) == kShapeCylinder,
+              "the kernels number the kinds as ShapeKind does");
+
+ShapeRecord MakeShapeRecord(const AnalyticShape& shape, uint32_t prim) {
+  ShapeRecord r{};
+  const Matrix4& inv = shape.to_world.inverse_matrix();
+  for (int row = 0; row < 3; ++row)
+    for (int c = 0; c < 4; ++c) r.world_to_object[4 * row + c] = inv(row, c);
+  r.kind = uint32_t(shape.kind);
+  r.prim = prim;
+  return r;
+}
 
 TreeVector<TriBlock> PackLeafBlocks(std::span<const LeafRange> leaves, uint32_t block_count,
                                     const LeafSource& source) {

@@ -44,5 +44,13 @@ void ComputePrimitiveBounds(std::span<const MeshSoA* const> meshes,
   }
 }
 
+void AppendShapeBounds(std::span<const AnalyticShape> shapes, TreeVector<BBox>* boxes,
+                       TreeVector<Vec3>* centroids) {
+  for (const AnalyticShape& shape : shapes) {
+    const BBox box = shape.Bounds();
+    boxes->push_back(box);
+    centroids->push_back(box.Center());
+  }
+}
 
 }  // namespace lanes

@@ -6,6 +6,7 @@
 
 #include "accel/bvh2.h"
 #include "core/bbox.h"
+#include "geometry/analytic_shape.h"
 #include "geometry/mesh_soa.h"
 
 namespace lanes {
@@ -15,5 +16,11 @@ namespace lanes {
 /// an empty box and centroid 0, so it can never poison its node's bounds.
 void ComputePrimitiveBounds(std::span<const MeshSoA* const> meshes, std::span<const uint32_t> offsets,
                             TreeVector<BBox>* boxes, TreeVector<Vec3>* centroids);
+
+/// Appends the boxes (AnalyticShape::Bounds) and box centres of `shapes`, in order, after
+/// whatever `boxes` and `centroids` already hold (the triangles: shapes take the global ids
+/// after them).
+void AppendShapeBounds(std::span<const AnalyticShape> shapes, TreeVector<BBox>* boxes,
+                       TreeVector<Vec3>* centroids);
 
 }  // namespace lanes

@@ -57,7 +57,8 @@ class Collapser {
       : bvh_(bvh),
         range_bounds_(range_bounds),
         merge_(options.merge_leaf_triangles),
-        parallel_cut_(options.parallel_cut_triangles) {}
+        parallel_cut_(options.parallel_cut_triangles),
+        first_shape_(options.first_shape) {}
 
   void Run(CollapsedTree* out) {
     if (!bvh_.nodes.empty()) {
@@ -250,14 +251,18 @@ class Collapser {
     if (count > kMaxLeafTriangles) return SplitLeaf(first, count, lo, hi);
     // Only the place is decided here; PackLeafBlocks writes all leaves at once, in parallel.
     const uint32_t block = block_count_;
-    const uint32_t units = (count + kTriBlockSize - 1) / kTriBlockSize;
+    uint32_t shapes = 0;
+    if (first_shape_ != 0xFFFFFFFFu) {
+      for (uint32_t j = first; j < first + count; ++j) shapes += bvh_.prim_indices[j] >= first_shape_;
+    }
+    const uint32_t units = LeafUnits(count, shapes);
     if (uint64_t(block) + units - 1 > kMaxLeafBlock) {
       throw Error("scene too large for the wide BVH's leaf references (" +
                   std::to_string(count_[0]) + " triangles)");
     }
     block_count_ += units;
-    leaves_.push_back({first, count, block});
-    return MakeLeafRef(block, count);
+    leaves_.push_back({first, count, block, shapes});
+    return shapes != 0 ? MakeShapeLeafRef(block, count) : MakeLeafRef(block, count);
   }
 
   // Binary leaves never exceed the builder's max_leaf_size (8), so this only runs for
@@ -306,6 +311,7 @@ class Collapser {
   const RangeBoundsFn& range_bounds_;
   const uint32_t merge_;
   const uint32_t parallel_cut_;
+  const uint32_t first_shape_;
   std::vector<uint32_t> first_, count_;
   std::vector<uint8_t> contiguous_;
   std::vector<uint8_t> cut_split_, node_split_;  // see Cut()
@@ -362,10 +368,13 @@ WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOp
 }
 
 WideBvh CollapseBvh(const Bvh2& bvh, std::span<const MeshSoA* const> meshes,
-                    std::span<const uint32_t> offsets, const CollapseOptions& options) {
+                    std::span<const uint32_t> offsets, const CollapseOptions& options,
+                    std::span<const AnalyticShape> shapes) {
   LANES_CHECK(offsets.size() == meshes.size() + 1);
-  LANES_CHECK(bvh.prim_indices.size() == offsets.back());
-  return Collapse(bvh, LeafSource(meshes, offsets, bvh.prim_indices), options);
+  LANES_CHECK(bvh.prim_indices.size() == offsets.back() + shapes.size());
+  CollapseOptions with_shapes = options;
+  if (!shapes.empty()) with_shapes.first_shape = offsets.back();
+  return Collapse(bvh, LeafSource(meshes, offsets, bvh.prim_indices, shapes), with_shapes);
 }
 
 }  // namespace lanes

@@ -14,6 +14,7 @@
 #include "accel/bvh2.h"
 #include "accel/leaf_packing.h"
 #include "accel/leaf_triangles.h"
+#include "geometry/analytic_shape.h"
 #include "geometry/mesh_soa.h"
 #include "simd/wide_bvh_layout.h"
 
@@ -33,6 +34,9 @@ struct CollapseOptions {
   /// Subtrees of more triangles than this search their cut as parallel tasks (the tree is
   /// the same whatever this is).
   uint32_t parallel_cut_triangles = 32 * 1024;
+  /// Global ids from this one on are analytic shapes (CollapseBvh sets it from the meshes'
+  /// triangle count when there are shapes); leaves holding any become shape leaves.
+  uint32_t first_shape = 0xFFFFFFFFu;
 };
 
 /// One 64-byte unit of node storage (what keeps the node array line-aligned).
@@ -99,8 +103,10 @@ WideBvh CollapseBvh(const Bvh2& bvh, const LeafTriangles& tris, const CollapseOp
 
 /// The same collapse reading the triangles straight from `meshes` (`offsets` from
 /// MeshTriangleOffsets) in the order bvh.prim_indices lists them, so no LeafTriangles copy is
-/// made; the result is identical to packing them first.
+/// made; the result is identical to packing them first. `shapes` are the primitives after
+/// the triangles (global ids offsets.back() on), packed into their leaves' shape records.
 WideBvh CollapseBvh(const Bvh2& bvh, std::span<const MeshSoA* const> meshes,
-                    std::span<const uint32_t> offsets, const CollapseOptions& options);
+                    std::span<const uint32_t> offsets, const CollapseOptions& options,
+                    std::span<const AnalyticShape> shapes = {});
 
 }  // namespace lanes

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "harness/shape_reference.h"
+
 namespace lanes {
 namespace {
 
@@ -214,6 +216,11 @@ TriangleHit ToHit(uint32_t prim, const TriangleAnswer& a) { return {float(a.t), 
 }  // namespace
 
 RayVerdict BruteForceJudge(std::span<const MeshSoA* const> meshes, const Ray& ray) {
+  return BruteForceJudge(meshes, {}, ray);
+}
+
+RayVerdict BruteForceJudge(std::span<const MeshSoA* const> meshes,
+                           std::span<const AnalyticShape> shapes, const Ray& ray) {
   RayVerdict verdict;
   double best_t = std::numeric_limits<double>::infinity();
   struct EdgeCase {
@@ -262,31 +269,60 @@ RayVerdict BruteForceJudge(std::span<const MeshSoA* const> meshes, const Ray& ra
     }
     if (closed) verdict.candidates_[x.candidate].certain = true;
   }
+  // The shapes, after every triangle; the reference's own answer is a shape's first root
+  // that is certainly hit, else its first that may be.
+  const RefRay r = ToRefRay(ray);
+  uint32_t prim = 0;
+  for (const MeshSoA* mesh : meshes) prim += uint32_t(mesh->TriangleCount());
+  for (size_t k = 0; k < shapes.size() && r.valid; ++k, ++prim) {
+    const std::vector<ShapeRootAnswer> roots = ReferenceShapeRoots(shapes[k], r.o.data(), r.d.data(), r.tnear, r.tfar);
+    const ShapeRootAnswer* own = nullptr;
+    for (const ShapeRootAnswer& a : roots) {
+      verdict.shape_candidates_.push_back({{prim, a.certain, a.t, a.u, a.v, a.t_error, a.v_error}, a.u_error, a.periodic_u});
+      if (!own || (a.certain && !own->certain)) own = &a;
+    }
+    if (own && (own->t < best_t || (own->t == best_t && prim < verdict.closest_.prim))) {
+      best_t = own->t;
+      verdict.closest_ = {float(own->t), float(own->u), float(own->v), prim};
+    }
+  }
   return verdict;
 }
 
-bool RayVerdict::AcceptsClosest(const TriangleHit& got) const {
-  if (!got.Hit()) {
-    return std::none_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.certain; });
-  }
-  const auto it = std::find_if(candidates_.begin(), candidates_.end(),
-                               [&](const Candidate& c) { return c.prim == got.prim; });
-  if (it == candidates_.end()) return false;
-  const Candidate& c = *it;
+bool RayVerdict::AnyCertain() const {
+  return std::any_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.certain; }) ||
+         std::any_of(shape_candidates_.begin(), shape_candidates_.end(),
+                     [](const ShapeCandidate& s) { return s.c.certain; });
+}
+
+bool RayVerdict::Matches(const TriangleHit& got, const Candidate& c, double u_error, bool periodic_u) const {
+  if (c.prim != got.prim) return false;
   // A candidate in its plane (NaN t) has no value to compare: rounding alone made it a hit.
   const bool in_plane = std::isnan(c.t);
+  double du = std::fabs(got.u - c.u);
+  if (periodic_u) du = std::min(du, 1.0 - du);
   if (in_plane ? !std::isfinite(got.t)
-               : !(std::fabs(got.t - c.t) <= c.t_error && std::fabs(got.u - c.u) <= c.uv_error &&
-                   std::fabs(got.v - c.v) <= c.uv_error))
+               : !(std::fabs(got.t - c.t) <= c.t_error && du <= u_error && std::fabs(got.v - c.v) <= c.uv_error))
     return false;
   const double lowest = in_plane ? double(got.t) : c.t - c.t_error;
-  return std::none_of(candidates_.begin(), candidates_.end(),
-                      [&](const Candidate& q) { return q.certain && q.t + q.t_error < lowest; });
+  const auto nearer = [&](const Candidate& q) { return q.certain && q.t + q.t_error < lowest; };
+  return std::none_of(candidates_.begin(), candidates_.end(), nearer) &&
+         std::none_of(shape_candidates_.begin(), shape_candidates_.end(),
+                      [&](const ShapeCandidate& s) { return nearer(s.c); });
+}
+
+bool RayVerdict::AcceptsClosest(const TriangleHit& got) const {
+  if (!got.Hit()) return !AnyCertain();
+  // Any candidate of the prim the hit matches (a shape may have two roots to choose from).
+  return std::any_of(candidates_.begin(), candidates_.end(),
+                     [&](const Candidate& c) { return Matches(got, c, c.uv_error, false); }) ||
+         std::any_of(shape_candidates_.begin(), shape_candidates_.end(),
+                     [&](const ShapeCandidate& s) { return Matches(got, s.c, s.u_error, s.periodic_u); });
 }
 
 bool RayVerdict::AcceptsOccluded(bool occluded) const {
-  if (occluded) return !candidates_.empty();
-  return std::none_of(candidates_.begin(), candidates_.end(), [](const Candidate& c) { return c.certain; });
+  if (occluded) return !candidates_.empty() || !shape_candidates_.empty();
+  return !AnyCertain();
 }
 
 TriangleHit BruteForceClosest(std::span<const MeshSoA* const> meshes, const Ray& ray) {

@@ -21,6 +21,7 @@
 
 #include "accel/bvh_traversal.h"
 #include "core/ray_batch.h"
+#include "geometry/analytic_shape.h"
 #include "geometry/mesh_soa.h"
 
 namespace lanes {
@@ -52,17 +53,34 @@ class RayVerdict {
   bool AcceptsOccluded(bool occluded) const;
 
  private:
-  friend RayVerdict BruteForceJudge(std::span<const MeshSoA* const> meshes, const Ray& ray);
+  friend RayVerdict BruteForceJudge(std::span<const MeshSoA* const> meshes,
+                                    std::span<const AnalyticShape> shapes, const Ray& ray);
   struct Candidate {
     uint32_t prim;
     bool certain;  ///< hit whichever way float rounding goes
     double t, u, v, t_error, uv_error;
   };
+  /// A shape's root a kernel may report (a shape may have two, near a boundary). Kept apart
+  /// from the triangles' candidates, which a ray in the plane of a huge mesh has millions of.
+  struct ShapeCandidate {
+    Candidate c;      ///< uv_error bounds v
+    double u_error;   ///< the bound on u
+    bool periodic_u;  ///< u is a turn: 0 and 1 meet
+  };
+  /// Whether `got` matches candidate c (u within u_error, periodic or not) with no certain
+  /// hit of either list nearer than it may be.
+  bool Matches(const TriangleHit& got, const Candidate& c, double u_error, bool periodic_u) const;
+  bool AnyCertain() const;
   std::vector<Candidate> candidates_;
+  std::vector<ShapeCandidate> shape_candidates_;
   TriangleHit closest_;
 };
 
 /// Tests `ray` against every triangle of `meshes` and keeps what RayVerdict needs.
 RayVerdict BruteForceJudge(std::span<const MeshSoA* const> meshes, const Ray& ray);
+/// The same over triangles and analytic shapes (global ids: the triangles, then shape k at
+/// the triangle count + k), the shapes tested in long double (harness/shape_reference.h).
+RayVerdict BruteForceJudge(std::span<const MeshSoA* const> meshes,
+                           std::span<const AnalyticShape> shapes, const Ray& ray);
 
 }  // namespace lanes

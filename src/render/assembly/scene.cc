@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "accel/leaf_triangles.h"
+#include "core/error.h"
 #include "render/integrators/integrator.h"
 
 namespace lanes {
@@ -19,8 +21,22 @@ void Scene::BuildAccel(const RankGroup& ranks) {
     list.push_back(&m);
     bounds.Extend(m.Bounds());
   }
+  for (const AnalyticShape& shape : shapes) bounds.Extend(shape.Bounds());
+  if (!shapes.empty()) {
+    if (bsdfs.size() != meshes.size() + shapes.size()) {
+      throw Error("the scene has " + std::to_string(bsdfs.size()) + " BSDFs for " +
+                  std::to_string(meshes.size()) + " meshes and " + std::to_string(shapes.size()) +
+                  " shapes (one each: use AddMesh and AddAnalyticShape)");
+    }
+    for (const EmitterDesc& e : emitters) {
+      if (e.type == EmitterType::kArea && e.mesh >= meshes.size())
+        throw Error(e.location, "area emitters on analytic shapes are not supported yet");
+    }
+  }
+  // The triangles' global ids, from the meshes as they are now.
+  triangle_offsets = MeshTriangleOffsets(list);
   scale_ = bounds.Empty() ? 1.0f : std::max(Length(bounds.Extent()), 1e-30f);
-  accel.emplace(Accel::Build(list));
+  accel.emplace(Accel::Build(list, shapes));
   lights = LightSet::Build(emitters, meshes, bounds);
   if (integrator) integrator->Preprocess(*this, ranks);
 }
@@ -57,6 +73,16 @@ Vec3 InterpolatedNormal(const MeshSoA& m, uint32_t a, uint32_t b, uint32_t c, fl
 }  // namespace
 
 SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
+  if (prim >= TriangleCount()) {
+    const uint32_t k = prim - uint32_t(TriangleCount());
+    const ShapeSurface surface = shapes[k].SurfaceAt(u, v);
+    SurfacePoint s;
+    s.p = surface.p;
+    s.ng = s.ns = surface.n;
+    s.uv = surface.uv;
+    s.mesh = uint32_t(meshes.size()) + k;
+    return s;
+  }
   const MeshTriangle found = FindTriangle(triangle_offsets, prim);
   const MeshSoA& m = meshes[found.mesh];
   const uint32_t t = found.triangle;
@@ -73,12 +99,28 @@ SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
 }
 
 Vec3 Scene::ShadingNormal(uint32_t prim, float u, float v) const {
+  if (prim >= TriangleCount()) return shapes[prim - uint32_t(TriangleCount())].SurfaceAt(u, v).n;
   const MeshTriangle found = FindTriangle(triangle_offsets, prim);
   const MeshSoA& m = meshes[found.mesh];
   const uint32_t t = found.triangle;
   const uint32_t a = m.i0[t], b = m.i1[t], c = m.i2[t];
   return InterpolatedNormal(m, a, b, c, u, v,
                             [&] { return GeometricNormal(m.Position(a), m.Position(b), m.Position(c)); });
+}
+
+uint32_t AddMesh(Scene* scene, MeshSoA mesh, Bsdf bsdf) {
+  const uint32_t index = uint32_t(scene->meshes.size());
+  // Before the shapes' BSDFs, which follow every mesh's.
+  scene->bsdfs.insert(scene->bsdfs.begin() + std::min<size_t>(index, scene->bsdfs.size()), std::move(bsdf));
+  scene->meshes.push_back(std::move(mesh));
+  return index;
+}
+
+uint32_t AddAnalyticShape(Scene* scene, AnalyticShape shape, Bsdf bsdf) {
+  const uint32_t index = uint32_t(scene->shapes.size());
+  scene->shapes.push_back(std::move(shape));
+  scene->bsdfs.push_back(std::move(bsdf));
+  return index;
 }
 
 float SecondaryRayEpsilon(Vec3 p, float scene_scale) {

@@ -8,6 +8,7 @@
 
 #include "accel/accel.h"
 #include "core/rank_group.h"
+#include "geometry/analytic_shape.h"
 #include "geometry/mesh_soa.h"
 #include "render/camera/camera.h"
 #include "render/camera/filter.h"
@@ -20,14 +21,18 @@ class Integrator;
 
 /// Where a ray hit a surface, with the normals Nori's integrators use.
 struct SurfacePoint {
-  Vec3 p;           ///< hit position, from the barycentrics
+  Vec3 p;           ///< hit position, from the barycentrics (shapes: from the exact surface)
   Vec3 ng;          ///< unit geometric normal, cross(p1 − p0, p2 − p0) (winding decides its side)
   Vec3 ns;          ///< unit shading normal: interpolated vertex normals, else ng
   Vec2 uv;          ///< interpolated texture coordinates (0 when the mesh has none)
+  /// The object hit, which indexes Scene::bsdfs: a mesh (0 .. meshes.size() − 1), or analytic
+  /// shape k as meshes.size() + k. (Named for the meshes it first indexed alone.)
   uint32_t mesh = 0;
 };
 
-/// Everything a render needs. Meshes are in world space.
+/// Everything a render needs. Meshes are in world space; analytic shapes carry their own
+/// to_world. Primitive ids (HitBatch::prim): the meshes' triangles first (triangle_offsets),
+/// then shape k at TriangleCount() + k.
 struct Scene {
   std::string path;  ///< the scene file
   /// A hash of the content of every file the load read (the scene XML, meshes, images),
@@ -40,7 +45,10 @@ struct Scene {
   int sample_count = 1;
   std::unique_ptr<Integrator> integrator;
   std::vector<MeshSoA> meshes;
-  std::vector<Bsdf> bsdfs;                 ///< one per mesh
+  std::vector<AnalyticShape> shapes;       ///< exact spheres, disks and cylinders
+  /// One per object: the meshes', then the shapes' (SurfacePoint::mesh). AddMesh() and
+  /// AddAnalyticShape() keep that order whatever order they are called in.
+  std::vector<Bsdf> bsdfs;
   std::vector<EmitterDesc> emitters;       ///< as read; BuildAccel() prepares `lights` from them
   LightSet lights;
   std::vector<uint32_t> triangle_offsets;  ///< first global prim of each mesh, plus the total
@@ -55,7 +63,8 @@ struct Scene {
   /// Builds the BVH over all meshes and the light sampling tables (in the current oneTBB arena),
   /// then the integrator's preprocess, shared across `ranks` (a collective under MPI).
   void BuildAccel(const RankGroup& ranks = LoneProcess());
-  /// The surface at barycentrics (u, v) of global triangle prim.
+  /// The surface at barycentrics (u, v) of global triangle prim, or for a shape's prim at
+  /// the hit parameters (u, v) the kernels stored (AnalyticShape::SurfaceAt).
   SurfacePoint Surface(uint32_t prim, float u, float v) const;
   /// Surface(prim, u, v).ns alone, bit for bit, without the rest (the normals integrator's
   /// whole need).
@@ -66,6 +75,14 @@ struct Scene {
  private:
   float scale_ = 1.0f;
 };
+
+/// Appends `mesh` with its BSDF; returns its mesh (and object) index.
+uint32_t AddMesh(Scene* scene, MeshSoA mesh, Bsdf bsdf);
+
+/// Appends analytic shape `shape` with its BSDF; returns its index k in scene->shapes (its
+/// object index is meshes.size() + k, its primitive id TriangleCount() + k, once all meshes
+/// are in). Area emitters on shapes are not supported yet (BuildAccel refuses them).
+uint32_t AddAnalyticShape(Scene* scene, AnalyticShape shape, Bsdf bsdf);
 
 /// How far a secondary ray must start from a surface point p (in a scene of the given size) so
 /// that float error in p cannot put it back behind the surface.
