@@ -139,16 +139,5 @@ TEST(ShapeRender, ObjectIndicesNameMeshesThenShapes) {
   EXPECT_LT(scene.Surface(hits.prim[1], hits.u[1], hits.v[1]).mesh, 2u);
 }
 
-TEST(ShapeRender, AreaEmittersOnShapesAreRefused) {
-  TempDir dir;
-  Scene scene = SphereScene(dir, "");
-  EmitterDesc area;
-  area.type = EmitterType::kArea;
-  area.radiance = Vec3(1.0f);
-  area.mesh = uint32_t(scene.meshes.size());  // the sphere's object index
-  scene.emitters.push_back(area);
-  EXPECT_THROW(scene.BuildAccel(), Error);
-}
-
 }  // namespace
 }  // namespace lanes

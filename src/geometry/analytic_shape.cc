@@ -202,6 +202,22 @@ void AnalyticShape::ObjectPoint(float hit_u, float hit_v, double out[3]) const {
   }
 }
 
+ShapeSurface AnalyticShape::SampleUniform(Vec2 u) const {
+  switch (kind) {
+    case ShapeKind::kSphere: {
+      // z uniform in [-1, 1] is uniform by area (Archimedes); theta = acos(z).
+      const double z = 1.0 - 2.0 * double(u.x);
+      return SurfaceAt(u.y, float(std::acos(std::clamp(z, -1.0, 1.0)) / kPiD));
+    }
+    case ShapeKind::kDisk: {
+      const double r = std::sqrt(double(u.x)), phi = kTwoPiD * double(u.y);
+      return SurfaceAt(float(r * std::cos(phi)), float(r * std::sin(phi)));
+    }
+    default:
+      return SurfaceAt(u.y, u.x);
+  }
+}
+
 ShapeSurface AnalyticShape::SurfaceAt(float hit_u, float hit_v) const {
   double q[3];
   ObjectPoint(hit_u, hit_v, q);

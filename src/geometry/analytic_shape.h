@@ -65,6 +65,9 @@ struct AnalyticShape {
   /// the sphere's and cylinder's uv, the disk's object-space (x, y) (Mitsuba 3's choice for
   /// its disk). Computed in double from the exact parameterisation, so p lies on the surface.
   ShapeSurface SurfaceAt(float hit_u, float hit_v) const;
+  /// A point chosen uniformly by area from u in [0, 1)^2 (density 1 / SurfaceArea(): the
+  /// transforms each kind allows scale area by a constant), as SurfaceAt gives it.
+  ShapeSurface SampleUniform(Vec2 u) const;
   /// The object-space point of parameters (hit_u, hit_v), in double.
   void ObjectPoint(float hit_u, float hit_v, double out[3]) const;
 };

@@ -28,16 +28,12 @@ void Scene::BuildAccel(const RankGroup& ranks) {
                   std::to_string(meshes.size()) + " meshes and " + std::to_string(shapes.size()) +
                   " shapes (one each: use AddMesh and AddAnalyticShape)");
     }
-    for (const EmitterDesc& e : emitters) {
-      if (e.type == EmitterType::kArea && e.mesh >= meshes.size())
-        throw Error(e.location, "area emitters on analytic shapes are not supported yet");
-    }
   }
   // The triangles' global ids, from the meshes as they are now.
   triangle_offsets = MeshTriangleOffsets(list);
   scale_ = bounds.Empty() ? 1.0f : std::max(Length(bounds.Extent()), 1e-30f);
   accel.emplace(Accel::Build(list, shapes));
-  lights = LightSet::Build(emitters, meshes, bounds);
+  lights = LightSet::Build(emitters, meshes, bounds, shapes);
   if (integrator) integrator->Preprocess(*this, ranks);
 }
 

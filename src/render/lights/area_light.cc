@@ -41,7 +41,17 @@ AreaLight::AreaLight(const EmitterDesc& desc, const MeshSoA& mesh) : radiance_(d
   by_area_ = PiecewiseConstant1D(std::move(areas));
 }
 
+AreaLight::AreaLight(const EmitterDesc& desc, const AnalyticShape& shape)
+    : radiance_(desc.radiance), area_(shape.SurfaceArea()), shape_(shape) {
+  if (!(area_ > 0.0) || !std::isfinite(area_))
+    throw Error(desc.location, "area emitter on a shape with no surface area");
+}
+
 AreaLight::SurfacePoint AreaLight::SamplePoint(Vec2 u) const {
+  if (shape_) {
+    const ShapeSurface s = shape_->SampleUniform(u);
+    return {s.p, s.n};
+  }
   float u_reused = 0.0f;
   const uint32_t t = by_area_.SampleDiscrete(u.x, nullptr, &u_reused);
   // Uniform barycentrics by the square-root map (Shirley, "Monte Carlo Techniques for Direct

@@ -2,9 +2,11 @@
 // An emissive triangle mesh (Nori's AreaLight): constant radiance leaving the side its shading
 // normal faces, sampled uniformly by area.
 
+#include <optional>
 #include <vector>
 
 #include "core/vec.h"
+#include "geometry/analytic_shape.h"
 #include "render/lights/emitter.h"
 #include "core/piecewise_constant_1d.h"
 
@@ -17,6 +19,8 @@ class AreaLight {
   /// Copies mesh's triangles (and vertex normals when it has them). Throws Error at
   /// desc.location when the mesh has no area to emit from.
   AreaLight(const EmitterDesc& desc, const MeshSoA& mesh);
+  /// The same for an analytic shape, sampled uniformly by area (AnalyticShape::SampleUniform).
+  AreaLight(const EmitterDesc& desc, const AnalyticShape& shape);
 
   /// A point chosen uniformly by area, seen from ref_p: value = radiance toward ref_p / pdf,
   /// pdf in solid angle at ref_p. A zero sample when the point is seen edge-on or is ref_p.
@@ -43,6 +47,7 @@ class AreaLight {
   std::vector<Vec3> n0_, n1_, n2_;  // corner normals; empty when the mesh has none
   PiecewiseConstant1D by_area_;     // triangle selection proportional to area
   double area_ = 0.0;
+  std::optional<AnalyticShape> shape_;  // set for a shape's light (then no triangles)
 };
 
 }  // namespace lanes

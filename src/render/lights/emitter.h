@@ -25,12 +25,14 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <vector>
 
 #include "core/bbox.h"
 #include "core/error.h"
 #include "core/transform.h"
 #include "core/vec.h"
+#include "geometry/analytic_shape.h"
 #include "io/image_io.h"
 
 namespace lanes {
@@ -50,7 +52,7 @@ struct EmitterDesc {
   Transform to_world;     ///< distantdisk, envmap
   std::shared_ptr<const RgbImage> image;  ///< envmap
   float scale = 1.0f;     ///< envmap
-  uint32_t mesh = 0;      ///< area: the mesh it belongs to (set by the scene loader)
+  uint32_t mesh = 0;      ///< area: the object it belongs to, a mesh or meshes.size() + shape
   SourceLocation location;  ///< the <emitter> element, for errors LightSet::Build reports
 };
 
@@ -84,8 +86,10 @@ class LightSet {
   /// Prepares sampling for the emitters. Area emitters copy their mesh's triangles, so the
   /// set does not keep references into meshes. scene_bounds sizes the disk photons leave from
   /// for environment lights. Throws Error for an area emitter on a mesh of zero area.
+  /// An area emitter's `mesh` is an object index: a mesh, or analytic shape k as
+  /// meshes.size() + k.
   static LightSet Build(std::vector<EmitterDesc> emitters, const std::vector<MeshSoA>& meshes,
-                        const BBox& scene_bounds);
+                        const BBox& scene_bounds, std::span<const AnalyticShape> shapes = {});
 
   size_t size() const;
   bool empty() const { return size() == 0; }

@@ -48,21 +48,28 @@ LightSet::LightSet(LightSet&&) noexcept = default;
 LightSet& LightSet::operator=(LightSet&&) noexcept = default;
 
 LightSet LightSet::Build(std::vector<EmitterDesc> emitters, const std::vector<MeshSoA>& meshes,
-                         const BBox& scene_bounds) {
+                         const BBox& scene_bounds, std::span<const AnalyticShape> shapes) {
   LightSet set;
   Impl& impl = *set.impl_;
-  impl.light_of_mesh.assign(meshes.size(), -1);
+  impl.light_of_mesh.assign(meshes.size() + shapes.size(), -1);
   impl.lights.reserve(emitters.size());
   for (const EmitterDesc& desc : emitters) {
     const uint32_t index = uint32_t(impl.lights.size());
     switch (desc.type) {
       case EmitterType::kArea:
-        if (desc.mesh >= meshes.size())
+        if (desc.mesh >= meshes.size() + shapes.size())
           throw Error(desc.location, "area emitter refers to mesh " + std::to_string(desc.mesh) + " of " +
                                          std::to_string(meshes.size()));
-        if (impl.light_of_mesh[desc.mesh] >= 0)
-          throw Error(desc.location, "mesh '" + meshes[desc.mesh].name + "' already has an area emitter");
-        impl.lights.emplace_back(std::in_place_type<AreaLight>, desc, meshes[desc.mesh]);
+        if (impl.light_of_mesh[desc.mesh] >= 0) {
+          throw Error(desc.location, (desc.mesh < meshes.size() ? "mesh '" + meshes[desc.mesh].name + "'"
+                                                                : std::string("the shape")) +
+                                         " already has an area emitter");
+        }
+        if (desc.mesh < meshes.size()) {
+          impl.lights.emplace_back(std::in_place_type<AreaLight>, desc, meshes[desc.mesh]);
+        } else {
+          impl.lights.emplace_back(std::in_place_type<AreaLight>, desc, shapes[desc.mesh - meshes.size()]);
+        }
         impl.light_of_mesh[desc.mesh] = int32_t(index);
         break;
       case EmitterType::kPoint:
