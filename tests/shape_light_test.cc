@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/rng.h"
+#include "geometry/obj_loader.h"
 #include "render/assembly/scene.h"
 #include "render/assembly/scene_loader.h"
 #include "render/lights/emitter.h"
@@ -20,11 +21,12 @@ namespace {
 
 using namespace testing;
 
-EmitterDesc AreaOn(uint32_t object, float radiance) {
+/// An area emitter on analytic shape `shape`.
+EmitterDesc AreaOn(int32_t shape, float radiance) {
   EmitterDesc e;
   e.type = EmitterType::kArea;
   e.radiance = Vec3(radiance);
-  e.mesh = object;
+  e.shape = shape;
   return e;
 }
 
@@ -69,6 +71,12 @@ TEST(ShapeLights, DiskLightGivesItsClosedFormIrradiance) {
   EXPECT_TRUE(MeanMatches(e, M_PI * 3.0 * 2.25 / (2.25 + 4.0)));
 }
 
+TEST(ShapeLights, BadShapeReferencesAreErrors) {
+  const std::vector<AnalyticShape> shapes = {AnalyticShape::Sphere({0, 0, 3}, 0.8f)};
+  EXPECT_THROW(LightSet::Build({AreaOn(1, 1.0f)}, {}, UnitBounds(), shapes), Error);
+  EXPECT_THROW(LightSet::Build({AreaOn(0, 1.0f), AreaOn(0, 1.0f)}, {}, UnitBounds(), shapes), Error);
+}
+
 TEST(ShapeLights, TubeLightSamplesAgreeWithTheirDensity) {
   // No closed form handy for a tube: the densities must agree, and the estimate must match a
   // quadrature of the tube's outward surface seen from x.
@@ -105,8 +113,14 @@ TEST(ShapeLights, ASphereLightSeenByTheCameraShowsItsRadiance) {
   Bsdf black;
   black.albedo = Vec3(0.0f);
   AddAnalyticShape(&scene, AnalyticShape::Sphere({0, 0, 0}, 1.2f), black);
-  scene.emitters.push_back(AreaOn(uint32_t(scene.meshes.size()), 5.0f));
+  scene.emitters.push_back(AreaOn(0, 5.0f));
+  // A mesh added after the emitter leaves it on the sphere (it only moves the object index).
+  WriteFile(dir.File("far.obj"), "v -1 -1 -50\nv 1 -1 -50\nv 1 1 -50\nf 1 2 3\n");
+  Bsdf grey;
+  AddMesh(&scene, LoadObj(dir.File("far.obj")), grey);
   scene.BuildAccel();
+  EXPECT_TRUE(scene.lights.IsEmissive(1));   // the sphere, after the one mesh
+  EXPECT_FALSE(scene.lights.IsEmissive(0));
   RenderOptions options;
   options.spp = 4;
   const RenderResult image = Render(scene, options);

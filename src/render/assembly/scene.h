@@ -81,7 +81,7 @@ uint32_t AddMesh(Scene* scene, MeshSoA mesh, Bsdf bsdf);
 
 /// Appends analytic shape `shape` with its BSDF; returns its index k in scene->shapes (its
 /// object index is meshes.size() + k, its primitive id TriangleCount() + k, once all meshes
-/// are in). An area emitter on it names that object index in EmitterDesc::mesh.
+/// are in). An area emitter on it sets EmitterDesc::shape = k.
 uint32_t AddAnalyticShape(Scene* scene, AnalyticShape shape, Bsdf bsdf);
 
 /// How far a secondary ray must start from a surface point p (in a scene of the given size) so

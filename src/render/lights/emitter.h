@@ -52,7 +52,10 @@ struct EmitterDesc {
   Transform to_world;     ///< distantdisk, envmap
   std::shared_ptr<const RgbImage> image;  ///< envmap
   float scale = 1.0f;     ///< envmap
-  uint32_t mesh = 0;      ///< area: the object it belongs to, a mesh or meshes.size() + shape
+  uint32_t mesh = 0;      ///< area: the mesh it belongs to (set by the scene loader)
+  /// area: the analytic shape it belongs to instead (an index into the scene's shapes), or
+  /// -1. Kept apart from `mesh` so that it stays right however many meshes are added later.
+  int32_t shape = -1;
   SourceLocation location;  ///< the <emitter> element, for errors LightSet::Build reports
 };
 
@@ -86,8 +89,8 @@ class LightSet {
   /// Prepares sampling for the emitters. Area emitters copy their mesh's triangles, so the
   /// set does not keep references into meshes. scene_bounds sizes the disk photons leave from
   /// for environment lights. Throws Error for an area emitter on a mesh of zero area.
-  /// An area emitter's `mesh` is an object index: a mesh, or analytic shape k as
-  /// meshes.size() + k.
+  /// An area emitter names its mesh (`mesh`), or its analytic shape (`shape`), whose object
+  /// index (for IsEmissive, AreaRadiance, AreaPdf) is then meshes.size() + shape.
   static LightSet Build(std::vector<EmitterDesc> emitters, const std::vector<MeshSoA>& meshes,
                         const BBox& scene_bounds, std::span<const AnalyticShape> shapes = {});
 

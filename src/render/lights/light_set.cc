@@ -56,22 +56,27 @@ LightSet LightSet::Build(std::vector<EmitterDesc> emitters, const std::vector<Me
   for (const EmitterDesc& desc : emitters) {
     const uint32_t index = uint32_t(impl.lights.size());
     switch (desc.type) {
-      case EmitterType::kArea:
-        if (desc.mesh >= meshes.size() + shapes.size())
-          throw Error(desc.location, "area emitter refers to mesh " + std::to_string(desc.mesh) + " of " +
-                                         std::to_string(meshes.size()));
-        if (impl.light_of_mesh[desc.mesh] >= 0) {
-          throw Error(desc.location, (desc.mesh < meshes.size() ? "mesh '" + meshes[desc.mesh].name + "'"
-                                                                : std::string("the shape")) +
+      case EmitterType::kArea: {
+        const bool on_shape = desc.shape >= 0;
+        if (on_shape ? size_t(desc.shape) >= shapes.size() : desc.mesh >= meshes.size()) {
+          throw Error(desc.location, "area emitter refers to " + std::string(on_shape ? "shape " : "mesh ") +
+                                         std::to_string(on_shape ? uint32_t(desc.shape) : desc.mesh) + " of " +
+                                         std::to_string(on_shape ? shapes.size() : meshes.size()));
+        }
+        const size_t object = on_shape ? meshes.size() + size_t(desc.shape) : desc.mesh;
+        if (impl.light_of_mesh[object] >= 0) {
+          throw Error(desc.location, (on_shape ? "shape " + std::to_string(desc.shape)
+                                               : "mesh '" + meshes[desc.mesh].name + "'") +
                                          " already has an area emitter");
         }
-        if (desc.mesh < meshes.size()) {
-          impl.lights.emplace_back(std::in_place_type<AreaLight>, desc, meshes[desc.mesh]);
+        if (on_shape) {
+          impl.lights.emplace_back(std::in_place_type<AreaLight>, desc, shapes[size_t(desc.shape)]);
         } else {
-          impl.lights.emplace_back(std::in_place_type<AreaLight>, desc, shapes[desc.mesh - meshes.size()]);
+          impl.lights.emplace_back(std::in_place_type<AreaLight>, desc, meshes[desc.mesh]);
         }
-        impl.light_of_mesh[desc.mesh] = int32_t(index);
+        impl.light_of_mesh[object] = int32_t(index);
         break;
+      }
       case EmitterType::kPoint:
         impl.lights.emplace_back(std::in_place_type<PointLight>, desc);
         break;
