@@ -1,6 +1,7 @@
 // The Mitsuba 3 assembler: Mitsuba's defaults and names, the same image as the same scene in
 // Nori's format, a closed form, and errors for what lanes does not read.
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <cmath>
 #include <cstring>
@@ -163,6 +164,77 @@ TEST(MitsubaScene, MeshShapesTakeMitsubasOptions) {
   EXPECT_FLOAT_EQ(s.meshes[0].v[0], 0.75f);
   EXPECT_FLOAT_EQ(s.meshes[2].v[0], 0.25f);
   EXPECT_FLOAT_EQ(s.meshes[3].v[0], 0.75f);
+}
+
+TEST(MitsubaScene, AnalyticShapesAndTheirEmitters) {
+  TempDir dir;
+  Scene s = LoadMitsuba(dir, std::string(kSensor) + R"(
+<shape type="sphere"><point name="center" value="1, 2, 3"/><float name="radius" value="0.5"/>
+  <emitter type="area"><rgb name="radiance" value="4"/></emitter></shape>
+<shape type="obj"><string name="filename" value="quad.obj"/></shape>
+<shape type="disk"><transform name="to_world"><scale value="2"/></transform><bsdf type="conductor"/></shape>
+<shape type="cylinder"><point name="p1" value="0, 0, 3"/><float name="radius" value="0.25"/></shape>)");
+  ASSERT_EQ(s.shapes.size(), 3u);
+  ASSERT_EQ(s.meshes.size(), 1u);
+  const BBox sphere = s.shapes[0].Bounds();
+  EXPECT_NEAR(sphere.min.x, 0.5f, 1e-5f);
+  EXPECT_NEAR(sphere.max.z, 3.5f, 1e-5f);
+  EXPECT_NEAR(s.shapes[1].SurfaceArea(), 4 * M_PI, 1e-4);
+  EXPECT_NEAR(s.shapes[2].SurfaceArea(), 2 * M_PI * 0.25 * 3, 1e-4);
+  // The BSDFs are per object, meshes first: the quad's default diffuse, then the shapes'.
+  ASSERT_EQ(s.bsdfs.size(), 4u);
+  EXPECT_EQ(s.bsdfs[0].type, BsdfType::kDiffuse);
+  EXPECT_EQ(s.bsdfs[2].type, BsdfType::kMirror);
+  ASSERT_EQ(s.emitters.size(), 1u);
+  EXPECT_EQ(s.emitters[0].shape, 0);
+  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + R"(<shape type="sphere">
+  <transform name="to_world"><scale x="2"/></transform></shape>)"); }, dir.File("m.xml") + ":3:", "sphere");
+}
+
+TEST(MitsubaScene, DiffuseSphereUnderAConstantSkyReflectsRhoTimesTheSky) {
+  // A convex surface sees only the sky: L = rho * L_sky after one bounce, exactly, at any depth.
+  TempDir dir;
+  Scene s = LoadMitsuba(dir, R"(<integrator type="path"/>
+<sensor type="perspective"><float name="fov" value="20"/>
+  <transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+  <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
+  <film type="hdrfilm"><integer name="width" value="16"/><integer name="height" value="16"/><rfilter type="box"/></film></sensor>
+<shape type="sphere"><bsdf type="diffuse"><float name="reflectance" value="0.5"/></bsdf></shape>
+<emitter type="constant"><float name="radiance" value="2"/></emitter>)");
+  s.BuildAccel();
+  const RenderResult r = Render(s, RenderOptions{});
+  // The centre 4x4 pixels lie well inside the sphere's disk (radius ~0.23 of the frame's
+  // half-width), the corners well outside it.
+  double sphere = 0;
+  for (int y = 6; y < 10; ++y)
+    for (int x = 6; x < 10; ++x) sphere += r.rgb[(y * 16 + x) * 3 + 1];
+  sphere /= 16;
+  EXPECT_NEAR(sphere, 1.0, 0.03);  // 16 pixels x 64 cosine-weighted samples, rho*L = 1
+  EXPECT_FLOAT_EQ(r.rgb[1], 2.0f);  // the sky itself
+}
+
+TEST(MitsubaScene, TheBundledMitsubaCornellBoxRenders) {
+  const std::string path = std::string(LANES_SOURCE_DIR) + "/scenes/mitsuba-cornell/cornell.xml";
+  Scene s = LoadScene(path, {{"spp", "4"}, {"res", "24"}});
+  EXPECT_EQ(s.meshes.size(), 6u);
+  EXPECT_EQ(s.shapes.size(), 3u);
+  EXPECT_EQ(s.camera.width(), 24);
+  EXPECT_EQ(s.sampler.sample_count, 4);
+  s.BuildAccel();
+  RenderResult images[2];
+  for (int threads : {1, 2}) {
+    tbb::task_arena arena(threads);
+    arena.execute([&] { images[threads - 1] = Render(s, RenderOptions{}); });
+  }
+  ASSERT_EQ(images[0].rgb.size(), images[1].rgb.size());
+  EXPECT_EQ(std::memcmp(images[0].rgb.data(), images[1].rgb.data(), images[0].rgb.size() * sizeof(float)), 0);
+  double sum = 0;
+  for (float v : images[0].rgb) {
+    ASSERT_TRUE(std::isfinite(v));
+    ASSERT_GE(v, 0.0f);
+    sum += v;
+  }
+  EXPECT_GT(sum, 0.0);
 }
 
 TEST(MitsubaScene, PrimitiveMeshesFaceOutwards) {

@@ -255,9 +255,12 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
 
   if (!args.quiet) {
     std::printf("scene    %s\n", args.scene.c_str());
-    std::printf("load     %9.1f ms  %zu mesh%s, %s triangles (%s degenerate dropped)\n", load_ms,
+    const std::string shapes = scene.shapes.empty() ? std::string()
+                               : ", " + std::to_string(scene.shapes.size()) + " analytic shape" +
+                                     (scene.shapes.size() == 1 ? "" : "s");
+    std::printf("load     %9.1f ms  %zu mesh%s, %s triangles (%s degenerate dropped)%s\n", load_ms,
                 scene.meshes.size(), scene.meshes.size() == 1 ? "" : "es",
-                GroupDigits(scene.TriangleCount()).c_str(), GroupDigits(dropped).c_str());
+                GroupDigits(scene.TriangleCount()).c_str(), GroupDigits(dropped).c_str(), shapes.c_str());
     std::printf("build    %9.1f ms  %s\n", bvh.build_ms, FormatBvhStats(bvh).c_str());
     std::printf("render   %9.1f ms  %dx%d, %d spp (%s), %s, %s filter, %d threads, SIMD %s (%d float lanes)\n",
                 result.render_ms, result.width, result.height, result.spp,

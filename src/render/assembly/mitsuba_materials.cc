@@ -100,8 +100,15 @@ Bsdf MitsubaBsdf(const SceneNode& node) {
       throw Error(p.Has("distribution") ? p.LocationOf("distribution") : node.location,
                   "roughconductor distribution '" + distribution + "' is not supported yet (only ggx)");
     if (p.Has("material")) throw Error(p.LocationOf("material"), "named conductor materials are not supported yet");
+    const bool given = p.Has("eta") || p.Has("k");
     SceneNode view = NoriView(node, "roughconductor", {{"alpha", "alpha"}, {"eta", "eta"}, {"k", "k"}});
     b = LoadBsdf(view);
+    if (!given) {
+      // Mitsuba's default material "none": a conductor reflecting everything, which the exact
+      // Fresnel term gives for eta = 0, k = 1 (F = 1 at every angle).
+      b.eta = Vec3(0.0f);
+      b.k = Vec3(1.0f);
+    }
   } else if (node.type == "dielectric") {
     CheckChildren(node, {});
     b.type = BsdfType::kDielectric;

@@ -39,7 +39,7 @@ MeshSoA LoadShapeMesh(const SceneNode& node, const Transform& to_world) {
     return mesh;
   }
   if (node.type != "obj" && node.type != "ply" && node.type != "serialized")
-    UnknownType(node, "obj, ply, serialized, rectangle or cube");
+    UnknownType(node, "obj, ply, serialized, rectangle, cube, sphere, disk or cylinder");
   // The reader has resolved the file name against the scene's directory and <path>s.
   const std::string file = p.GetString("filename");
   const int shape_index = node.type == "serialized" ? p.GetInteger("shape_index", 0) : 0;
@@ -69,12 +69,32 @@ void LoadMitsubaShape(const SceneNode& node, Scene* scene) {
       emitter = MitsubaAreaEmitter(*child);
     }
   }
+  const bool analytic = node.type == "sphere" || node.type == "disk" || node.type == "cylinder";
+  if (analytic) {
+    const bool flip = p.GetBoolean("flip_normals", false);
+    AnalyticShape shape;
+    if (node.type == "sphere") {
+      shape = AnalyticShape::Sphere(p.GetPoint("center", Vec3(0.0f)), p.GetFloat("radius", 1.0f), to_world, flip,
+                                    node.location);
+    } else if (node.type == "disk") {
+      shape = AnalyticShape::Disk(to_world, flip, node.location);
+    } else {
+      shape = AnalyticShape::Cylinder(p.GetPoint("p0", Vec3(0.0f)), p.GetPoint("p1", Vec3(0, 0, 1)),
+                                      p.GetFloat("radius", 1.0f), to_world, flip, node.location);
+    }
+    RejectUnread(node);
+    const uint32_t k = AddAnalyticShape(scene, shape, std::move(bsdf));
+    if (emitter) {
+      emitter->shape = int32_t(k);
+      scene->emitters.push_back(std::move(*emitter));
+    }
+    return;
+  }
   MeshSoA mesh = LoadShapeMesh(node, to_world);
   RejectUnread(node);
-  scene->meshes.push_back(std::move(mesh));
-  scene->bsdfs.push_back(std::move(bsdf));
+  const uint32_t m = AddMesh(scene, std::move(mesh), std::move(bsdf));
   if (emitter) {
-    emitter->mesh = uint32_t(scene->meshes.size() - 1);
+    emitter->mesh = m;
     scene->emitters.push_back(std::move(*emitter));
   }
 }
