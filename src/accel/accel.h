@@ -10,6 +10,8 @@
 #include <vector>
 
 #include "accel/trace_options.h"
+#include "core/bbox.h"
+#include "core/transform.h"
 #include "core/ray_batch.h"
 #include "geometry/analytic_shape.h"
 #include "geometry/mesh_soa.h"
@@ -50,6 +52,15 @@ struct WalkCounts {
 
 class AccelImpl;
 
+/// One placement of an instanced group (Mitsuba's instance of a shapegroup): the group's
+/// index in the groups SetInstances() takes, its to_world (affine and invertible), and the
+/// global id its group's primitive 0 gets (the group's prim p hits as prim_base + p).
+struct AccelInstance {
+  uint32_t group = 0;
+  Transform to_world;
+  uint32_t prim_base = 0;
+};
+
 /// How rays are traced. kAuto picks what measures fastest for the query.
 enum class TraceKernel { kAuto, kSingle, kPacket4, kPacket8, kPacket16, kHybrid };
 
@@ -68,8 +79,9 @@ const char* TraceKernelName(TraceKernel kernel);
 
 /// A BVH over triangles and analytic shapes. Global primitive index of a triangle = the
 /// mesh's triangle offset (meshes in the order given) + the triangle's index within its mesh;
-/// of shape k = the triangle count + k. A closest hit on a shape stores in (u, v) the hit
-/// parameters AnalyticShape::SurfaceAt takes.
+/// of shape k = the triangle count + k; of an instanced group's prim p = its instance's
+/// AccelInstance::prim_base + p (SetInstances). A closest hit on a shape stores in (u, v) the
+/// hit parameters AnalyticShape::SurfaceAt takes.
 class Accel {
  public:
   /// Builds in parallel in the current oneTBB arena; the tree does not depend on the thread count.
@@ -96,6 +108,16 @@ class Accel {
                 const TraceOptions& options = {}) const;
 
   const BvhStats& stats() const;
+
+  /// Adds a top level of instances (a two-level BVH): every query then also traces, after
+  /// this tree, each ray against the instances whose world box it enters, transformed into
+  /// the group's space (origin by the inverse to_world, direction by its linear part, not
+  /// renormalised, so t is the same distance in both spaces), and keeps the closer hit.
+  /// groups[g] is traced for every instance of g (one copy of its geometry), group_bounds[g]
+  /// is its object-space box; the groups must have no instances themselves. Replaces
+  /// earlier instances.
+  void SetInstances(std::vector<Accel> groups, std::span<const BBox> group_bounds,
+                    std::vector<AccelInstance> instances);
 
   /// What the single-ray kernel's walks visit for these rays (closest hit, or any hit),
   /// counted through the kernel's statistics hooks. Wide trees only: throws Error for the

@@ -3,7 +3,10 @@
 // (trace_kernel.cc). Private to src/accel.
 
 #include "accel/accel.h"
+#include <memory>
+
 #include "accel/bvh2.h"
+#include "accel/instance_trace.h"
 #include "accel/leaf_triangles.h"
 #include "accel/wide_bvh.h"
 
@@ -17,6 +20,7 @@ class AccelImpl {
   LeafTriangles tris;
   WideBvh wide;  // width 0 for the binary path
   BvhStats stats;
+  std::unique_ptr<InstanceLevel> instances;  ///< the top level, if SetInstances() added one
 };
 
 }  // namespace lanes

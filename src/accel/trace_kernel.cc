@@ -84,16 +84,17 @@ void Accel::Intersect(const RayBatch& rays, HitBatch* hits, TraceKernel kernel,
     TraceClosest(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, options),
                  options.hybrid_switch_threshold,
                  {hits->t.data(), hits->u.data(), hits->v.data(), hits->prim.data()});
-    return;
+  } else {
+    // The binary tree has only the scalar walk, whatever the kernel.
+    for (size_t i = 0; i < n; ++i) {
+      const TriangleHit h = IntersectClosest(impl.bvh.nodes, impl.tris, rays.Get(i));
+      hits->t[i] = h.t;
+      hits->u[i] = h.u;
+      hits->v[i] = h.v;
+      hits->prim[i] = h.prim;
+    }
   }
-  // The binary tree has only the scalar walk, whatever the kernel.
-  for (size_t i = 0; i < n; ++i) {
-    const TriangleHit h = IntersectClosest(impl.bvh.nodes, impl.tris, rays.Get(i));
-    hits->t[i] = h.t;
-    hits->u[i] = h.u;
-    hits->v[i] = h.v;
-    hits->prim[i] = h.prim;
-  }
+  if (impl.instances) impl.instances->Intersect(rays, hits, kernel, options);
 }
 
 void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, TraceKernel kernel,
@@ -103,11 +104,12 @@ void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, Trace
   if (impl.wide.width != 0) {
     TraceAny(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, options),
              options.hybrid_switch_threshold, occluded->data());
-    return;
+  } else {
+    for (size_t i = 0; i < rays.size(); ++i) {
+      (*occluded)[i] = IntersectAny(impl.bvh.nodes, impl.tris, rays.Get(i)) ? 1 : 0;
+    }
   }
-  for (size_t i = 0; i < rays.size(); ++i) {
-    (*occluded)[i] = IntersectAny(impl.bvh.nodes, impl.tris, rays.Get(i)) ? 1 : 0;
-  }
+  if (impl.instances) impl.instances->Occluded(rays, occluded, kernel, options);
 }
 
 WalkCounts Accel::CountWalks(const RayBatch& rays, bool any_hit) const {

@@ -154,4 +154,14 @@ bool LookAtMatrix(Vec3 origin, Vec3 target, Vec3 up, Matrix4* out) {
   return true;
 }
 
+BBox TransformBox(const BBox& local, const Transform& t) {
+  BBox world;
+  if (local.Empty()) return world;
+  for (int c = 0; c < 8; ++c) {
+    world.Extend(t.ApplyPoint(Vec3((c & 1) ? local.max.x : local.min.x, (c & 2) ? local.max.y : local.min.y,
+                                   (c & 4) ? local.max.z : local.min.z)));
+  }
+  return world;
+}
+
 }  // namespace lanes

@@ -4,6 +4,7 @@
 
 #include <array>
 
+#include "core/bbox.h"
 #include "core/vec.h"
 
 namespace lanes {
@@ -41,6 +42,9 @@ class Transform {
   Matrix4 m_;
   Matrix4 inv_;
 };
+
+/// The box of `local` seen through `t`: its eight corners' box; empty stays empty.
+BBox TransformBox(const BBox& local, const Transform& t);
 
 Matrix4 TranslateMatrix(Vec3 t);
 Matrix4 ScaleMatrix(Vec3 s);

@@ -4,6 +4,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "render/assembly/scene.h"
@@ -28,8 +29,22 @@ Bsdf MitsubaBsdf(const SceneNode& node);
 EmitterDesc MitsubaEmitter(const SceneNode& node);
 /// An area <emitter> inside a shape.
 EmitterDesc MitsubaAreaEmitter(const SceneNode& node);
-/// Adds the <shape> (meshes, analytic shapes) with its BSDF and area emitter to the scene.
+/// What one <shape> other than shapegroup and instance makes: a mesh or an analytic shape
+/// (exactly one is set), its BSDF and its area emitter.
+struct MitsubaShapeParts {
+  std::optional<MeshSoA> mesh;
+  std::optional<AnalyticShape> shape;
+  Bsdf bsdf;
+  std::optional<EmitterDesc> emitter;
+};
+/// Reads a <shape> (meshes, analytic shapes) with its BSDF and area emitter.
+MitsubaShapeParts ReadMitsubaShape(const SceneNode& node);
+/// Adds the <shape> (meshes, analytic shapes) with its BSDF and area emitter to the scene;
+/// shapegroup and instance go to LoadMitsubaInstancing.
 void LoadMitsubaShape(const SceneNode& node, Scene* scene);
+/// A shapegroup (declares a group, built once per id, renders nothing itself) or an
+/// instance (places the group its <ref> names through its to_world).
+void LoadMitsubaInstancing(const SceneNode& node, Scene* scene);
 /// Sets the scene's camera, filter and sample count from the <sensor> (and its film,
 /// rfilter and sampler).
 void LoadMitsubaSensor(const SceneNode& node, Scene* scene);

@@ -1,7 +1,5 @@
 // Mitsuba's <shape> plugins: meshes from files, its built-in flat shapes, and the BSDF and
 // area emitter a shape carries.
-#include <optional>
-
 #include "core/error.h"
 #include "geometry/mesh_file.h"
 #include "geometry/primitive_meshes.h"
@@ -39,7 +37,7 @@ MeshSoA LoadShapeMesh(const SceneNode& node, const Transform& to_world) {
     return mesh;
   }
   if (node.type != "obj" && node.type != "ply" && node.type != "serialized")
-    UnknownType(node, "obj, ply, serialized, rectangle, cube, sphere, disk or cylinder");
+    UnknownType(node, "obj, ply, serialized, rectangle, cube, sphere, disk, cylinder, shapegroup or instance");
   // The reader has resolved the file name against the scene's directory and <path>s.
   const std::string file = p.GetString("filename");
   const int shape_index = node.type == "serialized" ? p.GetInteger("shape_index", 0) : 0;
@@ -55,47 +53,56 @@ MeshSoA LoadShapeMesh(const SceneNode& node, const Transform& to_world) {
 
 }  // namespace
 
-void LoadMitsubaShape(const SceneNode& node, Scene* scene) {
+MitsubaShapeParts ReadMitsubaShape(const SceneNode& node) {
   CheckChildren(node, {{"bsdf", 1}, {"emitter", 1}});
   const PropertyList& p = node.properties;
   const Transform to_world = CheckedTransform(p, "to_world");
-  Bsdf bsdf;  // Mitsuba's default: diffuse, reflectance 0.5 (as Nori's)
-  std::optional<EmitterDesc> emitter;
+  MitsubaShapeParts parts;  // bsdf: Mitsuba's default, diffuse with reflectance 0.5 (as Nori's)
   for (const auto& child : node.children) {
     if (child->tag == "bsdf") {
-      bsdf = MitsubaBsdf(*child);
+      parts.bsdf = MitsubaBsdf(*child);
     } else {
       if (child->type != "area") UnknownType(*child, "area (the only emitter a shape can have)");
-      emitter = MitsubaAreaEmitter(*child);
+      parts.emitter = MitsubaAreaEmitter(*child);
     }
   }
   const bool analytic = node.type == "sphere" || node.type == "disk" || node.type == "cylinder";
   if (analytic) {
     const bool flip = p.GetBoolean("flip_normals", false);
-    AnalyticShape shape;
     if (node.type == "sphere") {
-      shape = AnalyticShape::Sphere(p.GetPoint("center", Vec3(0.0f)), p.GetFloat("radius", 1.0f), to_world, flip,
-                                    node.location);
+      parts.shape = AnalyticShape::Sphere(p.GetPoint("center", Vec3(0.0f)), p.GetFloat("radius", 1.0f), to_world,
+                                          flip, node.location);
     } else if (node.type == "disk") {
-      shape = AnalyticShape::Disk(to_world, flip, node.location);
+      parts.shape = AnalyticShape::Disk(to_world, flip, node.location);
     } else {
-      shape = AnalyticShape::Cylinder(p.GetPoint("p0", Vec3(0.0f)), p.GetPoint("p1", Vec3(0, 0, 1)),
-                                      p.GetFloat("radius", 1.0f), to_world, flip, node.location);
+      parts.shape = AnalyticShape::Cylinder(p.GetPoint("p0", Vec3(0.0f)), p.GetPoint("p1", Vec3(0, 0, 1)),
+                                            p.GetFloat("radius", 1.0f), to_world, flip, node.location);
     }
-    RejectUnread(node);
-    const uint32_t k = AddAnalyticShape(scene, shape, std::move(bsdf));
-    if (emitter) {
-      emitter->shape = int32_t(k);
-      scene->emitters.push_back(std::move(*emitter));
+  } else {
+    parts.mesh = LoadShapeMesh(node, to_world);
+  }
+  RejectUnread(node);
+  return parts;
+}
+
+void LoadMitsubaShape(const SceneNode& node, Scene* scene) {
+  if (node.type == "shapegroup" || node.type == "instance") {
+    LoadMitsubaInstancing(node, scene);
+    return;
+  }
+  MitsubaShapeParts parts = ReadMitsubaShape(node);
+  if (parts.shape) {
+    const uint32_t k = AddAnalyticShape(scene, std::move(*parts.shape), std::move(parts.bsdf));
+    if (parts.emitter) {
+      parts.emitter->shape = int32_t(k);
+      scene->emitters.push_back(std::move(*parts.emitter));
     }
     return;
   }
-  MeshSoA mesh = LoadShapeMesh(node, to_world);
-  RejectUnread(node);
-  const uint32_t m = AddMesh(scene, std::move(mesh), std::move(bsdf));
-  if (emitter) {
-    emitter->mesh = m;
-    scene->emitters.push_back(std::move(*emitter));
+  const uint32_t m = AddMesh(scene, std::move(*parts.mesh), std::move(parts.bsdf));
+  if (parts.emitter) {
+    parts.emitter->mesh = m;
+    scene->emitters.push_back(std::move(*parts.emitter));
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include "accel/leaf_triangles.h"
 #include "core/error.h"
+#include "render/assembly/instancing.h"
 #include "render/integrators/integrator.h"
 
 namespace lanes {
@@ -15,6 +16,11 @@ Scene::Scene(Scene&&) noexcept = default;
 Scene& Scene::operator=(Scene&&) noexcept = default;
 
 void Scene::BuildAccel(const RankGroup& ranks) {
+  // Groups: their trees, and the instances' prim ids (after every shape's). Drops the group
+  // BSDFs an earlier call appended, so that the check below sees the plain objects' alone.
+  std::vector<Accel> group_accels;
+  std::vector<BBox> group_bounds;
+  BuildGroups(this, &group_accels, &group_bounds);
   std::vector<const MeshSoA*> list;
   BBox bounds;
   for (const MeshSoA& m : meshes) {
@@ -31,8 +37,16 @@ void Scene::BuildAccel(const RankGroup& ranks) {
   }
   // The triangles' global ids, from the meshes as they are now.
   triangle_offsets = MeshTriangleOffsets(list);
+  NumberInstances(this);
+  for (const Instance& instance : instances) bounds.Extend(TransformBox(group_bounds[instance.group], instance.to_world));
   scale_ = bounds.Empty() ? 1.0f : std::max(Length(bounds.Extent()), 1e-30f);
   accel.emplace(Accel::Build(list, shapes));
+  if (!instances.empty()) {
+    std::vector<AccelInstance> placed;
+    for (size_t i = 0; i < instances.size(); ++i)
+      placed.push_back({instances[i].group, instances[i].to_world, instance_prims[i]});
+    accel->SetInstances(std::move(group_accels), group_bounds, std::move(placed));
+  }
   lights = LightSet::Build(emitters, meshes, bounds, shapes);
   if (integrator) integrator->Preprocess(*this, ranks);
 }
@@ -68,9 +82,11 @@ Vec3 InterpolatedNormal(const MeshSoA& m, uint32_t a, uint32_t b, uint32_t c, fl
 
 }  // namespace
 
-SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
-  if (prim >= TriangleCount()) {
-    const uint32_t k = prim - uint32_t(TriangleCount());
+SurfacePoint ObjectSurface(std::span<const MeshSoA> meshes, const std::vector<uint32_t>& triangle_offsets,
+                           std::span<const AnalyticShape> shapes, uint32_t prim, float u, float v) {
+  const uint32_t triangles = triangle_offsets.empty() ? 0 : triangle_offsets.back();
+  if (prim >= triangles) {
+    const uint32_t k = prim - triangles;
     const ShapeSurface surface = shapes[k].SurfaceAt(u, v);
     SurfacePoint s;
     s.p = surface.p;
@@ -96,14 +112,26 @@ SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
   return s;
 }
 
-Vec3 Scene::ShadingNormal(uint32_t prim, float u, float v) const {
-  if (prim >= TriangleCount()) return shapes[prim - uint32_t(TriangleCount())].SurfaceAt(u, v).n;
+Vec3 ObjectShadingNormal(std::span<const MeshSoA> meshes, const std::vector<uint32_t>& triangle_offsets,
+                         std::span<const AnalyticShape> shapes, uint32_t prim, float u, float v) {
+  const uint32_t triangles = triangle_offsets.empty() ? 0 : triangle_offsets.back();
+  if (prim >= triangles) return shapes[prim - triangles].SurfaceAt(u, v).n;
   const MeshTriangle found = FindTriangle(triangle_offsets, prim);
   const MeshSoA& m = meshes[found.mesh];
   const uint32_t t = found.triangle;
   const uint32_t a = m.i0[t], b = m.i1[t], c = m.i2[t];
   return InterpolatedNormal(m, a, b, c, u, v,
                             [&] { return GeometricNormal(m.Position(a), m.Position(b), m.Position(c)); });
+}
+
+SurfacePoint Scene::Surface(uint32_t prim, float u, float v) const {
+  if (prim >= TriangleCount() + shapes.size()) return InstancedSurface(*this, prim, u, v);
+  return ObjectSurface(meshes, triangle_offsets, shapes, prim, u, v);
+}
+
+Vec3 Scene::ShadingNormal(uint32_t prim, float u, float v) const {
+  if (prim >= TriangleCount() + shapes.size()) return InstancedShadingNormal(*this, prim, u, v);
+  return ObjectShadingNormal(meshes, triangle_offsets, shapes, prim, u, v);
 }
 
 uint32_t AddMesh(Scene* scene, MeshSoA mesh, Bsdf bsdf) {

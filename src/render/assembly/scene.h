@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "accel/accel.h"
+#include "core/transform.h"
 #include "core/rank_group.h"
 #include "geometry/analytic_shape.h"
 #include "geometry/mesh_soa.h"
@@ -28,14 +29,40 @@ struct SurfacePoint {
   Vec3 ng;          ///< unit geometric normal, cross(p1 − p0, p2 − p0) (winding decides its side)
   Vec3 ns;          ///< unit shading normal: interpolated vertex normals, else ng
   Vec2 uv;          ///< interpolated texture coordinates (0 when the mesh has none)
-  /// The object hit, which indexes Scene::bsdfs: a mesh (0 .. meshes.size() − 1), or analytic
-  /// shape k as meshes.size() + k. (Named for the meshes it first indexed alone.)
+  /// The object hit, which indexes Scene::bsdfs: a mesh (0 .. meshes.size() − 1), analytic
+  /// shape k as meshes.size() + k, or object j of instanced group g as
+  /// groups[g].first_object + j, the same for every instance of g. (Named for the meshes it
+  /// first indexed alone.)
   uint32_t mesh = 0;
+};
+
+/// A group of objects placed only through instances (Mitsuba 3's shapegroup): meshes and
+/// analytic shapes in the group's own space, each with its BSDF, and one tree over them,
+/// kept once however many instances place it. Group primitive ids: its triangles
+/// (triangle_offsets), then shape k at TriangleCount() + k; group objects: meshes, then shapes.
+struct InstanceGroup {
+  std::string id;  ///< the scene file's name for it, for messages
+  std::vector<MeshSoA> meshes;
+  std::vector<AnalyticShape> shapes;
+  std::vector<Bsdf> bsdfs;                 ///< the meshes', then the shapes' (AddGroupMesh, AddGroupShape)
+  std::vector<uint32_t> triangle_offsets;  ///< first group prim of each mesh, plus the total (BuildAccel)
+  uint32_t first_object = 0;  ///< Scene::bsdfs index of the group's object 0 (BuildAccel)
+
+  uint64_t TriangleCount() const { return triangle_offsets.empty() ? 0 : triangle_offsets.back(); }
+  uint64_t PrimCount() const { return TriangleCount() + shapes.size(); }
+};
+
+/// One placement of a group (Mitsuba 3's instance): the group's geometry seen through
+/// to_world, which must be affine and invertible.
+struct Instance {
+  uint32_t group = 0;  ///< index into Scene::groups
+  Transform to_world;
 };
 
 /// Everything a render needs. Meshes are in world space; analytic shapes carry their own
 /// to_world. Primitive ids (HitBatch::prim): the meshes' triangles first (triangle_offsets),
-/// then shape k at TriangleCount() + k.
+/// then shape k at TriangleCount() + k, then instance i's group prim p at
+/// instance_prims[i] + p.
 struct Scene {
   std::string path;  ///< the scene file
   /// A hash of the content of every file the load read (the scene XML, meshes, images),
@@ -57,8 +84,13 @@ struct Scene {
   std::vector<MeshSoA> meshes;
   std::vector<AnalyticShape> shapes;       ///< exact spheres, disks and cylinders
   /// One per object: the meshes', then the shapes' (SurfacePoint::mesh). AddMesh() and
-  /// AddAnalyticShape() keep that order whatever order they are called in.
+  /// AddAnalyticShape() keep that order whatever order they are called in. BuildAccel()
+  /// appends the groups' after them (InstanceGroup::first_object).
   std::vector<Bsdf> bsdfs;
+  std::vector<InstanceGroup> groups;       ///< instanced groups (AddInstanceGroup)
+  std::vector<Instance> instances;         ///< their placements (AddInstance)
+  /// First global prim of each instance, plus the total (BuildAccel).
+  std::vector<uint32_t> instance_prims;
   std::vector<EmitterDesc> emitters;       ///< as read; BuildAccel() prepares `lights` from them
   LightSet lights;
   std::vector<uint32_t> triangle_offsets;  ///< first global prim of each mesh, plus the total
