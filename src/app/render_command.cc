@@ -255,9 +255,12 @@ int RenderSteps(RenderTeam& team, const RenderArgs& args) {
 
   if (!args.quiet) {
     std::printf("scene    %s\n", args.scene.c_str());
-    const std::string shapes = scene.shapes.empty() ? std::string()
-                               : ", " + std::to_string(scene.shapes.size()) + " analytic shape" +
-                                     (scene.shapes.size() == 1 ? "" : "s");
+    std::string shapes = scene.shapes.empty() ? std::string()
+                         : ", " + std::to_string(scene.shapes.size()) + " analytic shape" +
+                               (scene.shapes.size() == 1 ? "" : "s");
+    if (!scene.instances.empty())
+      shapes += ", " + std::to_string(scene.instances.size()) + " instance" + (scene.instances.size() == 1 ? "" : "s") +
+                " of " + std::to_string(scene.groups.size()) + " group" + (scene.groups.size() == 1 ? "" : "s");
     std::printf("load     %9.1f ms  %zu mesh%s, %s triangles (%s degenerate dropped)%s\n", load_ms,
                 scene.meshes.size(), scene.meshes.size() == 1 ? "" : "es",
                 GroupDigits(scene.TriangleCount()).c_str(), GroupDigits(dropped).c_str(), shapes.c_str());
