@@ -77,14 +77,15 @@ build-asan: configure-asan
 test-asan: build-asan
 	cd $(ASAN_DIR) && $(SANITIZER_ENV) ctest --output-on-failure -j $(JOBS) $(ASAN_CTEST_ARGS)
 
-# Each target runs from a scratch corpus seeded with fuzz/corpus and fuzz/regressions, so the
-# checked-in seeds stay small; crashes land in $(ASAN_DIR)/fuzz-artifacts/ and fail the run.
+# Each target runs from a scratch corpus seeded with fuzz/corpus and fuzz/regressions (when the
+# target has any), so the checked-in seeds stay small; crashes land in $(ASAN_DIR)/fuzz-artifacts/ and fail the run.
 fuzz: build-asan
 	@set -e; for t in $(FUZZ_TARGETS); do \
 	  work=$(ASAN_DIR)/fuzz-corpus/$$t; art=$(ASAN_DIR)/fuzz-artifacts/$$t/; mkdir -p $$work $$art; \
 	  dict=; if [ -f fuzz/$$t.dict ]; then dict=-dict=fuzz/$$t.dict; fi; \
+	  regs=; if [ -d fuzz/regressions/$$t ]; then regs=fuzz/regressions/$$t; fi; \
 	  echo "fuzz: $$t for $(FUZZ_SECONDS) s"; \
-	  $(SANITIZER_ENV) ./$(ASAN_DIR)/lanes_fuzz_$$t $$work fuzz/corpus/$$t fuzz/regressions/$$t $$dict \
+	  $(SANITIZER_ENV) ./$(ASAN_DIR)/lanes_fuzz_$$t $$work fuzz/corpus/$$t $$regs $$dict \
 	    -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -timeout=10 -rss_limit_mb=4096 -max_len=65536 \
 	    -artifact_prefix=$$art -print_final_stats=1 2> $(ASAN_DIR)/fuzz-$$t.log \
 	    || { tail -n 60 $(ASAN_DIR)/fuzz-$$t.log; echo "fuzz: $$t failed; reproducer in $$art"; exit 1; }; \

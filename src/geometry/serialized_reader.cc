@@ -125,7 +125,7 @@ std::string_view ShapeBytes(std::string_view data, uint16_t version, uint32_t in
   };
   if (table_ok) {
     for (uint64_t i = 0; i < count && table_ok; ++i)
-      table_ok = offset(i) + 4 <= table_start && (i == 0 ? offset(0) == 0 : offset(i) > offset(i - 1));
+      table_ok = SaturatingAdd(offset(i), 4) <= table_start && (i == 0 ? offset(0) == 0 : offset(i) > offset(i - 1));
   }
   if (!table_ok) {
     // Mitsuba reads the first shape without consulting the table; a file without one (or
