@@ -15,6 +15,13 @@ Matrix4 Matrix4::operator*(const Matrix4& o) const {
   return r;
 }
 
+double Matrix4::LinearDeterminant() const {
+  const Matrix4& m = *this;
+  return m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
+                     m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
+                     m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
+}
+
 Matrix4 Matrix4::Transposed() const {
   Matrix4 r;
   for (int i = 0; i < 4; ++i)

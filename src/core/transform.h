@@ -18,6 +18,8 @@ struct Matrix4 {
   double& operator()(int r, int c) { return m[r * 4 + c]; }
   Matrix4 operator*(const Matrix4& o) const;
   Matrix4 Transposed() const;
+  /// Determinant of the upper-left 3x3 (linear) part: negative when the map mirrors.
+  double LinearDeterminant() const;
   /// The inverse; returns false (and leaves *out alone) when the matrix is singular.
   bool Inverse(Matrix4* out) const;
 };

@@ -5,11 +5,6 @@
 namespace lanes {
 namespace {
 
-double Determinant3(const Matrix4& m) {
-  return m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
-         m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
-}
-
 // Appends the quad with corners c[0..3] (counter-clockwise seen from its front) and their uvs.
 void AddQuad(MeshSoA* mesh, const Transform& to_world, const Vec3 (&c)[4], bool mirrored) {
   static constexpr float kUv[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
@@ -39,14 +34,14 @@ MeshSoA RectangleMesh(const Transform& to_world) {
   MeshSoA mesh;
   mesh.name = "rectangle";
   const Vec3 corners[4] = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
-  AddQuad(&mesh, to_world, corners, Determinant3(to_world.matrix()) < 0);
+  AddQuad(&mesh, to_world, corners, to_world.matrix().LinearDeterminant() < 0);
   return mesh;
 }
 
 MeshSoA CubeMesh(const Transform& to_world) {
   MeshSoA mesh;
   mesh.name = "cube";
-  const bool mirrored = Determinant3(to_world.matrix()) < 0;
+  const bool mirrored = to_world.matrix().LinearDeterminant() < 0;
   // Each face as (normal axis, sign): corners counter-clockwise seen from outside.
   for (int axis = 0; axis < 3; ++axis) {
     for (float sign : {-1.0f, 1.0f}) {

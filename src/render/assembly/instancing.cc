@@ -37,22 +37,12 @@ bool ShadingNormalIsGeometric(const InstanceGroup& g, uint32_t prim) {
   return !g.meshes[mesh].HasNormals();
 }
 
-/// Whether the linear part of to_world mirrors (negative determinant).
-bool Mirrors(const Transform& to_world) {
-  const Matrix4& m = to_world.matrix();
-  const double det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
-                     m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
-                     m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
-  return det < 0;
-}
-
 }  // namespace
 
 uint32_t AddGroupMesh(InstanceGroup* group, MeshSoA mesh, Bsdf bsdf) {
-  const uint32_t index = uint32_t(group->meshes.size());
-  group->bsdfs.insert(group->bsdfs.begin() + std::min<size_t>(index, group->bsdfs.size()), std::move(bsdf));
+  InsertMeshBsdf(group->meshes.size(), std::move(bsdf), &group->bsdfs);
   group->meshes.push_back(std::move(mesh));
-  return index;
+  return uint32_t(group->meshes.size() - 1);
 }
 
 uint32_t AddGroupShape(InstanceGroup* group, AnalyticShape shape, Bsdf bsdf) {
@@ -75,7 +65,7 @@ void AddInstance(Scene* scene, uint32_t group, const Transform& to_world) {
   Transform check;
   if (!Transform::FromMatrix(to_world.inverse_matrix(), &check))
     throw Error("an instance's to_world is not invertible");
-  scene->instances.push_back({group, to_world});
+  scene->instances.push_back({group, to_world, m.LinearDeterminant() < 0});
 }
 
 void BuildGroups(Scene* scene, std::vector<Accel>* group_accels, std::vector<BBox>* group_bounds) {
@@ -131,7 +121,7 @@ SurfacePoint InstancedSurface(const Scene& scene, uint32_t prim, float u, float 
   // ng. Vertex normals, the sphere's and the disk's go through the inverse transpose alone.
   s.ng = Normalize(to_world.ApplyNormal(s.ng));
   s.ns = Normalize(to_world.ApplyNormal(s.ns));
-  if (Mirrors(to_world)) {
+  if (found.instance->mirrors) {
     if (found.prim < g.TriangleCount() || ShadingNormalIsGeometric(g, found.prim)) s.ng = -s.ng;
     if (ShadingNormalIsGeometric(g, found.prim)) s.ns = -s.ns;
   }
@@ -145,7 +135,7 @@ Vec3 InstancedShadingNormal(const Scene& scene, uint32_t prim, float u, float v)
   const Transform& to_world = found.instance->to_world;
   const Vec3 ns =
       Normalize(to_world.ApplyNormal(ObjectShadingNormal(g.meshes, g.triangle_offsets, g.shapes, found.prim, u, v)));
-  return Mirrors(to_world) && ShadingNormalIsGeometric(g, found.prim) ? -ns : ns;
+  return found.instance->mirrors && ShadingNormalIsGeometric(g, found.prim) ? -ns : ns;
 }
 
 }  // namespace lanes

@@ -134,12 +134,14 @@ Vec3 Scene::ShadingNormal(uint32_t prim, float u, float v) const {
   return ObjectShadingNormal(meshes, triangle_offsets, shapes, prim, u, v);
 }
 
+void InsertMeshBsdf(size_t mesh_index, Bsdf bsdf, std::vector<Bsdf>* bsdfs) {
+  bsdfs->insert(bsdfs->begin() + std::min(mesh_index, bsdfs->size()), std::move(bsdf));
+}
+
 uint32_t AddMesh(Scene* scene, MeshSoA mesh, Bsdf bsdf) {
-  const uint32_t index = uint32_t(scene->meshes.size());
-  // Before the shapes' BSDFs, which follow every mesh's.
-  scene->bsdfs.insert(scene->bsdfs.begin() + std::min<size_t>(index, scene->bsdfs.size()), std::move(bsdf));
+  InsertMeshBsdf(scene->meshes.size(), std::move(bsdf), &scene->bsdfs);
   scene->meshes.push_back(std::move(mesh));
-  return index;
+  return uint32_t(scene->meshes.size() - 1);
 }
 
 uint32_t AddAnalyticShape(Scene* scene, AnalyticShape shape, Bsdf bsdf) {

@@ -57,6 +57,7 @@ struct InstanceGroup {
 struct Instance {
   uint32_t group = 0;  ///< index into Scene::groups
   Transform to_world;
+  bool mirrors = false;  ///< to_world's linear part has a negative determinant (AddInstance sets it)
 };
 
 /// Everything a render needs. Meshes are in world space; analytic shapes carry their own
@@ -120,6 +121,9 @@ struct Scene {
 
 /// Appends `mesh` with its BSDF; returns its mesh (and object) index.
 uint32_t AddMesh(Scene* scene, MeshSoA mesh, Bsdf bsdf);
+/// Inserts mesh number `mesh_index`'s BSDF into `bsdfs` (one per object: every mesh's, then
+/// every shape's) before the shapes' BSDFs; AddMesh and AddGroupMesh share it.
+void InsertMeshBsdf(size_t mesh_index, Bsdf bsdf, std::vector<Bsdf>* bsdfs);
 
 /// Appends analytic shape `shape` with its BSDF; returns its index k in scene->shapes (its
 /// object index is meshes.size() + k, its primitive id TriangleCount() + k, once all meshes

@@ -49,10 +49,7 @@ Transform RotationTransform(const PropertyList& props, const char* name, const s
       if (!(std::fabs(dot - (i == j ? 1.0 : 0.0)) <= kTolerance))
         throw Error(props.LocationOf(name), what + " (it scales or shears)");
     }
-  const double det = m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) -
-                     m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0)) +
-                     m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
-  if (!(det > 0)) throw Error(props.LocationOf(name), what + " (it mirrors)");
+  if (!(m.LinearDeterminant() > 0)) throw Error(props.LocationOf(name), what + " (it mirrors)");
   Transform t;
   LANES_CHECK(Transform::FromMatrix(m, &t));
   return t;
