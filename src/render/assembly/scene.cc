@@ -105,6 +105,8 @@ SurfacePoint ObjectSurface(std::span<const MeshSoA> meshes, const std::vector<ui
   const Vec3 p0 = m.Position(a), p1 = m.Position(b), p2 = m.Position(c);
   SurfacePoint s;
   s.mesh = found.mesh;
+  s.triangle = t;
+  s.bary = Vec2(u, v);
   s.p = p0 * w + p1 * u + p2 * v;
   s.ng = GeometricNormal(p0, p1, p2);
   s.ns = InterpolatedNormal(m, a, b, c, u, v, [&s] { return s.ng; });

@@ -34,6 +34,11 @@ struct SurfacePoint {
   /// groups[g].first_object + j, the same for every instance of g. (Named for the meshes it
   /// first indexed alone.)
   uint32_t mesh = 0;
+  uint32_t triangle = 0;  ///< the triangle's index within its mesh (0 for analytic shapes)
+  Vec2 bary{0.0f, 0.0f};  ///< the hit's barycentrics on that triangle (u, v of the trace)
+
+  /// Where the object's textures are looked up.
+  TexturePoint TextureAt() const { return TexturePoint(uv, triangle, bary); }
 };
 
 /// A group of objects placed only through instances (Mitsuba 3's shapegroup): meshes and

@@ -32,7 +32,7 @@ void ComputeAovs(const Scene& scene, const RayBatch& camera_rays, const TraceOpt
       continue;
     }
     const SurfacePoint sp = scene.Surface(hits->prim[i], hits->u[i], hits->v[i]);
-    albedo[i] = scene.bsdfs[sp.mesh].Albedo(sp.uv);
+    albedo[i] = scene.bsdfs[sp.mesh].Albedo(sp.TextureAt());
     normal[i] = sp.ns;
     depth[i] = Vec3(hits->t[i], 0.0f, 0.0f);
   }

@@ -174,12 +174,12 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
     const LightSample ls = scene.lights.Sample(sp.p, u_select, u);
     if (IsBlack(ls.value)) return;
     const Vec3 wo = at.frame.ToLocal(ls.wi);
-    Vec3 c = paths.throughput[at.slot] * bsdf.Eval(at.wi, wo, sp.uv) * (std::fabs(wo.z) * ls.value);
+    Vec3 c = paths.throughput[at.slot] * bsdf.Eval(at.wi, wo, sp.TextureAt()) * (std::fabs(wo.z) * ls.value);
     // With n emitter and m BSDF samples a vertex, each estimate weighs 1/n, and MIS compares the
     // strategies' densities times their counts (Veach 1997, section 9.2).
     const float n = float(s_.emitter_samples), m = float(s_.bsdf_samples);
     if (s_.emission == EmissionWeighting::kMis && !ls.delta)
-      c = c * PowerHeuristic(n * ls.pdf, m * bsdf.Pdf(at.wi, wo));
+      c = c * PowerHeuristic(n * ls.pdf, m * bsdf.Pdf(at.wi, wo, sp.TextureAt()));
     c = c * (1.0f / n);
     if (IsBlack(c) || !IsFinite(c)) return;
     const Ray ray = std::isfinite(ls.distance) ? SpawnRayTo(sp, ls.wi, sp.p + ls.wi * ls.distance, scene.scale())
@@ -192,7 +192,7 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
   void SampleBsdf(const Scene& scene, int depth, const PathQueue& paths, const ShadingPoint& at, const Bsdf& bsdf,
                   SampleStream& sample, PathQueue* next) const {
     BsdfSample bs;
-    if (!bsdf.Sample(at.wi, sample.Next2D(), at.sp.uv, &bs)) return;
+    if (!bsdf.Sample(at.wi, sample.Next2D(), at.sp.TextureAt(), &bs)) return;
     Vec3 throughput = paths.throughput[at.slot] * bs.weight * (1.0f / float(s_.bsdf_samples));
     if (IsBlack(throughput) || !IsFinite(throughput)) return;
     const float eta_scale = paths.eta_scale[at.slot] * bs.eta;

@@ -69,7 +69,7 @@ std::vector<Photon> TraceChunk(const Scene& scene, uint64_t chunk) {
       const Frame frame(sp.ns);
       BsdfSample bs;
       Pcg32& rng = rngs[j];
-      if (!bsdf.Sample(frame.ToLocal(-dir), Vec2(rng.NextFloat(), rng.NextFloat()), sp.uv, &bs)) continue;
+      if (!bsdf.Sample(frame.ToLocal(-dir), Vec2(rng.NextFloat(), rng.NextFloat()), sp.TextureAt(), &bs)) continue;
       // Flux is not scaled by the (η_i/η_t)² that radiance picks up crossing an interface.
       Vec3 next_power = power[j] * bs.weight * (bs.eta * bs.eta);
       if (bounce >= 2) {
@@ -193,12 +193,12 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
           if (!bsdf.IsDelta()) {
             Vec3 sum(0.0f);
             if (map_)
-              map_->ForEachNear(sp.p, [&](const Photon& ph) { sum = sum + bsdf.Eval(wi, frame.ToLocal(ph.wi), sp.uv) * ph.power; });
+              map_->ForEachNear(sp.p, [&](const Photon& ph) { sum = sum + bsdf.Eval(wi, frame.ToLocal(ph.wi), sp.TextureAt()) * ph.power; });
             add = add + sum * float(density_scale);
           } else if (depth + 1 < kMaxPhotonBounces) {
             SampleStream& sample = samples[owner];
             BsdfSample bs;
-            if (bsdf.Sample(wi, sample.Next2D(), sp.uv, &bs)) {
+            if (bsdf.Sample(wi, sample.Next2D(), sp.TextureAt(), &bs)) {
               Vec3 t = cur.throughput[k] * bs.weight;
               const bool survives = depth < 3 || sample.Next1D() < 0.95f;  // Nori's whitted-style roulette
               if (depth >= 3) t = t / 0.95f;

@@ -84,14 +84,15 @@ struct SurfaceHitQueue {
   std::vector<uint32_t> slot;
   std::vector<Vec3> p, ng, ns;
   std::vector<Vec2> uv;
-  std::vector<uint32_t> mesh;
+  std::vector<uint32_t> mesh, triangle;
+  std::vector<Vec2> bary;
 
   size_t size() const { return count_; }
   /// Empties the queue, with room for `capacity` pushes.
   void Reset(size_t capacity) {
-    for (auto* a : {&slot, &mesh}) a->resize(capacity);
+    for (auto* a : {&slot, &mesh, &triangle}) a->resize(capacity);
     for (auto* a : {&p, &ng, &ns}) a->resize(capacity);
-    uv.resize(capacity);
+    for (auto* a : {&uv, &bary}) a->resize(capacity);
     count_ = 0;
   }
   void Push(uint32_t path_slot, const SurfacePoint& s) {
@@ -102,8 +103,12 @@ struct SurfaceHitQueue {
     ns[i] = s.ns;
     uv[i] = s.uv;
     mesh[i] = s.mesh;
+    triangle[i] = s.triangle;
+    bary[i] = s.bary;
   }
-  SurfacePoint Surface(size_t i) const { return SurfacePoint{p[i], ng[i], ns[i], uv[i], mesh[i]}; }
+  SurfacePoint Surface(size_t i) const {
+    return SurfacePoint{p[i], ng[i], ns[i], uv[i], mesh[i], triangle[i], bary[i]};
+  }
 
  private:
   size_t count_ = 0;

@@ -5,12 +5,14 @@
 // Eval returns f alone (no cosine); Sample returns f·|cos θo|/pdf, the sampling weight.
 //
 // A Bsdf is a plain tagged value (switch on type, no virtual call per hit): integrators
-// shade a batch of hits by looping over them with one of these per mesh.
+// shade a batch of hits by looping over them with one of these per mesh. The dispatch is in
+// bsdf.cc; each family's formulas are in their own file (bsdf_lobes.h lists them).
 
 #include <cstdint>
 #include <memory>
 
 #include "core/vec.h"
+#include "render/materials/texture_point.h"
 
 namespace lanes {
 
@@ -50,16 +52,16 @@ struct Bsdf {
 
   /// True when every lobe is a delta (mirror, dielectric): Eval and Pdf are 0 everywhere.
   bool IsDelta() const { return type == BsdfType::kMirror || type == BsdfType::kDielectric; }
-  /// f(wi, wo), without the cosine. uv: texture coordinates of the hit (0 if the mesh has none).
-  Vec3 Eval(Vec3 wi, Vec3 wo, Vec2 uv) const;
-  /// Solid-angle pdf of Sample choosing wo given wi.
-  float Pdf(Vec3 wi, Vec3 wo) const;
+  /// f(wi, wo), without the cosine. at: where textures are looked up (a bare uv converts).
+  Vec3 Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const;
+  /// Solid-angle pdf of Sample choosing wo given wi (at matters where a texture sets a weight).
+  float Pdf(Vec3 wi, Vec3 wo, const TexturePoint& at = TexturePoint()) const;
   /// Samples wo from two uniform numbers in [0,1)². Returns false (and a zero weight) when
   /// no direction can be produced (e.g. wi below the surface for a reflection-only BSDF).
-  bool Sample(Vec3 wi, Vec2 u, Vec2 uv, BsdfSample* out) const;
+  bool Sample(Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out) const;
   /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, the normal-incidence
   /// reflectance of a conductor, or 1 for mirror and dielectric).
-  Vec3 Albedo(Vec2 uv) const;
+  Vec3 Albedo(const TexturePoint& at) const;
 };
 
 /// The scene-file name of a BSDF type ("diffuse", "roughconductor", ...), for messages.

@@ -35,7 +35,8 @@ Texture::Texture(RgbImage image, Vec2 uv_scale) : image_(std::move(image)), uv_s
   average_ = Vec3(float(sum[0] / n), float(sum[1] / n), float(sum[2] / n));
 }
 
-Vec3 Texture::Eval(Vec2 uv) const {
+Vec3 Texture::Eval(const TexturePoint& at) const {
+  const Vec2 uv = at.uv;
   const int w = image_.width, h = image_.height;
   // Texel centres sit at half-integer positions; rows are stored top first while v = 0 is the
   // bottom edge, hence the flip.

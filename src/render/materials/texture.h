@@ -6,6 +6,7 @@
 
 #include "core/vec.h"
 #include "io/image_io.h"
+#include "render/materials/texture_point.h"
 
 namespace lanes {
 
@@ -17,7 +18,7 @@ class Texture {
  public:
   explicit Texture(RgbImage image, Vec2 uv_scale = Vec2(1, 1));
   /// The filtered value at uv (v = 0 is the image's bottom row, as in OBJ files).
-  Vec3 Eval(Vec2 uv) const;
+  Vec3 Eval(const TexturePoint& at) const;
   /// The mean over the whole image (what a mesh without texture coordinates sees).
   Vec3 Average() const { return average_; }
   int width() const { return image_.width; }
