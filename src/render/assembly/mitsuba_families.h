@@ -25,6 +25,10 @@ SceneNode NoriView(const SceneNode& node, const std::string& nori_type,
 
 /// A Mitsuba <bsdf> (diffuse, conductor, roughconductor, dielectric, twosided, ...).
 Bsdf MitsubaBsdf(const SceneNode& node);
+/// An IOR parameter (int_ior, ext_ior) given as a number or one of Mitsuba's named materials
+/// ("bk7", "water", ...); `def` when absent. Throws at the parameter for an unknown name or a
+/// value that is not a positive finite number.
+float ReadMitsubaIor(const PropertyList& p, const char* name, float def);
 /// A Mitsuba <emitter> other than area (point, constant, envmap).
 EmitterDesc MitsubaEmitter(const SceneNode& node);
 /// An area <emitter> inside a shape.
