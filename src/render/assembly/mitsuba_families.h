@@ -8,6 +8,7 @@
 #include <string>
 
 #include "render/assembly/scene.h"
+#include "render/materials/texture_param.h"
 #include "scene/scene_node.h"
 
 namespace lanes {
@@ -29,6 +30,14 @@ Bsdf MitsubaBsdf(const SceneNode& node);
 /// ("bk7", "water", ...); `def` when absent. Throws at the parameter for an unknown name or a
 /// value that is not a positive finite number.
 float ReadMitsubaIor(const PropertyList& p, const char* name, float def);
+/// A Mitsuba <texture> (bitmap, ...), checked, every parameter read or refused.
+std::shared_ptr<const Texture> MitsubaTexture(const SceneNode& node);
+/// The child <texture name="name"> of node, or null.
+const SceneNode* FindTextureChild(const SceneNode& node, const char* name);
+/// A texture-valued parameter `name` of node: its nested <texture name="name"> (a <ref> to a
+/// texture arrives as one), else its value (colour, spectrum or number), else `def`. Both a
+/// value and a texture is an error. The caller's CheckChildren must allow the texture child.
+TextureParam ReadMitsubaTextureParam(const SceneNode& node, const char* name, Vec3 def);
 /// A Mitsuba <emitter> other than area (point, constant, envmap).
 EmitterDesc MitsubaEmitter(const SceneNode& node);
 /// An area <emitter> inside a shape.
