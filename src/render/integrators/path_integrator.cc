@@ -42,12 +42,30 @@ struct ShadingPoint {
   Vec3 wi;
 };
 
-inline ShadingPoint ShadingPointAt(const PathQueue& paths, const SurfaceHitQueue& surfaces, size_t i) {
+inline ShadingPoint ShadingPointAt(const PathQueue& paths, const SurfaceHitQueue& surfaces, uint32_t i) {
   const uint32_t k = surfaces.slot[i];
   const SurfacePoint sp = surfaces.Surface(i);
   const Frame frame(sp.ns);
   return ShadingPoint{k, paths.owner[k], sp, frame, frame.ToLocal(-paths.rays.Get(k).direction)};
 }
+
+/// The material stage's arrays for one run of hits on one object (SampleMaterials).
+struct MaterialScratch {
+  std::vector<uint64_t> keys;  ///< (object << 32) | hit index, sorted
+  std::vector<ShadingPoint> points;
+  std::vector<Vec3> wi;
+  std::vector<TexturePoint> at;
+  // Emitter sampling: the run's points whose light sample carries light, and their queries.
+  std::vector<uint32_t> lit;
+  std::vector<LightSample> light;
+  std::vector<Vec3> lit_wi, lit_wo, f;
+  std::vector<TexturePoint> lit_at;
+  std::vector<float> pdf;
+  // BSDF sampling.
+  std::vector<Vec2> u;
+  std::vector<BsdfSample> sampled;
+  std::vector<uint8_t> ok;
+};
 
 /// A thread's queues for the path wavefront.
 struct PathBuffers {
@@ -56,6 +74,7 @@ struct PathBuffers {
   std::vector<uint32_t> escaped; ///< slots in `paths` of the segments that left the scene
   SurfaceHitQueue surfaces;      ///< the segments that reached a surface
   ShadowQueue shadow;            ///< the emitter samples' shadow rays
+  MaterialScratch material;      ///< the material stage's arrays for one run of hits
 };
 
 class PathIntegrator final : public IntegratorWith<PathBuffers> {
@@ -89,7 +108,7 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       AddEscapedEmission(scene.lights, paths, b.escaped, radiance);
       AddSurfaceEmission(scene.lights, paths, b.surfaces, radiance);
     }
-    SampleMaterials(scene, depth, paths, b.surfaces, samples, &b.shadow, &b.next_paths);
+    SampleMaterials(scene, depth, paths, b.surfaces, samples, b.material, &b.shadow, &b.next_paths);
     TraceShadowRays(scene, &b.shadow);
     for (size_t j = 0; j < b.shadow.size(); ++j)
       if (!b.shadow.occluded[j]) Accumulate(radiance[b.shadow.owner[j]], b.shadow.value[j]);
@@ -142,71 +161,122 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
 
   /// Stage: at every surface hit, the emitter sample (non-delta surfaces) whose light,
   /// if it would add any, rides a shadow ray; then the BSDF sample, if the strategy goes
-  /// on from there, whose survivors of Russian roulette are the next bounce's paths.
+  /// on from there, whose survivors of Russian roulette are the next bounce's paths. The hits
+  /// are shaded in runs on one object, so each run's BSDF is dispatched on its type once
+  /// (Bsdf's batched calls) and its textures are looked up together. Each path draws from its
+  /// own stream in the order one loop over the paths did, so the grouping changes no number.
   void SampleMaterials(const Scene& scene, int depth, const PathQueue& paths, const SurfaceHitQueue& surfaces,
-                       std::span<SampleStream> samples, ShadowQueue* shadow, PathQueue* next) const {
+                       std::span<SampleStream> samples, MaterialScratch& m, ShadowQueue* shadow,
+                       PathQueue* next) const {
     const bool sample_emitters = s_.emitter_sampling && !scene.lights.empty() && Allows(depth + 2);
     const bool continue_paths = s_.bsdf_continuation && Allows(depth + 2);
     shadow->Reset(surfaces.size() * size_t(s_.emitter_samples));
     next->Reset(surfaces.size() * size_t(s_.bsdf_samples));
-    for (size_t i = 0; i < surfaces.size(); ++i) {
-      const Bsdf& bsdf = scene.bsdfs[surfaces.mesh[i]];
+    // Hit indices sorted by object: (object << 32) | index.
+    m.keys.resize(surfaces.size());
+    for (size_t i = 0; i < surfaces.size(); ++i) m.keys[i] = uint64_t(surfaces.mesh[i]) << 32 | uint32_t(i);
+    std::sort(m.keys.begin(), m.keys.end());
+    for (size_t begin = 0; begin < m.keys.size();) {
+      const uint32_t object = uint32_t(m.keys[begin] >> 32);
+      size_t end = begin + 1;
+      while (end < m.keys.size() && uint32_t(m.keys[end] >> 32) == object) ++end;
+      const Bsdf& bsdf = scene.bsdfs[object];
       const bool delta = bsdf.IsDelta();
       const bool emitter = sample_emitters && !delta;
       const bool bounce = continue_paths && (!s_.delta_continuation_only || delta);
-      if (!emitter && !bounce) continue;
-      const ShadingPoint at = ShadingPointAt(paths, surfaces, i);
-      SampleStream& sample = samples[at.owner];
-      if (emitter)
-        for (int j = 0; j < s_.emitter_samples; ++j) SampleEmitter(scene, paths, at, bsdf, sample, shadow);
-      if (bounce)
-        for (int j = 0; j < s_.bsdf_samples; ++j) SampleBsdf(scene, depth, paths, at, bsdf, sample, next);
+      if (emitter || bounce) {
+        m.points.clear();
+        m.wi.clear();
+        m.at.clear();
+        for (size_t r = begin; r < end; ++r) {
+          m.points.push_back(ShadingPointAt(paths, surfaces, uint32_t(m.keys[r])));
+          m.wi.push_back(m.points.back().wi);
+          m.at.push_back(m.points.back().sp.TextureAt());
+        }
+        if (emitter)
+          for (int j = 0; j < s_.emitter_samples; ++j) SampleEmitters(scene, paths, bsdf, samples, m, shadow);
+        if (bounce)
+          for (int j = 0; j < s_.bsdf_samples; ++j) SampleBsdfs(scene, depth, paths, bsdf, samples, m, next);
+      }
+      begin = end;
     }
     next->Close();
   }
 
-  /// An emitter sample at `at`; pushes its shadow ray if it would add light.
-  void SampleEmitter(const Scene& scene, const PathQueue& paths, const ShadingPoint& at, const Bsdf& bsdf,
-                     SampleStream& sample, ShadowQueue* shadow) const {
-    const SurfacePoint& sp = at.sp;
-    const float u_select = sample.Next1D();
-    const Vec2 u = sample.Next2D();
-    const LightSample ls = scene.lights.Sample(sp.p, u_select, u);
-    if (IsBlack(ls.value)) return;
-    const Vec3 wo = at.frame.ToLocal(ls.wi);
-    Vec3 c = paths.throughput[at.slot] * bsdf.Eval(at.wi, wo, sp.TextureAt()) * (std::fabs(wo.z) * ls.value);
+  /// An emitter sample at each point of the run; pushes the shadow rays that would add light.
+  void SampleEmitters(const Scene& scene, const PathQueue& paths, const Bsdf& bsdf, std::span<SampleStream> samples,
+                      MaterialScratch& m, ShadowQueue* shadow) const {
+    m.lit.clear();
+    m.light.clear();
+    m.lit_wi.clear();
+    m.lit_wo.clear();
+    m.lit_at.clear();
+    for (uint32_t r = 0; r < m.points.size(); ++r) {
+      const ShadingPoint& at = m.points[r];
+      SampleStream& sample = samples[at.owner];
+      const float u_select = sample.Next1D();
+      const Vec2 u = sample.Next2D();
+      const LightSample ls = scene.lights.Sample(at.sp.p, u_select, u);
+      if (IsBlack(ls.value)) continue;
+      m.lit.push_back(r);
+      m.light.push_back(ls);
+      m.lit_wi.push_back(at.wi);
+      m.lit_wo.push_back(at.frame.ToLocal(ls.wi));
+      m.lit_at.push_back(m.at[r]);
+    }
+    const size_t count = m.lit.size();
+    m.f.resize(count);
+    m.pdf.resize(count);
+    bsdf.EvalBatch(m.lit_wi, m.lit_wo, m.lit_at, m.f);
+    const bool mis = s_.emission == EmissionWeighting::kMis;
+    if (mis) bsdf.PdfBatch(m.lit_wi, m.lit_wo, m.lit_at, m.pdf);
     // With n emitter and m BSDF samples a vertex, each estimate weighs 1/n, and MIS compares the
     // strategies' densities times their counts (Veach 1997, section 9.2).
-    const float n = float(s_.emitter_samples), m = float(s_.bsdf_samples);
-    if (s_.emission == EmissionWeighting::kMis && !ls.delta)
-      c = c * PowerHeuristic(n * ls.pdf, m * bsdf.Pdf(at.wi, wo, sp.TextureAt()));
-    c = c * (1.0f / n);
-    if (IsBlack(c) || !IsFinite(c)) return;
-    const Ray ray = std::isfinite(ls.distance) ? SpawnRayTo(sp, ls.wi, sp.p + ls.wi * ls.distance, scene.scale())
-                                               : SpawnRay(sp, ls.wi, scene.scale());
-    shadow->Push(ray, at.owner, c);
+    const float n = float(s_.emitter_samples), bsdf_count = float(s_.bsdf_samples);
+    for (size_t k = 0; k < count; ++k) {
+      const ShadingPoint& at = m.points[m.lit[k]];
+      const LightSample& ls = m.light[k];
+      const Vec3 wo = m.lit_wo[k];
+      Vec3 c = paths.throughput[at.slot] * m.f[k] * (std::fabs(wo.z) * ls.value);
+      if (mis && !ls.delta) c = c * PowerHeuristic(n * ls.pdf, bsdf_count * m.pdf[k]);
+      c = c * (1.0f / n);
+      if (IsBlack(c) || !IsFinite(c)) continue;
+      const SurfacePoint& sp = at.sp;
+      const Ray ray = std::isfinite(ls.distance) ? SpawnRayTo(sp, ls.wi, sp.p + ls.wi * ls.distance, scene.scale())
+                                                 : SpawnRay(sp, ls.wi, scene.scale());
+      shadow->Push(ray, at.owner, c);
+    }
   }
 
-  /// A BSDF sample at `at`, with Russian roulette from roulette_depth on; pushes the
-  /// path's next segment if it survives.
-  void SampleBsdf(const Scene& scene, int depth, const PathQueue& paths, const ShadingPoint& at, const Bsdf& bsdf,
-                  SampleStream& sample, PathQueue* next) const {
-    BsdfSample bs;
-    if (!bsdf.Sample(at.wi, sample.Next2D(), at.sp.TextureAt(), &bs)) return;
-    Vec3 throughput = paths.throughput[at.slot] * bs.weight * (1.0f / float(s_.bsdf_samples));
-    if (IsBlack(throughput) || !IsFinite(throughput)) return;
-    const float eta_scale = paths.eta_scale[at.slot] * bs.eta;
-    if (depth + 1 >= s_.roulette_depth) {
-      // Survive with probability ∝ throughput, undoing the radiance scaling of refraction
-      // so paths inside glass are not killed for a factor that cancels on the way out.
-      const float survive = std::min(MaxComponent(throughput) * eta_scale * eta_scale, 0.99f);
-      if (!(sample.Next1D() < survive)) return;
-      throughput = throughput / survive;
+  /// A BSDF sample at each point of the run, with Russian roulette from roulette_depth on;
+  /// pushes the next segment of each path that survives.
+  void SampleBsdfs(const Scene& scene, int depth, const PathQueue& paths, const Bsdf& bsdf,
+                   std::span<SampleStream> samples, MaterialScratch& m, PathQueue* next) const {
+    const size_t count = m.points.size();
+    m.u.resize(count);
+    m.sampled.resize(count);
+    m.ok.resize(count);
+    for (size_t r = 0; r < count; ++r) m.u[r] = samples[m.points[r].owner].Next2D();
+    bsdf.SampleBatch(m.wi, m.u, m.at, m.sampled, m.ok);
+    for (size_t r = 0; r < count; ++r) {
+      if (!m.ok[r]) continue;
+      const ShadingPoint& at = m.points[r];
+      const BsdfSample& bs = m.sampled[r];
+      Vec3 throughput = paths.throughput[at.slot] * bs.weight * (1.0f / float(s_.bsdf_samples));
+      if (IsBlack(throughput) || !IsFinite(throughput)) continue;
+      const float eta_scale = paths.eta_scale[at.slot] * bs.eta;
+      if (depth + 1 >= s_.roulette_depth) {
+        // Survive with probability ∝ throughput, undoing the radiance scaling of refraction
+        // so paths inside glass are not killed for a factor that cancels on the way out.
+        const float survive = std::min(MaxComponent(throughput) * eta_scale * eta_scale, 0.99f);
+        if (!(samples[at.owner].Next1D() < survive)) continue;
+        throughput = throughput / survive;
+      }
+      const Vec3 wo = at.frame.ToWorld(bs.wo);
+      // The pdf goes on times the sample count, for the MIS weight where the segment finds emission.
+      next->Push(PathItem{SpawnRay(at.sp, wo, scene.scale()), throughput, at.owner,
+                          float(s_.bsdf_samples) * bs.pdf, bs.delta, eta_scale});
     }
-    const Vec3 wo = at.frame.ToWorld(bs.wo);
-    // The pdf goes on times the sample count, for the MIS weight where the segment finds emission.
-    next->Push(PathItem{SpawnRay(at.sp, wo, scene.scale()), throughput, at.owner, float(s_.bsdf_samples) * bs.pdf,
-                        bs.delta, eta_scale});
   }
 
   /// Weight of emission reached by a ray of the given origin (emitter density light_pdf).

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <span>
 
 #include "core/vec.h"
 #include "render/materials/texture_point.h"
@@ -59,6 +60,18 @@ struct Bsdf {
   /// Samples wo from two uniform numbers in [0,1)². Returns false (and a zero weight) when
   /// no direction can be produced (e.g. wi below the surface for a reflection-only BSDF).
   bool Sample(Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out) const;
+
+  /// The batched forms the wavefront's shading stage calls for a run of hits on one object:
+  /// element i equals the per-direction call's answer, with one dispatch on type for the
+  /// whole span and textures looked up together (bsdf_batch.cc). Spans have equal sizes.
+  void EvalBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::span<const TexturePoint> at,
+                 std::span<Vec3> f) const;
+  void PdfBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::span<const TexturePoint> at,
+                std::span<float> pdf) const;
+  /// ok[i] is Sample's return value for element i.
+  void SampleBatch(std::span<const Vec3> wi, std::span<const Vec2> u, std::span<const TexturePoint> at,
+                   std::span<BsdfSample> out, std::span<uint8_t> ok) const;
+
   /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, the normal-incidence
   /// reflectance of a conductor, or 1 for mirror and dielectric).
   Vec3 Albedo(const TexturePoint& at) const;

@@ -16,6 +16,9 @@ constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 Vec3 DiffuseReflectance(const Bsdf& b, const TexturePoint& at);
 Vec3 DiffuseEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
 float DiffusePdf(Vec3 wi, Vec3 wo);
+/// The cosine-weighted direction and its pdf, without the weight (the batch looks
+/// reflectances up together).
+bool DiffuseSampleDirection(Vec3 wi, Vec2 u, BsdfSample* out);
 bool DiffuseSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
 
 // smooth_lobes.cc: mirror and smooth dielectric (delta lobes only).

@@ -19,11 +19,15 @@ float DiffusePdf(Vec3 wi, Vec3 wo) {
   return wo.z * kInvPi;
 }
 
-bool DiffuseSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out) {
+bool DiffuseSampleDirection(Vec3 wi, Vec2 u, BsdfSample* out) {
   if (!(wi.z > 0)) return false;
   out->wo = SquareToCosineHemisphere(u);
   out->pdf = CosineHemispherePdf(out->wo);
-  if (!(out->wo.z > 0)) return false;
+  return out->wo.z > 0;
+}
+
+bool DiffuseSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out) {
+  if (!DiffuseSampleDirection(wi, u, out)) return false;
   // f·cos/pdf = (albedo/π)·cos/(cos/π).
   out->weight = DiffuseReflectance(b, at);
   return true;
