@@ -236,6 +236,27 @@ def main():
                 summary.append((f"relMSE gain of zsobol over independent, {r[0]}, {r[2]} spp", r[5].replace("x", "×"),
                                 "[samplers](docs/performance.md#samplers)"))
 
+        # The photon mapper's density estimate, alone and in a render.
+        gather_filter = "PhotonGather/"
+        rows = bench_json(bench, gather_filter, args.repetitions)
+        md += section("Photon gather", bench_command(gather_filter, args.repetitions) +
+                      ": medians; 5M photons on the walls of a 5.5 m box, radius 0.1 m, 1024 lookups an iteration "
+                      "(`bench/photon_gather_bench.cc`). The vectorised and batched routes are what the photon "
+                      "mapper runs; the per-photon Eval loop is the estimate's definition, over the same map.",
+                      ["BSDF", "route", "cells per radius", "µs per lookup"])
+        for name, b in sorted(rows.items()):
+            parts = name.split("/")
+            us = 1e6 / b["items_per_second"] if b.get("items_per_second") else float("nan")
+            md.append(f"| {parts[1]} | {parts[2]} | {parts[3].split(':')[1]} | {us:.1f} |")
+        md.append("")
+        pm_scene = os.path.join(ROOT, "scenes", "cornell", "cornell_pmap.xml")
+        pm_phases, _, pm_shown = yardstick_render(lanes, pm_scene, args.runs, tmp)
+        md += [f"`{pm_shown}`, {args.runs} run(s), median (min–max): render phase "
+               f"{median_range(pm_phases['render_ms'], '{:.0f}')} ms for 512² camera samples "
+               "(the photons are traced before it).", ""]
+        summary.append(("photon mapper render phase, Cornell box, 5M photons, 512², 1 spp",
+                        f"{statistics.median(pm_phases['render_ms']):.0f} ms", "[photon gather](docs/performance.md#photon-gather)"))
+
         if have_dragon:
             counts = walk_counts(lanes, dragon_mesh, tmp)
             md += ["## Traversal steps", "",

@@ -1,13 +1,16 @@
 #pragma once
-// Photons stored for density estimation, looked up through a hashed uniform grid whose cell
-// is the lookup radius, so a query visits at most the 3×3×3 cells around it.
+// Photons stored for density estimation in a uniform grid whose cells are a fraction of the
+// lookup radius, sorted so that each row of cells along x is one contiguous run of photons:
+// a lookup visits the rows the query sphere crosses (one hash probe each) and, in each row,
+// the one run of photons between the sphere's x extent there. The photons are kept as
+// structure of arrays, which the vectorised range scans (simd/photon_gather.h) read.
 
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
 #include "core/vec.h"
+#include "simd/photon_gather.h"
 
 namespace lanes {
 
@@ -19,51 +22,96 @@ struct Photon {
 
 class PhotonMap {
  public:
-  /// Takes the photons (their order decides nothing but the order of a query's visits).
-  PhotonMap(std::vector<Photon> photons, float radius);
+  /// Grid cells per lookup radius, unless the constructor is told otherwise: smaller cells
+  /// scan fewer photons outside the sphere and probe more rows (docs/performance.md, "Photon
+  /// gather", measures the choice).
+  static constexpr int kDefaultCellsPerRadius = 1;
+
+  /// Takes the photons (their order decides only the order within a cell) and a radius > 0.
+  explicit PhotonMap(std::vector<Photon> photons, float radius, int cells_per_radius = kDefaultCellsPerRadius);
 
   float radius() const { return radius_; }
-  size_t size() const { return photons_.size(); }
+  size_t size() const { return count_; }
+  /// The stored photons, in the map's order; run indices refer to it.
+  const PhotonArrays& arrays() const { return arrays_; }
+  Photon Get(uint32_t i) const;
+
+  /// Calls visit(begin, end) for runs of stored photons that together hold every photon
+  /// within the radius of x (and others near it): each photon in at most one run.
+  template <typename VisitRun>
+  void ForEachRunNear(Vec3 x, VisitRun&& visit) const;
 
   /// Calls visit(photon) for every photon within the radius of x, each exactly once.
   template <typename Visit>
   void ForEachNear(Vec3 x, Visit&& visit) const;
 
  private:
-  uint32_t Bucket(int64_t ix, int64_t iy, int64_t iz) const;
-  int64_t Cell(float c) const {
-    // Clamped so that huge coordinates over a tiny radius cannot overflow the conversion.
-    return int64_t(std::clamp(std::floor(double(c) * inv_cell_), -4e18, 4e18));
-  }
+  struct Cell {
+    int32_t ix;      ///< the cell's x index
+    uint32_t begin;  ///< its first photon; the next cell's begin ends it
+  };
+  struct Row {
+    uint64_t key = ~uint64_t(0);  ///< iy | iz << 21; all ones marks an empty slot
+    uint32_t first = 0, end = 0;  ///< its cells in cells_
+  };
+  const Row* FindRow(uint64_t key) const;
+  /// The run of the row (iy, iz) covering x indices [ix0, ix1], as photon indices.
+  bool RowRun(int64_t iy, int64_t iz, int64_t ix0, int64_t ix1, uint32_t* begin, uint32_t* end) const;
+  /// The cell index range [lo, hi] along one axis that coordinate range [a, b] touches, clamped
+  /// to the grid; false if it misses the grid.
+  bool AxisSpan(int axis, double a, double b, int64_t* lo, int64_t* hi) const;
 
-  std::vector<Photon> photons_;      ///< sorted by bucket
-  std::vector<uint32_t> bucket_start_;  ///< photons_[bucket_start_[b], bucket_start_[b+1]) are in bucket b
+  size_t count_ = 0;
   float radius_;
-  double inv_cell_;
-  uint32_t mask_;
+  std::vector<float> x_, y_, z_, wx_, wy_, wz_, r_, g_, b_;
+  PhotonArrays arrays_;
+  std::vector<Cell> cells_;  ///< all cells, row by row, ix ascending; one sentinel at the end
+  std::vector<Row> rows_;    ///< open-addressing table, size a power of two
+  double origin_[3] = {0, 0, 0};
+  double cell_ = 1, inv_cell_ = 1;
+  int64_t extent_[3] = {0, 0, 0};  ///< cells along each axis
 };
+
+template <typename VisitRun>
+void PhotonMap::ForEachRunNear(Vec3 x, VisitRun&& visit) const {
+  if (count_ == 0) return;
+  // Rows are pruned against a sphere a hair wider than the radius, so that rounding in the
+  // cell bounds never drops a photon the exact test would keep.
+  const double r = radius_, r2 = r * r * (1 + 1e-5);
+  int64_t y0, y1, z0, z1;
+  if (!AxisSpan(1, double(x.y) - r, double(x.y) + r, &y0, &y1)) return;
+  if (!AxisSpan(2, double(x.z) - r, double(x.z) + r, &z0, &z1)) return;
+  // A slab's distance from the query coordinate: 0 inside, else to its nearer face.
+  auto slab_distance = [this](int axis, double c, int64_t i) {
+    const double lo = origin_[axis] + double(i) * cell_, hi = lo + cell_;
+    return c < lo ? lo - c : (c > hi ? c - hi : 0.0);
+  };
+  for (int64_t iz = z0; iz <= z1; ++iz) {
+    const double dz = slab_distance(2, x.z, iz);
+    for (int64_t iy = y0; iy <= y1; ++iy) {
+      const double dy = slab_distance(1, x.y, iy);
+      const double left = r2 - dy * dy - dz * dz;
+      if (left < 0) continue;
+      // The sphere's half-width along x over this row, widened a hair for rounding: the
+      // exact distance test of each photon decides, so erring wide costs only a few tests.
+      const double half = std::sqrt(left) + 1e-6 * r;
+      int64_t x0, x1;
+      uint32_t begin, end;
+      if (AxisSpan(0, double(x.x) - half, double(x.x) + half, &x0, &x1) && RowRun(iy, iz, x0, x1, &begin, &end))
+        visit(begin, end);
+    }
+  }
+}
 
 template <typename Visit>
 void PhotonMap::ForEachNear(Vec3 x, Visit&& visit) const {
-  if (photons_.empty()) return;
-  const int64_t cx = Cell(x.x), cy = Cell(x.y), cz = Cell(x.z);
-  // Neighbouring cells can share a bucket; visit each bucket once.
-  uint32_t seen[27];
-  int seen_count = 0;
   const float r2 = radius_ * radius_;
-  for (int64_t dz = -1; dz <= 1; ++dz)
-    for (int64_t dy = -1; dy <= 1; ++dy)
-      for (int64_t dx = -1; dx <= 1; ++dx) {
-        const uint32_t b = Bucket(cx + dx, cy + dy, cz + dz);
-        bool duplicate = false;
-        for (int i = 0; i < seen_count; ++i) duplicate |= seen[i] == b;
-        if (duplicate) continue;
-        seen[seen_count++] = b;
-        for (uint32_t i = bucket_start_[b]; i < bucket_start_[b + 1]; ++i) {
-          const Vec3 d = photons_[i].p - x;
-          if (Dot(d, d) <= r2) visit(photons_[i]);
-        }
-      }
+  ForEachRunNear(x, [&](uint32_t begin, uint32_t end) {
+    for (uint32_t i = begin; i < end; ++i) {
+      const float dx = x_[i] - x.x, dy = y_[i] - x.y, dz = z_[i] - x.z;
+      if (dx * dx + dy * dy + dz * dz <= r2) visit(Get(i));
+    }
+  });
 }
 
 }  // namespace lanes

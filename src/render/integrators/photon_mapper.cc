@@ -17,6 +17,7 @@
 #include "core/rng.h"
 #include "render/assembly/scene.h"
 #include "render/integrators/integrator.h"
+#include "render/integrators/photon_density.h"
 #include "render/integrators/photon_map.h"
 #include "render/integrators/spawn_ray.h"
 #include "render/integrators/work_queues.h"
@@ -134,6 +135,7 @@ void AppendWave(const Scene& scene, const RankGroup& ranks, uint64_t first, std:
 struct PhotonMapperBuffers {
   HitBatch hits;                ///< closest hits of `paths`
   PathQueue paths, next_paths;  ///< this bounce's paths, and those that continue
+  PhotonGatherScratch gather;   ///< the density estimates' arrays
 };
 
 class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
@@ -191,10 +193,7 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
           const Frame frame(sp.ns);
           const Vec3 wi = frame.ToLocal(-dir);
           if (!bsdf.IsDelta()) {
-            Vec3 sum(0.0f);
-            if (map_)
-              map_->ForEachNear(sp.p, [&](const Photon& ph) { sum = sum + bsdf.Eval(wi, frame.ToLocal(ph.wi), sp.TextureAt()) * ph.power; });
-            add = add + sum * float(density_scale);
+            if (map_) add = add + GatherPhotons(*map_, bsdf, frame, wi, sp, b.gather) * float(density_scale);
           } else if (depth + 1 < kMaxPhotonBounces) {
             SampleStream& sample = samples[owner];
             BsdfSample bs;
