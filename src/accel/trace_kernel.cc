@@ -8,6 +8,7 @@
 #include "accel/accel.h"
 #include "accel/accel_impl.h"
 #include "accel/bvh_traversal.h"
+#include "accel/ray_order.h"
 #include "accel/ray_spans.h"
 #include "core/error.h"
 #include "simd/traverse.h"
@@ -75,12 +76,45 @@ void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, const
   Occluded(rays, occluded, TraceKernel::kAuto, options);
 }
 
+namespace {
+
+/// A thread's arrays for tracing a batch in coherent order.
+struct ReorderScratch {
+  std::vector<uint32_t> order;
+  RayBatch rays;
+  HitBatch hits;
+  std::vector<uint8_t> occluded;
+};
+
+ReorderScratch& ThreadReorderScratch() {
+  thread_local ReorderScratch scratch;
+  return scratch;
+}
+
+bool Reorders(const TraceOptions& options, size_t n) { return options.reorder && n >= kReorderMinRays; }
+
+}  // namespace
+
 void Accel::Intersect(const RayBatch& rays, HitBatch* hits, TraceKernel kernel,
                       const TraceOptions& options) const {
   const size_t n = rays.size();
   hits->Resize(n);
   const AccelImpl& impl = *impl_;
-  if (impl.wide.width != 0) {
+  if (impl.wide.width != 0 && Reorders(options, n)) {
+    ReorderScratch& r = ThreadReorderScratch();
+    SortRaysForCoherence(rays, &r.order);
+    GatherRays(rays, r.order, &r.rays);
+    r.hits.Resize(n);
+    TraceClosest(impl.wide.View(), SpansOf(r.rays), SimdKernelFor(kernel, options), options.hybrid_switch_threshold,
+                 {r.hits.t.data(), r.hits.u.data(), r.hits.v.data(), r.hits.prim.data()});
+    for (size_t j = 0; j < n; ++j) {
+      const uint32_t i = r.order[j];
+      hits->t[i] = r.hits.t[j];
+      hits->u[i] = r.hits.u[j];
+      hits->v[i] = r.hits.v[j];
+      hits->prim[i] = r.hits.prim[j];
+    }
+  } else if (impl.wide.width != 0) {
     TraceClosest(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, options),
                  options.hybrid_switch_threshold,
                  {hits->t.data(), hits->u.data(), hits->v.data(), hits->prim.data()});
@@ -101,7 +135,15 @@ void Accel::Occluded(const RayBatch& rays, std::vector<uint8_t>* occluded, Trace
                      const TraceOptions& options) const {
   occluded->resize(rays.size());
   const AccelImpl& impl = *impl_;
-  if (impl.wide.width != 0) {
+  if (impl.wide.width != 0 && Reorders(options, rays.size())) {
+    ReorderScratch& r = ThreadReorderScratch();
+    SortRaysForCoherence(rays, &r.order);
+    GatherRays(rays, r.order, &r.rays);
+    r.occluded.resize(rays.size());
+    TraceAny(impl.wide.View(), SpansOf(r.rays), SimdKernelFor(kernel, options), options.hybrid_switch_threshold,
+             r.occluded.data());
+    for (size_t j = 0; j < rays.size(); ++j) (*occluded)[r.order[j]] = r.occluded[j];
+  } else if (impl.wide.width != 0) {
     TraceAny(impl.wide.View(), SpansOf(rays), SimdKernelFor(kernel, options),
              options.hybrid_switch_threshold, occluded->data());
   } else {

@@ -1,6 +1,7 @@
 #pragma once
 // How a batch of rays is traced, chosen per call: nothing here changes the hits.
 
+#include <cstddef>
 #include <cstdint>
 
 namespace lanes {
@@ -18,6 +19,13 @@ struct TraceOptions {
   /// per-ray tests of sparsely hit leaves a packet stays cheap down to a couple of rays, and
   /// a single remaining ray is better off alone. Tests and benchmarks sweep it.
   int hybrid_switch_threshold = 1;
+  /// Sort the batch by direction octant and origin (accel/ray_order.h) before tracing it,
+  /// for batches in no useful order (a wavefront's bounces); the hits come back in the
+  /// caller's order. Ignored below kReorderMinRays rays, where sorting cannot pay.
+  bool reorder = false;
 };
+
+/// The smallest batch TraceOptions::reorder sorts.
+inline constexpr size_t kReorderMinRays = 256;
 
 }  // namespace lanes
