@@ -227,22 +227,35 @@ ShapeSurface AnalyticShape::SurfaceAt(float hit_u, float hit_v) const {
   ShapeSurface s;
   s.p = ToFloat({lin.x + m(0, 3), lin.y + m(1, 3), lin.z + m(2, 3)});
   Vec3d n;
+  // dp/du and dp/dv in object space, as Mitsuba's shapes define them (sphere.cpp, disk.cpp,
+  // cylinder.cpp compute_surface_interaction), then through the linear part of to_world.
+  Vec3d du, dv;
+  const double rd = std::hypot(q[0], q[1]);
+  const double cos_phi = rd > 0 ? q[0] / rd : 1.0, sin_phi = rd > 0 ? q[1] / rd : 0.0;
   switch (kind) {
     case ShapeKind::kSphere:
       n = lin;  // a similarity: the radial direction
       s.uv = Vec2(hit_u, hit_v);
+      du = {-kTwoPiD * q[1], kTwoPiD * q[0], 0.0};
+      dv = rd > 0 ? Vec3d{kPiD * q[2] * cos_phi, kPiD * q[2] * sin_phi, -kPiD * rd} : Vec3d{kPiD, 0.0, 0.0};
       break;
     case ShapeKind::kDisk: {
       const Matrix4& inv = to_world.inverse_matrix();
       n = {inv(2, 0), inv(2, 1), inv(2, 2)};  // the inverse transpose's image of +z
-      s.uv = Vec2(float(std::hypot(q[0], q[1])), float(TurnOf(q[0], q[1])));
+      s.uv = Vec2(float(rd), float(TurnOf(q[0], q[1])));
+      du = {cos_phi, sin_phi, 0.0};
+      dv = {-sin_phi, cos_phi, 0.0};  // Mitsuba's, unit length (not the true 2 pi r)
       break;
     }
     default:
       n = Cross(LinearTimes(m, {-q[1], q[0], 0.0}), Column(m, 2));
       s.uv = Vec2(hit_u, hit_v);
+      du = {-kTwoPiD * q[1], kTwoPiD * q[0], 0.0};
+      dv = {0.0, 0.0, 1.0};
       break;
   }
+  s.dp_du = ToFloat(LinearTimes(m, du));
+  s.dp_dv = ToFloat(LinearTimes(m, dv));
   s.n = UnitFloat(n);
   if (flip_normals) s.n = -s.n;
   return s;

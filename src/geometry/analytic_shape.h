@@ -26,6 +26,8 @@ struct ShapeSurface {
   Vec3 p;   ///< world position
   Vec3 n;   ///< unit normal, geometric and shading alike (flipped by flip_normals)
   Vec2 uv;  ///< Mitsuba 3's parameterisation (see AnalyticShape)
+  /// dp/du and dp/dv of that parameterisation (Mitsuba's si.dp_du, si.dp_dv), world space.
+  Vec3 dp_du{0.0f}, dp_dv{0.0f};
 };
 
 /// One analytic shape. Build it with Sphere(), Disk() or Cylinder(), which follow Mitsuba 3's

@@ -114,6 +114,8 @@ SurfacePoint InstancedSurface(const Scene& scene, uint32_t prim, float u, float 
   const Transform& to_world = found.instance->to_world;
   SurfacePoint s = ObjectSurface(g.meshes, g.triangle_offsets, g.shapes, found.prim, u, v);
   s.p = to_world.ApplyPoint(s.p);
+  s.dp_du = to_world.ApplyVector(s.dp_du);
+  s.dp_dv = to_world.ApplyVector(s.dp_dv);
   // Normals through the inverse transpose, then as the same object loaded through the
   // composed to_world (FinishMesh, AnalyticShape) would have them. A triangle's ng follows
   // its transformed winding (cross(M a, M b) = det(M) M^-T cross(a, b)), so a mirroring

@@ -32,17 +32,7 @@ Bsdf Diffuse(const SceneNode& node) {
 Bsdf MitsubaBsdf(const SceneNode& node) {
   const PropertyList& p = node.properties;
   Bsdf b;
-  if (node.type == "twosided") {
-    if (node.children.size() != 1 || node.children[0]->tag != "bsdf")
-      throw Error(node.location, "<bsdf type=\"twosided\"> needs exactly one nested <bsdf> (lanes does not "
-                                 "take a different BSDF for the back)");
-    b = MitsubaBsdf(*node.children[0]);
-    if (b.type == BsdfType::kDielectric)
-      throw Error(node.location, "a twosided dielectric makes no sense: a dielectric already has two sides");
-    b.two_sided = true;
-    RejectUnread(node);
-    return b;
-  }
+  if (IsMitsubaComposite(node.type)) return MitsubaComposite(node);
   if (node.type == "diffuse") {
     b = Diffuse(node);
   } else if (node.type == "conductor") {
@@ -81,7 +71,8 @@ Bsdf MitsubaBsdf(const SceneNode& node) {
       if (p.Has(name) && p.GetColor(name) != Vec3(1.0f))
         throw Error(p.LocationOf(name), std::string("'") + name + "' other than 1 is not supported yet");
   } else {
-    UnknownType(node, "diffuse, conductor, roughconductor (ggx), dielectric or twosided");
+    UnknownType(node, "diffuse, conductor, roughconductor (ggx), dielectric, twosided, blendbsdf, mask, null, "
+                      "normalmap or bumpmap");
   }
   RejectUnread(node);
   return b;

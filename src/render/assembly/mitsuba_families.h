@@ -24,8 +24,14 @@ void RejectUnread(const SceneNode& node);
 SceneNode NoriView(const SceneNode& node, const std::string& nori_type,
                    std::initializer_list<std::pair<const char*, const char*>> renames);
 
-/// A Mitsuba <bsdf> (diffuse, conductor, roughconductor, dielectric, twosided, ...).
+/// A Mitsuba <bsdf> (diffuse, conductor, roughconductor, dielectric, the composites, ...).
 Bsdf MitsubaBsdf(const SceneNode& node);
+/// Whether type is one of Mitsuba's composite BSDFs (twosided, blendbsdf, mask, null,
+/// normalmap, bumpmap), which MitsubaComposite maps.
+bool IsMitsubaComposite(const std::string& type);
+/// A composite <bsdf>; its nested BSDFs through MitsubaBsdf. Throws at the offending location
+/// for a wrong number of nested BSDFs, a missing required texture or an unread parameter.
+Bsdf MitsubaComposite(const SceneNode& node);
 /// An IOR parameter (int_ior, ext_ior) given as a number or one of Mitsuba's named materials
 /// ("bk7", "water", ...); `def` when absent. Throws at the parameter for an unknown name or a
 /// value that is not a positive finite number.

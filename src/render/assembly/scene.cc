@@ -1,10 +1,13 @@
 #include "render/assembly/scene.h"
 
+#include "core/frame.h"
+
 #include <algorithm>
 #include <cmath>
 
 #include "accel/leaf_triangles.h"
 #include "core/error.h"
+#include "core/frame.h"
 #include "render/assembly/instancing.h"
 #include "render/integrators/integrator.h"
 
@@ -80,6 +83,23 @@ Vec3 InterpolatedNormal(const MeshSoA& m, uint32_t a, uint32_t b, uint32_t c, fl
   return len > 0 ? n / len : ng();
 }
 
+/// Mitsuba 3's dp/du, dp/dv of a triangle (Mesh::compute_surface_interaction): solved from
+/// the position and uv deltas, p1 − p0 = du0·dp/du + dv0·dp/dv and likewise for p2 − p0;
+/// without uv, or where the uv triangle is degenerate, the orthonormal axes about ng.
+void TrianglePartials(const MeshSoA& m, uint32_t a, uint32_t b, uint32_t c, Vec3 ng, Vec3* dp_du, Vec3* dp_dv) {
+  const Frame axes(ng);
+  *dp_du = axes.s;
+  *dp_dv = axes.t;
+  if (!m.HasUvs()) return;
+  const Vec3 dp0 = m.Position(b) - m.Position(a), dp1 = m.Position(c) - m.Position(a);
+  const Vec2 duv0(m.u[b] - m.u[a], m.v[b] - m.v[a]), duv1(m.u[c] - m.u[a], m.v[c] - m.v[a]);
+  const float det = duv0.x * duv1.y - duv0.y * duv1.x;
+  if (det == 0) return;
+  const float inv_det = 1.0f / det;
+  *dp_du = (dp0 * duv1.y - dp1 * duv0.y) * inv_det;
+  *dp_dv = (dp1 * duv0.x - dp0 * duv1.x) * inv_det;
+}
+
 }  // namespace
 
 SurfacePoint ObjectSurface(std::span<const MeshSoA> meshes, const std::vector<uint32_t>& triangle_offsets,
@@ -91,6 +111,8 @@ SurfacePoint ObjectSurface(std::span<const MeshSoA> meshes, const std::vector<ui
     SurfacePoint s;
     s.p = surface.p;
     s.ng = s.ns = surface.n;
+    s.dp_du = surface.dp_du;
+    s.dp_dv = -surface.dp_dv;  // lanes' v = 1 − Mitsuba's (below)
     // Mitsuba's uv puts v = 0 at an image's top row, lanes' textures at the bottom row
     // (render/materials/texture.h), as the Mitsuba assembler flips its meshes' v.
     s.uv = Vec2(surface.uv.x, 1.0f - surface.uv.y);
@@ -111,6 +133,7 @@ SurfacePoint ObjectSurface(std::span<const MeshSoA> meshes, const std::vector<ui
   s.ng = GeometricNormal(p0, p1, p2);
   s.ns = InterpolatedNormal(m, a, b, c, u, v, [&s] { return s.ng; });
   if (m.HasUvs()) s.uv = Vec2(m.u[a] * w + m.u[b] * u + m.u[c] * v, m.v[a] * w + m.v[b] * u + m.v[c] * v);
+  TrianglePartials(m, a, b, c, s.ng, &s.dp_du, &s.dp_dv);
   return s;
 }
 

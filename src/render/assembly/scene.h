@@ -36,6 +36,11 @@ struct SurfacePoint {
   uint32_t mesh = 0;
   uint32_t triangle = 0;  ///< the triangle's index within its mesh (0 for analytic shapes)
   Vec2 bary{0.0f, 0.0f};  ///< the hit's barycentrics on that triangle (u, v of the trace)
+  /// dp/du and dp/dv, Mitsuba 3's si.dp_du and si.dp_dv: a triangle's from its uv deltas, else
+  /// (no uv, or a degenerate uv triangle) the axes of Frame(ng); a shape's from its
+  /// parameterisation. In lanes' uv, whose v runs opposite to Mitsuba's (so dp/dv is negated
+  /// against Mitsuba's, dp/du the same). What the tangent frame follows (ShadingFrame).
+  Vec3 dp_du{0.0f}, dp_dv{0.0f};
 
   /// Where the object's textures are looked up.
   TexturePoint TextureAt() const { return TexturePoint(uv, triangle, bary); }

@@ -12,6 +12,7 @@
 #include "core/rng.h"
 #include "core/timer.h"
 #include "render/assembly/scene.h"
+#include "render/integrators/shading_frame.h"
 #include "render/integrators/spawn_ray.h"
 
 namespace lanes {
@@ -147,7 +148,8 @@ uint64_t TraceUnit(const Scene& scene, const ParticleTracerOptions& opt, const P
       const SurfacePoint sp = scene.Surface(hits.prim[k], hits.u[k], hits.v[k]);
       if (!IsFinite(sp.p)) continue;
       const Bsdf& bsdf = scene.bsdfs[sp.mesh];
-      const Frame frame(sp.ns);
+      const BsdfShading shading(bsdf, sp);
+      const Frame& frame = shading.frame;
       const Vec3 wi = frame.ToLocal(-dir);  // towards where the light came from
       if (!bsdf.IsDelta()) {
         // Connect to the camera: β·f·|cos θx|/r² times the sensor importance.
@@ -160,7 +162,7 @@ uint64_t TraceUnit(const Scene& scene, const ParticleTracerOptions& opt, const P
         if (r > 0 && cam.Film(v, &pos, &importance) && v.z * r >= cam.near_clip * Length(v) &&
             v.z * r <= cam.far_clip * Length(v)) {
           const Vec3 wo = frame.ToLocal(wc);
-          const Vec3 f = bsdf.Eval(wi, wo, sp.TextureAt());
+          const Vec3 f = bsdf.Eval(wi, wo, shading.at);
           const Vec3 value = power[j] * f * (std::fabs(wo.z) / (r * r) * importance);
           if (!IsBlack(value) && IsFinite(value)) add_shadow(SpawnRayTo(sp, wc, cam.origin, scale), Splat{pos.x, pos.y, value});
         }
@@ -168,7 +170,7 @@ uint64_t TraceUnit(const Scene& scene, const ParticleTracerOptions& opt, const P
       if (!depth_ok(depth + 1)) continue;
       BsdfSample bs;
       Pcg32& rng = rngs[j];
-      if (!bsdf.Sample(wi, Vec2(rng.NextFloat(), rng.NextFloat()), sp.TextureAt(), &bs)) continue;
+      if (!bsdf.Sample(wi, Vec2(rng.NextFloat(), rng.NextFloat()), shading.at, &bs)) continue;
       // Importance, like flux, is not scaled by the (η_i/η_t)² radiance picks up.
       Vec3 next_power = power[j] * bs.weight * (bs.eta * bs.eta);
       if (depth - 1 >= opt.rr_depth) {

@@ -15,6 +15,7 @@
 #include "render/assembly/scene.h"
 #include "render/integrators/integrator.h"
 #include "render/integrators/path_strategy.h"
+#include "render/integrators/shading_frame.h"
 #include "render/integrators/spawn_ray.h"
 #include "render/integrators/work_queues.h"
 
@@ -34,20 +35,20 @@ void Accumulate(Vec3& sum, Vec3 c) {
 }
 
 /// What the sampling stages read at a surface hit: the path's slot and owner, the surface,
-/// its shading frame, and the direction back along the segment in that frame.
+/// how its BSDF is shaded there, and the direction back along the segment in that frame.
 struct ShadingPoint {
   uint32_t slot, owner;
   SurfacePoint sp;
-  Frame frame;
+  BsdfShading shading;
   Vec3 wi;
-};
 
-inline ShadingPoint ShadingPointAt(const PathQueue& paths, const SurfaceHitQueue& surfaces, size_t i) {
-  const uint32_t k = surfaces.slot[i];
-  const SurfacePoint sp = surfaces.Surface(i);
-  const Frame frame(sp.ns);
-  return ShadingPoint{k, paths.owner[k], sp, frame, frame.ToLocal(-paths.rays.Get(k).direction)};
-}
+  ShadingPoint(const Bsdf& bsdf, const PathQueue& paths, const SurfaceHitQueue& surfaces, size_t i)
+      : slot(surfaces.slot[i]),
+        owner(paths.owner[slot]),
+        sp(surfaces.Surface(i)),
+        shading(bsdf, sp),
+        wi(shading.frame.ToLocal(-paths.rays.Get(slot).direction)) {}
+};
 
 /// A thread's queues for the path wavefront.
 struct PathBuffers {
@@ -155,7 +156,7 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       const bool emitter = sample_emitters && !delta;
       const bool bounce = continue_paths && (!s_.delta_continuation_only || delta);
       if (!emitter && !bounce) continue;
-      const ShadingPoint at = ShadingPointAt(paths, surfaces, i);
+      const ShadingPoint at(bsdf, paths, surfaces, i);
       SampleStream& sample = samples[at.owner];
       if (emitter)
         for (int j = 0; j < s_.emitter_samples; ++j) SampleEmitter(scene, paths, at, bsdf, sample, shadow);
@@ -173,13 +174,13 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
     const Vec2 u = sample.Next2D();
     const LightSample ls = scene.lights.Sample(sp.p, u_select, u);
     if (IsBlack(ls.value)) return;
-    const Vec3 wo = at.frame.ToLocal(ls.wi);
-    Vec3 c = paths.throughput[at.slot] * bsdf.Eval(at.wi, wo, sp.TextureAt()) * (std::fabs(wo.z) * ls.value);
+    const Vec3 wo = at.shading.frame.ToLocal(ls.wi);
+    Vec3 c = paths.throughput[at.slot] * bsdf.Eval(at.wi, wo, at.shading.at) * (std::fabs(wo.z) * ls.value);
     // With n emitter and m BSDF samples a vertex, each estimate weighs 1/n, and MIS compares the
     // strategies' densities times their counts (Veach 1997, section 9.2).
     const float n = float(s_.emitter_samples), m = float(s_.bsdf_samples);
     if (s_.emission == EmissionWeighting::kMis && !ls.delta)
-      c = c * PowerHeuristic(n * ls.pdf, m * bsdf.Pdf(at.wi, wo, sp.TextureAt()));
+      c = c * PowerHeuristic(n * ls.pdf, m * bsdf.Pdf(at.wi, wo, at.shading.at));
     c = c * (1.0f / n);
     if (IsBlack(c) || !IsFinite(c)) return;
     const Ray ray = std::isfinite(ls.distance) ? SpawnRayTo(sp, ls.wi, sp.p + ls.wi * ls.distance, scene.scale())
@@ -192,7 +193,7 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
   void SampleBsdf(const Scene& scene, int depth, const PathQueue& paths, const ShadingPoint& at, const Bsdf& bsdf,
                   SampleStream& sample, PathQueue* next) const {
     BsdfSample bs;
-    if (!bsdf.Sample(at.wi, sample.Next2D(), at.sp.TextureAt(), &bs)) return;
+    if (!bsdf.Sample(at.wi, sample.Next2D(), at.shading.at, &bs)) return;
     Vec3 throughput = paths.throughput[at.slot] * bs.weight * (1.0f / float(s_.bsdf_samples));
     if (IsBlack(throughput) || !IsFinite(throughput)) return;
     const float eta_scale = paths.eta_scale[at.slot] * bs.eta;
@@ -203,7 +204,7 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       if (!(sample.Next1D() < survive)) return;
       throughput = throughput / survive;
     }
-    const Vec3 wo = at.frame.ToWorld(bs.wo);
+    const Vec3 wo = at.shading.frame.ToWorld(bs.wo);
     // The pdf goes on times the sample count, for the MIS weight where the segment finds emission.
     next->Push(PathItem{SpawnRay(at.sp, wo, scene.scale()), throughput, at.owner, float(s_.bsdf_samples) * bs.pdf,
                         bs.delta, eta_scale});

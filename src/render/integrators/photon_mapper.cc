@@ -12,12 +12,14 @@
 #include <limits>
 #include <memory>
 
+#include "core/error.h"
 #include "core/frame.h"
 #include "core/log.h"
 #include "core/rng.h"
 #include "render/assembly/scene.h"
 #include "render/integrators/integrator.h"
 #include "render/integrators/photon_map.h"
+#include "render/integrators/shading_frame.h"
 #include "render/integrators/spawn_ray.h"
 #include "render/integrators/work_queues.h"
 #include "scene/property_list.h"
@@ -66,10 +68,11 @@ std::vector<Photon> TraceChunk(const Scene& scene, uint64_t chunk) {
       const SurfacePoint sp = scene.Surface(hits.prim[k], hits.u[k], hits.v[k]);
       const Bsdf& bsdf = scene.bsdfs[sp.mesh];
       if (!bsdf.IsDelta() && IsFinite(sp.p)) stored.push_back(Photon{sp.p, -dir, power[j]});
-      const Frame frame(sp.ns);
+      const BsdfShading shading(bsdf, sp);
+      const Frame& frame = shading.frame;
       BsdfSample bs;
       Pcg32& rng = rngs[j];
-      if (!bsdf.Sample(frame.ToLocal(-dir), Vec2(rng.NextFloat(), rng.NextFloat()), sp.TextureAt(), &bs)) continue;
+      if (!bsdf.Sample(frame.ToLocal(-dir), Vec2(rng.NextFloat(), rng.NextFloat()), shading.at, &bs)) continue;
       // Flux is not scaled by the (η_i/η_t)² that radiance picks up crossing an interface.
       Vec3 next_power = power[j] * bs.weight * (bs.eta * bs.eta);
       if (bounce >= 2) {
@@ -142,6 +145,13 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
   const char* name() const override { return "photonmapper"; }
 
   void Preprocess(const Scene& scene, const RankGroup& ranks) override {
+    // The camera side gathers photons at a non-delta surface and follows delta ones; a BSDF
+    // with both kinds of lobe (a mask over diffuse, a blend with a mirror) would lose its
+    // delta part, so it is refused rather than rendered wrong.
+    for (const Bsdf& bsdf : scene.bsdfs)
+      if (bsdf.HasDeltaLobe() && !bsdf.IsDelta())
+        throw Error(std::string("the photon mapper cannot render a '") + BsdfTypeName(bsdf.type) +
+                    "' BSDF that mixes delta and non-delta lobes; use the path integrator");
     const float radius = requested_radius_ > 0 ? requested_radius_ : scene.scale() / 500.0f;  // Nori's default
     std::vector<Photon> all;
     emitted_ = 0;
@@ -188,17 +198,18 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
           const SurfacePoint sp = scene.Surface(b.hits.prim[k], b.hits.u[k], b.hits.v[k]);
           add = scene.lights.AreaRadiance(sp.mesh, sp.ns, -dir);
           const Bsdf& bsdf = scene.bsdfs[sp.mesh];
-          const Frame frame(sp.ns);
+          const BsdfShading shading(bsdf, sp);
+          const Frame& frame = shading.frame;
           const Vec3 wi = frame.ToLocal(-dir);
           if (!bsdf.IsDelta()) {
             Vec3 sum(0.0f);
             if (map_)
-              map_->ForEachNear(sp.p, [&](const Photon& ph) { sum = sum + bsdf.Eval(wi, frame.ToLocal(ph.wi), sp.TextureAt()) * ph.power; });
+              map_->ForEachNear(sp.p, [&](const Photon& ph) { sum = sum + bsdf.Eval(wi, frame.ToLocal(ph.wi), shading.at) * ph.power; });
             add = add + sum * float(density_scale);
           } else if (depth + 1 < kMaxPhotonBounces) {
             SampleStream& sample = samples[owner];
             BsdfSample bs;
-            if (bsdf.Sample(wi, sample.Next2D(), sp.TextureAt(), &bs)) {
+            if (bsdf.Sample(wi, sample.Next2D(), shading.at, &bs)) {
               Vec3 t = cur.throughput[k] * bs.weight;
               const bool survives = depth < 3 || sample.Next1D() < 0.95f;  // Nori's whitted-style roulette
               if (depth >= 3) t = t / 0.95f;

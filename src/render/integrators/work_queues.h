@@ -82,7 +82,7 @@ struct PathQueue {
 /// The surface is found once and read by the emission and material stages.
 struct SurfaceHitQueue {
   std::vector<uint32_t> slot;
-  std::vector<Vec3> p, ng, ns;
+  std::vector<Vec3> p, ng, ns, dp_du, dp_dv;
   std::vector<Vec2> uv;
   std::vector<uint32_t> mesh, triangle;
   std::vector<Vec2> bary;
@@ -91,7 +91,7 @@ struct SurfaceHitQueue {
   /// Empties the queue, with room for `capacity` pushes.
   void Reset(size_t capacity) {
     for (auto* a : {&slot, &mesh, &triangle}) a->resize(capacity);
-    for (auto* a : {&p, &ng, &ns}) a->resize(capacity);
+    for (auto* a : {&p, &ng, &ns, &dp_du, &dp_dv}) a->resize(capacity);
     for (auto* a : {&uv, &bary}) a->resize(capacity);
     count_ = 0;
   }
@@ -105,9 +105,11 @@ struct SurfaceHitQueue {
     mesh[i] = s.mesh;
     triangle[i] = s.triangle;
     bary[i] = s.bary;
+    dp_du[i] = s.dp_du;
+    dp_dv[i] = s.dp_dv;
   }
   SurfacePoint Surface(size_t i) const {
-    return SurfacePoint{p[i], ng[i], ns[i], uv[i], mesh[i], triangle[i], bary[i]};
+    return SurfacePoint{p[i], ng[i], ns[i], uv[i], mesh[i], triangle[i], bary[i], dp_du[i], dp_dv[i]};
   }
 
  private:

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "core/vec.h"
+#include "render/materials/texture_param.h"
 #include "render/materials/texture_point.h"
 
 namespace lanes {
@@ -25,6 +26,13 @@ enum class BsdfType : uint8_t {
   kDielectric,      ///< smooth glass: exact Fresnel, reflect or refract
   kMicrofacet,      ///< Nori's Beckmann specular lobe over a diffuse base (alpha, intIOR, extIOR, kd)
   kRoughConductor,  ///< lanes' extension: GGX metal, visible-normal sampling (alpha, eta, k)
+  // Mitsuba 3's composites (composite_lobes.h): each wraps nested BSDFs.
+  kBlend,      ///< blendbsdf: (1 − weight)·nested[0] + weight·nested[1]
+  kMask,       ///< mask: opacity·nested[0], the rest passes straight through (weight = opacity)
+  kNull,       ///< null: everything passes straight through (an invisible surface)
+  kTwoSided,   ///< twosided with two BSDFs: nested[0] seen from the front, nested[1] from the back
+  kNormalMap,  ///< normalmap: nested[0] in the frame of a tangent-space normal texture (map)
+  kBumpMap,    ///< bumpmap: nested[0] in the frame a height texture (map, bump_scale) perturbs
 };
 
 /// One sampled scattering direction.
@@ -49,9 +57,28 @@ struct Bsdf {
   /// Mitsuba's `twosided`: a wi below the surface sees the front side mirrored (both
   /// directions' z negated) instead of nothing. Never set for a dielectric.
   bool two_sided = false;
+  /// The composites' nested BSDFs (blend: [0] at weight 0, [1] at weight 1; twosided: front,
+  /// back; mask, normalmap, bumpmap: [0]). Shared, so a Bsdf stays a cheap value.
+  std::shared_ptr<const Bsdf> nested[2];
+  TextureParam weight{0.5f};  ///< blendbsdf's weight, mask's opacity (clamped to [0, 1] where read)
+  TextureParam map;           ///< normalmap's normal texture (raw RGB), bumpmap's height texture
+  float bump_scale = 1.0f;    ///< bumpmap's `scale` of the height gradient
+  /// Hook for anisotropic lobes (alpha_u along the frame's x axis): set it on such a Bsdf so
+  /// that integrators build its frame from dp/du (NeedsTangentFrame).
+  bool anisotropic = false;
 
-  /// True when every lobe is a delta (mirror, dielectric): Eval and Pdf are 0 everywhere.
-  bool IsDelta() const { return type == BsdfType::kMirror || type == BsdfType::kDielectric; }
+  /// True when every lobe is a delta (mirror, dielectric, null; composites of such only):
+  /// Eval and Pdf are 0 everywhere, and there is nothing for emitter sampling to do.
+  bool IsDelta() const;
+  /// True when the shading frame's x axis must follow dp/du as Mitsuba's sh_frame does
+  /// (normalmap, bumpmap, anisotropic lobes, or a composite holding one). Every other Bsdf
+  /// shades in Frame(ns), whose rotation about ns an isotropic lobe cannot see.
+  bool NeedsTangentFrame() const;
+  /// True when some lobe is a delta (mirror, dielectric, the pass-through of mask and null).
+  /// Such a Bsdf that is not IsDelta mixes both kinds (a mask over diffuse, a blend with a mirror).
+  bool HasDeltaLobe() const;
+  /// True when some lobe transmits (dielectric, mask, null): Mitsuba's twosided refuses these.
+  bool HasTransmission() const;
   /// f(wi, wo), without the cosine. at: where textures are looked up (a bare uv converts).
   Vec3 Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const;
   /// Solid-angle pdf of Sample choosing wo given wi (at matters where a texture sets a weight).

@@ -32,4 +32,36 @@ Vec3 RoughConductorEval(const Bsdf& b, Vec3 wi, Vec3 wo);
 float RoughConductorPdf(const Bsdf& b, Vec3 wi, Vec3 wo);
 bool RoughConductorSample(const Bsdf& b, Vec3 wi, Vec2 u, BsdfSample* out);
 
+// Mitsuba 3's composites: they call their nested BSDFs through Bsdf's own dispatch, which
+// applies each nested BSDF's `two_sided` itself. One sample number (u.x) picks a lobe and is
+// rescaled to [0, 1) for the nested BSDF, so Sample still takes two numbers.
+
+/// The [0, 1]-clamped scalar value of a blend weight or an opacity at `at` (Mitsuba's
+/// eval_weight / eval_opacity).
+float ClampedWeight(const Bsdf& b, const TexturePoint& at);
+
+// blend_lobe.cc: blendbsdf.
+Vec3 BlendEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+float BlendPdf(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+bool BlendSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
+
+// pass_through_lobes.cc: mask and null, whose pass-through lobe continues the ray unchanged.
+Vec3 MaskEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+float MaskPdf(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+bool MaskSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
+bool NullSample(Vec3 wi, BsdfSample* out);
+
+// two_sided_lobe.cc: twosided with a different BSDF on each side.
+Vec3 TwoSidedEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+float TwoSidedPdf(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+bool TwoSidedSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
+
+// perturbed_frame_lobes.cc: normalmap and bumpmap, the nested BSDF in a perturbed frame.
+Vec3 PerturbedEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+float PerturbedPdf(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+bool PerturbedSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
+/// The perturbed frame of a normalmap or bumpmap Bsdf, in the local coordinates of the
+/// frame at.surface holds (for tests and the frame-building code alike).
+Frame PerturbedFrame(const Bsdf& b, const TexturePoint& at);
+
 }  // namespace lanes::lobes
