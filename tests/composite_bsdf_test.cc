@@ -89,6 +89,22 @@ TEST(CompositeChi2, BlendSamplingMatchesPdf) {
     }
 }
 
+TEST(CompositeChi2, TwoSidedSamplesEachSideAgainstItsPdf) {
+  Bsdf two;
+  two.type = BsdfType::kTwoSided;
+  two.nested[0] = Conductor(0.1f);
+  two.nested[1] = std::make_shared<const Bsdf>(Blend(Diffuse(Vec3(0.4f)), Conductor(0.4f), 0.5f));
+  SamplingChi2Options options;
+  options.sample_count = 300000;
+  options.seed = 22;
+  options.level = SidakLevel(0.01, 2);
+  for (const double theta : {45.0, 135.0}) {
+    options.stream = uint64_t(theta);
+    const Chi2Result r = Chi2TestBsdf(two, FromAngle(theta, 70), options);
+    EXPECT_TRUE(r.passed) << "twosided at " << theta << " deg: " << r.Summary();
+  }
+}
+
 TEST(CompositeChi2, MaskSamplingMatchesPdfAndPassesThroughAtOneMinusOpacity) {
   // The mask's non-delta samples must be distributed as its Pdf (opacity · nested pdf) over
   // all samples drawn; the rest pass straight through, at the rate 1 − opacity.

@@ -156,6 +156,9 @@ TEST(MitsubaComposites, WhatMitsubaRefusesIsAnError) {
                   dir.File("m.xml"), "opacity");
   ExpectErrorWith([&] { LoadMitsuba(dir, shape("<bsdf type=\"mask\"/>")); }, dir.File("m.xml"),
                   "needs 1 nested <bsdf>, got 0");
+  ExpectErrorWith([&] { LoadMitsuba(dir, shape("<bsdf type=\"mask\"><texture type=\"bitmap\" name=\"opacty\"/>" +
+                                               Diffuse(0.5f) + "</bsdf>")); },
+                  dir.File("m.xml"), "takes only a <texture name=\"opacity\">, not 'opacty'");
 }
 
 }  // namespace

@@ -8,6 +8,8 @@
 #include <cstring>
 #include <memory>
 
+#include "core/transform.h"
+#include "render/assembly/instancing.h"
 #include "render/assembly/scene.h"
 #include "render/integrators/shading_frame.h"
 
@@ -66,6 +68,39 @@ TEST(TangentFrame, SphereDpDuFollowsItsParameterisation) {
   ExpectNear(s.p, Vec3(3, 2, 3), 1e-5f);
   ExpectNear(s.dp_du, Vec3(0, float(4 * kPiD), 0), 1e-4f);
   ExpectNear(s.dp_dv, Vec3(0, 0, float(2 * kPiD)), 1e-4f);
+}
+
+TEST(TangentFrame, InstancesCarryTheirObjectsPartialsThroughTheirTransform) {
+  // A disk and a sphere placed through an instance, against the same shapes placed directly
+  // with the composed transform: the same hit parameters give the same dp/du and dp/dv.
+  Transform place, disk_to_group;
+  ASSERT_TRUE(Transform::FromMatrix(TranslateMatrix({1, -2, 0.5f}) * RotateMatrix(40, {1, 2, 0.5f}) *
+                                        ScaleMatrix({1.5f, 0.7f, 1.1f}),
+                                    &place));
+  ASSERT_TRUE(Transform::FromMatrix(TranslateMatrix({0, 0, 1.5f}), &disk_to_group));
+  Transform similarity;
+  ASSERT_TRUE(Transform::FromMatrix(TranslateMatrix({1, -2, 0.5f}) * RotateMatrix(40, {1, 2, 0.5f}) *
+                                        ScaleMatrix({1.3f, 1.3f, 1.3f}),
+                                    &similarity));
+  for (const bool disk : {true, false}) {
+    const Transform& to_world = disk ? place : similarity;
+    const AnalyticShape shape = disk ? AnalyticShape::Disk(disk_to_group) : AnalyticShape::Sphere(Vec3(0.2f, 0, 0), 0.8f);
+    const AnalyticShape direct = disk ? AnalyticShape::Disk(to_world * disk_to_group)
+                                      : AnalyticShape::Sphere(Vec3(0.2f, 0, 0), 0.8f, to_world);
+    Scene instanced, flat;
+    InstanceGroup group;
+    group.id = "g";
+    AddGroupShape(&group, shape, Bsdf());
+    AddInstance(&instanced, AddInstanceGroup(&instanced, std::move(group)), to_world);
+    AddAnalyticShape(&flat, direct, Bsdf());
+    instanced.BuildAccel();
+    flat.BuildAccel();
+    const float u = disk ? 0.3f : 0.2f, v = disk ? -0.4f : 0.6f;
+    const SurfacePoint a = instanced.Surface(instanced.instance_prims[0], u, v), b = flat.Surface(0, u, v);
+    ExpectNear(a.p, b.p, 1e-4f);
+    ExpectNear(a.dp_du, b.dp_du, 1e-4f * Length(b.dp_du));
+    ExpectNear(a.dp_dv, b.dp_dv, 1e-4f * Length(b.dp_dv));
+  }
 }
 
 TEST(TangentFrame, OnlyBsdfsThatNeedItGetTheTangentFrame) {
