@@ -1,6 +1,9 @@
 // Mitsuba 3's blendbsdf: f = (1 − w)·f0 + w·f1, the pdf likewise. A sample picks nested[1]
 // when u.x <= w and reports that BSDF's own sample (its weight and pdf alone), as Mitsuba's
-// BlendBSDF::sample does: the one-sample lobe estimator, unbiased whatever pdf is reported.
+// BlendBSDF::sample does. Alone that estimator is unbiased; in the path integrator's MIS the
+// BSDF-sampled hit is then weighed by the chosen lobe's pdf while the emitter sample is
+// weighed against Pdf (the mixture), so the two weights need not sum to 1. That is what
+// Mitsuba renders, and the reference images are Mitsuba's, so lanes keeps it (mask likewise).
 #include <algorithm>
 
 #include "render/materials/bsdf_lobes.h"
