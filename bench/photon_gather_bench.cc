@@ -14,6 +14,7 @@
 #include "core/frame.h"
 #include "core/rng.h"
 #include "core/warp.h"
+#include "render/assembly/scene.h"
 #include "render/integrators/photon_density.h"
 #include "render/integrators/photon_map.h"
 
@@ -94,7 +95,7 @@ void PhotonGather(benchmark::State& state, bool lambertian, bool per_photon) {
   const Vec3 wi = Normalize(Vec3(0.2f, 0.3f, 0.9f));
   PhotonGatherScratch scratch;
   auto estimate = [&](const SurfacePoint& sp) {
-    return per_photon ? PerPhotonEval(map, bsdf, sp) : GatherPhotons(map, bsdf, Frame(sp.ns), wi, sp, scratch);
+    return per_photon ? PerPhotonEval(map, bsdf, sp) : GatherPhotons(map, bsdf, Frame(sp.ns), wi, sp.p, sp.TextureAt(), scratch);
   };
   for (int q = 0; q < 16; ++q) {
     const Vec3 want = PerPhotonEval(map, bsdf, Input().queries[q]), got = estimate(Input().queries[q]);

@@ -11,6 +11,7 @@
 #include "core/frame.h"
 #include "core/rng.h"
 #include "core/warp.h"
+#include "render/assembly/scene.h"
 #include "render/integrators/photon_density.h"
 #include "render/integrators/photon_map.h"
 #include "simd/photon_gather.h"
@@ -139,7 +140,7 @@ TEST(PhotonDensity, EqualsTheSumOfEvalOverThePhotonsWithinTheRadius) {
       Vec3 want(0.0f);
       for (const Photon& ph : photons)
         if (Distance2(ph.p, sp.p) <= radius * radius) want = want + bsdf.Eval(wi, frame.ToLocal(ph.wi), sp.TextureAt()) * ph.power;
-      const Vec3 got = GatherPhotons(map, bsdf, frame, wi, sp, scratch);
+      const Vec3 got = GatherPhotons(map, bsdf, frame, wi, sp.p, sp.TextureAt(), scratch);
       for (int c = 0; c < 3; ++c) EXPECT_NEAR(got[c], want[c], 1e-4f * (1 + want[c])) << BsdfTypeName(bsdf.type);
     }
   }

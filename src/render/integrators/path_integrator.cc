@@ -15,6 +15,7 @@
 #include "render/assembly/scene.h"
 #include "render/integrators/integrator.h"
 #include "render/integrators/path_strategy.h"
+#include "render/integrators/shading_frame.h"
 #include "render/integrators/spawn_ray.h"
 #include "render/integrators/work_queues.h"
 
@@ -34,7 +35,8 @@ void Accumulate(Vec3& sum, Vec3 c) {
 }
 
 /// What the sampling stages read at a surface hit: the path's slot and owner, the surface,
-/// its shading frame, and the direction back along the segment in that frame.
+/// the frame its BSDF is shaded in (shading_frame.h), and the direction back along the
+/// segment in that frame.
 struct ShadingPoint {
   uint32_t slot, owner;
   SurfacePoint sp;
@@ -42,19 +44,14 @@ struct ShadingPoint {
   Vec3 wi;
 };
 
-inline ShadingPoint ShadingPointAt(const PathQueue& paths, const SurfaceHitQueue& surfaces, uint32_t i) {
-  const uint32_t k = surfaces.slot[i];
-  const SurfacePoint sp = surfaces.Surface(i);
-  const Frame frame(sp.ns);
-  return ShadingPoint{k, paths.owner[k], sp, frame, frame.ToLocal(-paths.rays.Get(k).direction)};
-}
 
 /// The material stage's arrays for one run of hits on one object (SampleMaterials).
 struct MaterialScratch {
   std::vector<uint64_t> keys;  ///< (object << 32) | hit index, sorted
   std::vector<ShadingPoint> points;
   std::vector<Vec3> wi;
-  std::vector<TexturePoint> at;
+  std::vector<TexturePoint> at;        ///< where textures are looked up; .surface points into `surface`
+  std::vector<SurfaceDifferentials> surface;  ///< per point, for BSDFs that NeedsTangentFrame
   // Emitter sampling: the run's points whose light sample carries light, and their queries.
   std::vector<uint32_t> lit;
   std::vector<LightSample> light;
@@ -185,14 +182,7 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       const bool emitter = sample_emitters && !delta;
       const bool bounce = continue_paths && (!s_.delta_continuation_only || delta);
       if (emitter || bounce) {
-        m.points.clear();
-        m.wi.clear();
-        m.at.clear();
-        for (size_t r = begin; r < end; ++r) {
-          m.points.push_back(ShadingPointAt(paths, surfaces, uint32_t(m.keys[r])));
-          m.wi.push_back(m.points.back().wi);
-          m.at.push_back(m.points.back().sp.TextureAt());
-        }
+        ShadeRun(bsdf, paths, surfaces, std::span<const uint64_t>(m.keys).subspan(begin, end - begin), m);
         if (emitter)
           for (int j = 0; j < s_.emitter_samples; ++j) SampleEmitters(scene, paths, bsdf, samples, m, shadow);
         if (bounce)
@@ -201,6 +191,32 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       begin = end;
     }
     next->Close();
+  }
+
+  /// Fills m's per-point arrays for a run of hits (keys' low halves) on one object with BSDF
+  /// bsdf: the shading points, directions and texture points, the differential geometry
+  /// included where the BSDF needs it (BsdfShading's rule, for arrays).
+  static void ShadeRun(const Bsdf& bsdf, const PathQueue& paths, const SurfaceHitQueue& surfaces,
+                       std::span<const uint64_t> keys, MaterialScratch& m) {
+    const size_t count = keys.size();
+    const bool tangent = bsdf.NeedsTangentFrame();
+    m.points.resize(count);
+    m.wi.resize(count);
+    m.at.resize(count);
+    if (tangent) m.surface.resize(count);  // not resized again in this run: at[r].surface points into it
+    for (size_t r = 0; r < count; ++r) {
+      const uint32_t i = uint32_t(keys[r]);
+      const uint32_t k = surfaces.slot[i];
+      const SurfacePoint sp = surfaces.Surface(i);
+      const Frame frame = ShadingFrame(bsdf, sp);
+      m.points[r] = ShadingPoint{k, paths.owner[k], sp, frame, frame.ToLocal(-paths.rays.Get(k).direction)};
+      m.wi[r] = m.points[r].wi;
+      m.at[r] = sp.TextureAt();
+      if (tangent) {
+        m.surface[r] = SurfaceDifferentials{sp.dp_du, sp.dp_dv, sp.ng, frame};
+        m.at[r].surface = &m.surface[r];
+      }
+    }
   }
 
   /// An emitter sample at each point of the run; pushes the shadow rays that would add light.

@@ -4,15 +4,14 @@
 
 namespace lanes {
 
-Vec3 GatherPhotons(const PhotonMap& map, const Bsdf& bsdf, const Frame& frame, Vec3 wi, const SurfacePoint& sp,
-                   PhotonGatherScratch& scratch) {
+Vec3 GatherPhotons(const PhotonMap& map, const Bsdf& bsdf, const Frame& frame, Vec3 wi, Vec3 x,
+                   const TexturePoint& at, PhotonGatherScratch& scratch) {
   const float r2 = map.radius() * map.radius();
   const PhotonArrays& photons = map.arrays();
-  const TexturePoint at = sp.TextureAt();
   if (bsdf.type == BsdfType::kDiffuse) {
     PhotonPowerSums sums;
-    map.ForEachRunNear(sp.p, [&](uint32_t begin, uint32_t end) {
-      SumPhotonPower(photons, begin, end, sp.p, frame.n, r2, &sums);
+    map.ForEachRunNear(x, [&](uint32_t begin, uint32_t end) {
+      SumPhotonPower(photons, begin, end, x, frame.n, r2, &sums);
     });
     // f above and below the surface (twosided included: Eval mirrors as for any direction).
     const Vec3 up(0.0f, 0.0f, 1.0f), down(0.0f, 0.0f, -1.0f);
@@ -20,10 +19,10 @@ Vec3 GatherPhotons(const PhotonMap& map, const Bsdf& bsdf, const Frame& frame, V
   }
   std::vector<uint32_t>& near = scratch.near;
   near.clear();
-  map.ForEachRunNear(sp.p, [&](uint32_t begin, uint32_t end) {
+  map.ForEachRunNear(x, [&](uint32_t begin, uint32_t end) {
     const size_t had = near.size();
     near.resize(had + (end - begin));
-    near.resize(had + SelectNearPhotons(photons, begin, end, sp.p, r2, near.data() + had));
+    near.resize(had + SelectNearPhotons(photons, begin, end, x, r2, near.data() + had));
   });
   const size_t n = near.size();
   scratch.wi.assign(n, wi);

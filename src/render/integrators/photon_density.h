@@ -6,7 +6,6 @@
 
 #include "core/frame.h"
 #include "core/vec.h"
-#include "render/assembly/scene.h"
 #include "render/integrators/photon_map.h"
 #include "render/materials/bsdf.h"
 
@@ -19,13 +18,14 @@ struct PhotonGatherScratch {
   std::vector<TexturePoint> at;
 };
 
-/// Σ f(wi, ωp)·Φp over the photons p within map.radius() of sp.p, with ωp in `frame` (the
-/// shading frame at sp) and wi the local direction toward the viewer. A Lambertian BSDF's
+/// Σ f(wi, ωp)·Φp over the photons p within map.radius() of x, with ωp in `frame` (the
+/// shading frame there), wi the local direction toward the viewer and `at` where the BSDF's
+/// textures are looked up. A Lambertian BSDF's
 /// value depends only on the side a photon arrives from, so its photons are only summed by
 /// side (the vectorised SumPhotonPower); any other BSDF is evaluated for each photon within
 /// the radius through Bsdf::EvalBatch. Either way it is the same estimate as a loop calling
 /// Eval per photon, up to the rounding of the sums' order.
-Vec3 GatherPhotons(const PhotonMap& map, const Bsdf& bsdf, const Frame& frame, Vec3 wi, const SurfacePoint& sp,
-                   PhotonGatherScratch& scratch);
+Vec3 GatherPhotons(const PhotonMap& map, const Bsdf& bsdf, const Frame& frame, Vec3 wi, Vec3 x,
+                   const TexturePoint& at, PhotonGatherScratch& scratch);
 
 }  // namespace lanes

@@ -74,6 +74,13 @@ void Bsdf::EvalBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::sp
     case BsdfType::kDielectric:
       for (Vec3& v : f) v = Vec3(0.0f);
       return;
+    case BsdfType::kBlend:
+    case BsdfType::kMask:
+    case BsdfType::kNull:
+    case BsdfType::kTwoSided:
+    case BsdfType::kNormalMap:
+    case BsdfType::kBumpMap:
+      break;
   }
   for (size_t i = 0; i < wi.size(); ++i) f[i] = Eval(wi[i], wo[i], at[i]);
 }
@@ -94,6 +101,13 @@ void Bsdf::PdfBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::spa
     case BsdfType::kDielectric:
       for (float& v : pdf) v = 0.0f;
       return;
+    case BsdfType::kBlend:
+    case BsdfType::kMask:
+    case BsdfType::kNull:
+    case BsdfType::kTwoSided:
+    case BsdfType::kNormalMap:
+    case BsdfType::kBumpMap:
+      break;
   }
   for (size_t i = 0; i < wi.size(); ++i) pdf[i] = Pdf(wi[i], wo[i], at[i]);
 }
@@ -133,6 +147,13 @@ void Bsdf::SampleBatch(std::span<const Vec3> wi, std::span<const Vec2> u, std::s
         return lobes::RoughConductorSample(*this, w, ui, s);
       });
       return;
+    case BsdfType::kBlend:
+    case BsdfType::kMask:
+    case BsdfType::kNull:
+    case BsdfType::kTwoSided:
+    case BsdfType::kNormalMap:
+    case BsdfType::kBumpMap:
+      break;
   }
   for (size_t i = 0; i < wi.size(); ++i) ok[i] = Sample(wi[i], u[i], at[i], &out[i]) ? 1 : 0;
 }
