@@ -29,7 +29,7 @@ MeshSoA LoadMeshFile(const std::string& path, const Transform& to_world, const M
   const std::string ext = LowerExtension(path);
   MeshSoA mesh;
   if (ext == ".obj") mesh = LoadObj(path, to_world);
-  else if (ext == ".ply") mesh = LoadPly(path, to_world);
+  else if (ext == ".ply") mesh = LoadPly(path, to_world, options.read_attributes);
   else if (ext == ".serialized") mesh = LoadSerialized(path, 0, to_world);
   else
     throw Error(SourceLocation{path}, "unknown mesh file type '" + ext +

@@ -66,9 +66,16 @@ void FinishMesh(const Transform& to_world, MeshSoA* mesh) {
     }
     m.i0[kept] = a; m.i1[kept] = b; m.i2[kept] = c;
     m.source_triangle[kept] = uint32_t(t);
+    for (MeshAttribute& attribute : m.attributes) {
+      if (!attribute.per_face) continue;
+      const size_t n = attribute.channels;
+      std::copy_n(attribute.values.begin() + t * n, n, attribute.values.begin() + kept * n);
+    }
     ++kept;
   }
   for (auto* indices : {&m.i0, &m.i1, &m.i2, &m.source_triangle}) indices->resize(kept);
+  for (MeshAttribute& attribute : m.attributes)
+    if (attribute.per_face) attribute.values.resize(kept * attribute.channels);
   if (kept == 0)
     throw Error(SourceLocation{m.name}, m.dropped_degenerate > 0 ? "mesh has only zero-area triangles"
                                                                  : "mesh has no faces");

@@ -17,7 +17,8 @@ bool IsZeroArea(Vec3 a, Vec3 b, Vec3 c);
 /// every source triangle in i0/i1/i2 with indices already checked against the vertex count)
 /// to world space as LoadObj leaves it: positions through to_world, normals through its
 /// inverse transpose and normalised (a zero or non-finite one drops the normals with a
-/// warning), zero-area triangles dropped and counted, source_triangle filled in.
+/// warning), zero-area triangles dropped and counted (with their per-face attributes, which
+/// the reader fills one entry per source triangle), source_triangle filled in.
 /// Throws Error naming mesh->name for positions that are not finite or beyond
 /// kMaxWorldCoordinate after to_world, or when no triangle is left.
 void FinishMesh(const Transform& to_world, MeshSoA* mesh);
@@ -39,6 +40,9 @@ struct MeshOptions {
   /// Replace each v by 1 - v (Mitsuba's flip_tex_coords; its obj plugin defaults to true,
   /// its ply plugin to false, Nori never flips).
   bool flip_tex_coords = false;
+  /// Keep a PLY file's extra vertex and face properties as MeshSoA::attributes, named and
+  /// grouped as Mitsuba 3's ply plugin does (LoadPly); for scenes whose textures read them.
+  bool read_attributes = false;
 };
 
 /// Replaces the mesh's normals by angle-weighted vertex normals from its triangles (see

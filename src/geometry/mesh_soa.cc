@@ -8,4 +8,10 @@ BBox MeshSoA::Bounds() const {
   return b;
 }
 
+const MeshAttribute* MeshSoA::FindAttribute(std::string_view attribute) const {
+  for (const MeshAttribute& a : attributes)
+    if (a.name == attribute) return &a;
+  return nullptr;
+}
+
 }  // namespace lanes

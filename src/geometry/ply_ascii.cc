@@ -90,6 +90,7 @@ class AsciiReader {
   void Vertices(const PlyElement& e) {
     MeshSoA& m = *mesh_;
     std::vector<float> values(e.properties.size());
+    std::vector<double> raw(e.properties.size());
     for (uint64_t r = 0; r < e.count; ++r) {
       for (size_t k = 0; k < e.properties.size(); ++k) {
         const PlyProperty& p = e.properties[k];
@@ -98,6 +99,7 @@ class AsciiReader {
           continue;
         }
         const double d = Real(e, r, p);
+        raw[k] = d;
         values[k] = float(d);
         const int ik = int(k);
         const bool used = ik == layout_.x || ik == layout_.y || ik == layout_.z ||
@@ -112,6 +114,20 @@ class AsciiReader {
         m.nx[i] = values[size_t(layout_.nx)]; m.ny[i] = values[size_t(layout_.ny)]; m.nz[i] = values[size_t(layout_.nz)];
       }
       if (layout_.HasUvs()) { m.u[i] = values[size_t(layout_.u)]; m.v[i] = values[size_t(layout_.v)]; }
+      StoreAttributes(e, r, layout_.vertex_attributes, raw, i);
+    }
+  }
+
+  /// Element `index`'s attribute values from the record's raw numbers.
+  void StoreAttributes(const PlyElement& e, uint64_t r, const std::vector<AttributeSource>& sources,
+                       const std::vector<double>& raw, size_t index) {
+    for (const AttributeSource& s : sources) {
+      const PlyProperty& p = e.properties[size_t(s.property)];
+      const float value = AttributeValue(raw[size_t(s.property)], p.type);
+      if (!std::isfinite(value))
+        throw Error(Here(), RecordName(e, r) + ": '" + p.name + "' is not a finite single-precision number");
+      MeshAttribute& a = mesh_->attributes[s.attribute];
+      a.values[index * a.channels + s.channel] = value;
     }
   }
 
@@ -124,12 +140,15 @@ class AsciiReader {
   /// Faces, strips (list >= 0 is their index list) and elements the mesh does not use.
   void Polygons(const PlyElement& e, int list, bool strips) {
     std::vector<int64_t> corners;
+    std::vector<double> raw(e.properties.size());
+    const bool faces = &e == layout_.face && !layout_.face_attributes.empty();
     for (uint64_t r = 0; r < e.count; ++r) {
+      const size_t first_triangle = mesh_->i0.size();
       for (size_t k = 0; k < e.properties.size(); ++k) {
         const PlyProperty& p = e.properties[k];
         if (int(k) != list) {
           if (p.is_list) SkipList(e, r, p);
-          else Real(e, r, p);
+          else raw[k] = Real(e, r, p);
           continue;
         }
         const int64_t n = Integer(e, r, p, p.count_type);
@@ -141,6 +160,11 @@ class AsciiReader {
         if (strips) triangles_.Strip(corners.data(), uint64_t(n), where, e, r);
         else triangles_.Face(corners.data(), uint64_t(n), where, e, r);
       }
+      if (!faces) continue;
+      // Every triangle of the polygon gets the face's values.
+      for (MeshAttribute& a : mesh_->attributes)
+        if (a.per_face) a.values.resize(mesh_->i0.size() * a.channels);
+      for (size_t t = first_triangle; t < mesh_->i0.size(); ++t) StoreAttributes(e, r, layout_.face_attributes, raw, t);
     }
   }
 

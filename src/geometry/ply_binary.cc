@@ -154,6 +154,23 @@ class BinaryReader {
     m.px[i] = get(layout_.x); m.py[i] = get(layout_.y); m.pz[i] = get(layout_.z);
     if (layout_.HasNormals()) { m.nx[i] = get(layout_.nx); m.ny[i] = get(layout_.ny); m.nz[i] = get(layout_.nz); }
     if (layout_.HasUvs()) { m.u[i] = get(layout_.u); m.v[i] = get(layout_.v); }
+    if (const char* attribute = StoreAttributes(e, i, offsets, layout_.vertex_attributes); attribute && !bad)
+      bad = attribute;
+    return bad;
+  }
+
+  /// Element `index`'s attribute values from the properties at `offsets`; returns the name of
+  /// the first that is not a finite float, or nullptr.
+  const char* StoreAttributes(const PlyElement& e, size_t index, const size_t* offsets,
+                              const std::vector<AttributeSource>& sources) const {
+    const char* bad = nullptr;
+    for (const AttributeSource& s : sources) {
+      const PlyProperty& p = e.properties[size_t(s.property)];
+      const float value = AttributeValue(ReadNumber<kSwap>(data_.data() + offsets[s.property], p.type), p.type);
+      if (!std::isfinite(value) && !bad) bad = p.name.c_str();
+      MeshAttribute& a = mesh_->attributes[s.attribute];
+      a.values[index * a.channels + s.channel] = value;
+    }
     return bad;
   }
 
@@ -200,9 +217,13 @@ class BinaryReader {
   void Polygons(const PlyElement& e, int list, bool strips) {
     std::vector<int64_t> corners;
     const char* d = data_.data();
+    const bool faces = &e == layout_.face && !layout_.face_attributes.empty();
+    std::vector<size_t> offsets(e.properties.size());
     for (uint64_t r = 0; r < e.count; ++r) {
+      const size_t first_triangle = mesh_->i0.size();
       for (size_t k = 0; k < e.properties.size(); ++k) {
         const PlyProperty& p = e.properties[k];
+        offsets[k] = pos_;
         if (!p.is_list) {
           Need(PlyTypeSize(p.type), e, r);
           pos_ += PlyTypeSize(p.type);
@@ -222,6 +243,13 @@ class BinaryReader {
         }
         pos_ += size_t(n) * value_bytes;
       }
+      if (!faces) continue;
+      // Every triangle of the polygon gets the face's values.
+      for (MeshAttribute& a : mesh_->attributes)
+        if (a.per_face) a.values.resize(mesh_->i0.size() * a.channels);
+      for (size_t t = first_triangle; t < mesh_->i0.size(); ++t)
+        if (const char* bad = StoreAttributes(e, t, offsets.data(), layout_.face_attributes))
+          throw Error(where_, RecordName(e, r) + ": '" + bad + "' is not a finite single-precision number");
     }
   }
 

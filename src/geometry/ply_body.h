@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "geometry/mesh_soa.h"
+#include "geometry/ply_attributes.h"
 #include "geometry/ply_header.h"
 
 namespace lanes::ply {
@@ -19,6 +20,8 @@ struct MeshLayout {
   int face_indices = -1;
   const PlyElement* strips = nullptr;
   int strip_indices = -1;
+  /// The properties that fill MeshSoA::attributes (empty unless attributes were asked for).
+  std::vector<AttributeSource> vertex_attributes, face_attributes;
 
   bool HasNormals() const { return nx >= 0; }
   bool HasUvs() const { return u >= 0; }

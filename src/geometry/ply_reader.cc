@@ -3,6 +3,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "core/input_recorder.h"
 #include "core/mapped_file.h"
 #include "core/memory_budget.h"
@@ -51,12 +52,36 @@ void TriangleAssembler::Strip(const int64_t* corners, uint64_t n, const SourceLo
 
 namespace {
 
+/// The attribute part of the layout: every vertex property that is not geometry (Mitsuba's
+/// reserved names, and the uv pair lanes chose), every face property beside the index list.
+void FindMeshAttributes(const std::string& path, std::vector<MeshAttribute>* attributes, ply::MeshLayout* layout) {
+  const PlyElement& vertex = *layout->vertex;
+  std::vector<bool> reserved(vertex.properties.size(), false);
+  for (const char* name : {"x", "y", "z", "nx", "ny", "nz", "u", "v"})
+    if (const int i = vertex.Find(name); i >= 0) reserved[size_t(i)] = true;
+  if (layout->u >= 0) reserved[size_t(layout->u)] = reserved[size_t(layout->v)] = true;
+  ply::FindAttributes(vertex, false, reserved, path, attributes, &layout->vertex_attributes);
+  if (!layout->face) return;
+  std::vector<MeshAttribute> face;
+  std::vector<ply::AttributeSource> sources;
+  ply::FindAttributes(*layout->face, true, {}, path, &face, &sources);
+  if (face.empty()) return;
+  if (layout->strips) {  // strip triangles would have no value (Mitsuba reads no strips at all)
+    Warn(path + ": face attributes are not read from a file that also has triangle strips");
+    return;
+  }
+  for (ply::AttributeSource& s : sources) s.attribute += uint32_t(attributes->size());
+  attributes->insert(attributes->end(), face.begin(), face.end());
+  layout->face_attributes = std::move(sources);
+}
+
 // Meshes beyond this are refused up front rather than failing in an allocation later.
 constexpr uint64_t kMaxPlyBytes = uint64_t(16) << 30;
 
 /// Finds the properties the mesh is made of. Throws Error at the header line of the
 /// element that lacks them.
-ply::MeshLayout FindLayout(const PlyHeader& header, const std::string& path) {
+ply::MeshLayout FindLayout(const PlyHeader& header, const std::string& path, bool read_attributes,
+                           std::vector<MeshAttribute>* attributes) {
   ply::MeshLayout layout;
   layout.vertex = header.Find("vertex");
   if (!layout.vertex) throw Error(SourceLocation{path}, "PLY file has no 'vertex' element");
@@ -95,20 +120,23 @@ ply::MeshLayout FindLayout(const PlyHeader& header, const std::string& path) {
   if (!layout.face && !layout.strips) throw Error(SourceLocation{path}, "PLY file has no 'face' or 'tristrips' element");
   if (vertex.count > std::numeric_limits<uint32_t>::max())
     throw Error(where, "too many vertices for 32-bit indices (" + std::to_string(vertex.count) + ")");
+  if (read_attributes) FindMeshAttributes(path, attributes, &layout);
   return layout;
 }
 
 }  // namespace
 
-MeshSoA LoadPly(const std::string& path, const Transform& to_world) {
+MeshSoA LoadPly(const std::string& path, const Transform& to_world, bool read_attributes) {
   const MappedFile file(path, kMaxPlyBytes, "mesh file");
   InputRecorder::RecordBytes(file.text());  // for the scene's input hash, when one is taken
-  return LoadPlyBytes(file.text(), path, to_world);
+  return LoadPlyBytes(file.text(), path, to_world, read_attributes);
 }
 
-MeshSoA LoadPlyBytes(std::string_view data, const std::string& path, const Transform& to_world) {
+MeshSoA LoadPlyBytes(std::string_view data, const std::string& path, const Transform& to_world,
+                     bool read_attributes) {
   const PlyHeader header = ParsePlyHeader(data, path);
-  const ply::MeshLayout layout = FindLayout(header, path);
+  std::vector<MeshAttribute> attributes;
+  const ply::MeshLayout layout = FindLayout(header, path, read_attributes, &attributes);
   const std::string_view body = data.substr(header.body_offset);
   // Every record takes at least one byte (binary) or one character (ascii), so counts past
   // the body's size are wrong before anything is read or allocated.
@@ -123,6 +151,8 @@ MeshSoA LoadPlyBytes(std::string_view data, const std::string& path, const Trans
   const uint64_t faces = (layout.face ? layout.face->count : 0);
   uint64_t bytes = SaturatingMul(vertices, 12 + (layout.HasNormals() ? 12 : 0) + (layout.HasUvs() ? 8 : 0));
   bytes = SaturatingAdd(bytes, SaturatingMul(faces, 32));  // indices, source index, growth
+  for (const MeshAttribute& a : attributes)
+    bytes = SaturatingAdd(bytes, SaturatingMul(a.per_face ? faces : vertices, 4 * a.channels));
   CheckFitsInMemory(bytes, "loading this mesh (" + std::to_string(vertices) + " vertices, " +
                                std::to_string(faces) + " faces)", SourceLocation{path});
 
@@ -134,6 +164,11 @@ MeshSoA LoadPlyBytes(std::string_view data, const std::string& path, const Trans
   if (layout.HasUvs())
     for (auto* c : {&mesh.u, &mesh.v}) c->resize(vertices);
   for (auto* c : {&mesh.i0, &mesh.i1, &mesh.i2}) c->reserve(faces);
+  for (MeshAttribute& a : attributes) {
+    if (a.per_face) a.values.reserve(size_t(faces) * a.channels);
+    else a.values.resize(size_t(vertices) * a.channels);
+  }
+  mesh.attributes = std::move(attributes);
   if (header.format == PlyFormat::kAscii) ply::ReadAsciiBody(body, header, layout, path, &mesh);
   else ply::ReadBinaryBody(body, header, layout, path, &mesh);
   if (mesh.i0.size() > std::numeric_limits<uint32_t>::max())

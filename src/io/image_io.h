@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/pixel_window.h"
+#include "core/srgb.h"  // LinearToSrgb, SrgbToLinear, which the PNG codecs use
 
 namespace lanes {
 
@@ -80,10 +81,6 @@ void WritePng(const std::string& path, const RgbImage& image);
 /// Reads a PNG (any bit depth or colour type; alpha is dropped) and decodes its 8-bit sRGB
 /// values to linear RGB. Throws Error naming the file when it cannot be read or decoded.
 RgbImage ReadPng(const std::string& path);
-/// The sRGB transfer function (IEC 61966-2-1) of a linear value in [0, 1].
-float LinearToSrgb(float v);
-/// Its inverse: the linear value of an sRGB-encoded value in [0, 1].
-float SrgbToLinear(float v);
 
 /// Writes the EXR and the PNG of an image atomically as a pair: both go to temporary files in
 /// the target directory first and are renamed into place only when both are complete, so a

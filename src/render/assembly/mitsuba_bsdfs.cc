@@ -15,16 +15,12 @@ namespace {
 /// The <bsdf> copy in Nori's dialect with `reflectance` as a diffuse albedo (colour or texture).
 Bsdf Diffuse(const SceneNode& node) {
   SceneNode view = NoriView(node, "diffuse", {{"reflectance", "albedo"}});
-  for (const auto& child : node.children) {
+  for (const auto& child : node.children)
     if (child->tag != "texture" || child->name != "reflectance")
       throw Error(child->location, "<bsdf type=\"diffuse\"> takes only a <texture name=\"reflectance\">");
-    if (child->type != "bitmap") UnknownType(*child, "bitmap");
-    SceneNode texture = NoriView(*child, "bitmap", {{"filename", "filename"}});
-    texture.name = "albedo";
-    RejectUnread(*child);
-    view.children.push_back(std::make_unique<SceneNode>(std::move(texture)));
-  }
-  return LoadBsdf(view);
+  Bsdf b = LoadBsdf(view);
+  if (const SceneNode* texture = FindTextureChild(node, "reflectance")) b.albedo_texture = MitsubaTexture(*texture);
+  return b;
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "render/assembly/scene.h"
+#include "render/materials/mesh_attribute_texture.h"
 #include "render/materials/texture_param.h"
 #include "scene/scene_node.h"
 
@@ -30,8 +31,35 @@ Bsdf MitsubaBsdf(const SceneNode& node);
 /// ("bk7", "water", ...); `def` when absent. Throws at the parameter for an unknown name or a
 /// value that is not a positive finite number.
 float ReadMitsubaIor(const PropertyList& p, const char* name, float def);
-/// A Mitsuba <texture> (bitmap, ...), checked, every parameter read or refused.
+/// A Mitsuba <texture> (bitmap, checkerboard, mesh_attribute), checked, every parameter read
+/// or refused. A mesh_attribute binds to the mesh of the innermost MeshAttributeScope.
 std::shared_ptr<const Texture> MitsubaTexture(const SceneNode& node);
+/// While one is alive (on this thread), the mesh_attribute textures MitsubaTexture reads take
+/// their values from `mesh`, the geometry of `shape`; a null mesh (an analytic shape) or no
+/// scope at all makes such a texture an error. ReadMitsubaShape holds one while it reads the
+/// shape's BSDF and emitter, so each shape's BSDF (Scene::bsdfs has one per object) reads its
+/// own mesh's attributes, even when several shapes <ref> one BSDF.
+class MeshAttributeScope {
+ public:
+  MeshAttributeScope(const MeshSoA* mesh, const SceneNode& shape);
+  ~MeshAttributeScope();
+  MeshAttributeScope(const MeshAttributeScope&) = delete;
+  MeshAttributeScope& operator=(const MeshAttributeScope&) = delete;
+
+  const MeshSoA* mesh() const { return mesh_; }
+  const SceneNode& shape() const { return shape_; }
+  /// The mesh's attributes and corners, copied on first use and shared by the scope's textures.
+  std::shared_ptr<const MeshAttributeData> Data();
+
+ private:
+  const MeshSoA* mesh_;
+  const SceneNode& shape_;
+  MeshAttributeScope* previous_;
+  std::shared_ptr<const MeshAttributeData> data_;
+};
+/// True when a <texture type="mesh_attribute"> is anywhere inside node (so its mesh must keep
+/// its file's attributes).
+bool UsesMeshAttributes(const SceneNode& node);
 /// The child <texture name="name"> of node, or null.
 const SceneNode* FindTextureChild(const SceneNode& node, const char* name);
 /// A texture-valued parameter `name` of node: its nested <texture name="name"> (a <ref> to a

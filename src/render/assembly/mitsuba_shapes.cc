@@ -24,6 +24,7 @@ MeshOptions ShapeMeshOptions(const SceneNode& node) {
                                  ? p.GetBoolean("flip_tex_coords", node.type == "obj")
                                  : false;
   options.flip_tex_coords = !mitsuba_flips;
+  options.read_attributes = node.type == "ply" && UsesMeshAttributes(node);
   return options;
 }
 
@@ -58,14 +59,6 @@ MitsubaShapeParts ReadMitsubaShape(const SceneNode& node) {
   const PropertyList& p = node.properties;
   const Transform to_world = CheckedTransform(p, "to_world");
   MitsubaShapeParts parts;  // bsdf: Mitsuba's default, diffuse with reflectance 0.5 (as Nori's)
-  for (const auto& child : node.children) {
-    if (child->tag == "bsdf") {
-      parts.bsdf = MitsubaBsdf(*child);
-    } else {
-      if (child->type != "area") UnknownType(*child, "area (the only emitter a shape can have)");
-      parts.emitter = MitsubaAreaEmitter(*child);
-    }
-  }
   const bool analytic = node.type == "sphere" || node.type == "disk" || node.type == "cylinder";
   if (analytic) {
     const bool flip = p.GetBoolean("flip_normals", false);
@@ -80,6 +73,18 @@ MitsubaShapeParts ReadMitsubaShape(const SceneNode& node) {
     }
   } else {
     parts.mesh = LoadShapeMesh(node, to_world);
+  }
+  {
+    // The geometry first, so that mesh_attribute textures find this shape's attributes.
+    MeshAttributeScope scope(parts.mesh ? &*parts.mesh : nullptr, node);
+    for (const auto& child : node.children) {
+      if (child->tag == "bsdf") {
+        parts.bsdf = MitsubaBsdf(*child);
+      } else {
+        if (child->type != "area") UnknownType(*child, "area (the only emitter a shape can have)");
+        parts.emitter = MitsubaAreaEmitter(*child);
+      }
+    }
   }
   RejectUnread(node);
   return parts;

@@ -3,6 +3,7 @@
 // texture-valued parameters are (a reflectance, a roughness, a blend weight).
 
 #include <memory>
+#include <span>
 
 #include "core/vec.h"
 #include "render/materials/texture.h"
@@ -22,11 +23,16 @@ struct TextureParam {
   /// The colour at a surface point.
   Vec3 Eval(const TexturePoint& at) const { return texture ? texture->Eval(at) : value; }
   /// A scalar parameter's value: a constant's first component (scalars are stored grey), a
-  /// texture's luminance (Rec. 709 weights), as Mitsuba evaluates an RGB texture as a float.
-  float EvalFloat(const TexturePoint& at) const {
-    if (!texture) return value.x;
-    const Vec3 c = texture->Eval(at);
-    return 0.212671f * c.x + 0.715160f * c.y + 0.072169f * c.z;
+  /// texture's scalar lookup (Texture::EvalFloat: a grey texture's value, an RGB one's
+  /// luminance, as Mitsuba's eval_1).
+  float EvalFloat(const TexturePoint& at) const { return texture ? texture->EvalFloat(at) : value.x; }
+  /// Eval at each of `at` into `out` (at least as long), as Texture::EvalBatch.
+  void EvalBatch(std::span<const TexturePoint> at, std::span<Vec3> out) const {
+    if (texture) {
+      texture->EvalBatch(at, out);
+      return;
+    }
+    for (size_t i = 0; i < at.size(); ++i) out[i] = value;
   }
   /// The mean over the texture (the constant itself), for albedo estimates and lobe weights
   /// that must not depend on the point.
