@@ -198,6 +198,23 @@ TEST(MitsubaTextureScene, MeshAttributesComeFromEachShapesOwnPly) {
   ExpectNear(ReflectanceAt(s, 3, 0.0f, 0.0f), Vec3(1.5f));
 }
 
+TEST(MitsubaTextureScene, ShapegroupMeshesReadTheirOwnAttributes) {
+  TempDir dir;
+  WriteFile(dir.File("a.ply"), ColouredPly(0));
+  WriteFile(dir.File("b.ply"), ColouredPly(2));
+  testing::QuietWarnings quiet;
+  const Scene s = LoadMitsuba(dir, R"(<shape type="shapegroup" id="g">
+    <shape type="ply"><string name="filename" value="a.ply"/>)" + Attribute("vertex_color") + R"(</shape>
+    <shape type="ply"><string name="filename" value="b.ply"/>)" + Attribute("vertex_color") + R"(</shape></shape>
+  <shape type="instance"><ref id="g"/></shape>)");
+  ASSERT_EQ(s.groups.size(), 1u);
+  ASSERT_EQ(s.groups[0].bsdfs.size(), 2u);
+  // Corner 0 of triangle 0: red in a.ply, blue in b.ply.
+  const TexturePoint corner0(Vec2(), 0, Vec2(0, 0));
+  ExpectNear(s.groups[0].bsdfs[0].albedo_texture->Eval(corner0), kRed);
+  ExpectNear(s.groups[0].bsdfs[1].albedo_texture->Eval(corner0), kBlue);
+}
+
 void ExpectSceneError(const TempDir& dir, const std::string& body, int line, const std::string& phrase) {
   ExpectErrorWith([&] { LoadMitsuba(dir, body); }, dir.File("m.xml") + ":" + std::to_string(line) + ":", phrase);
 }
