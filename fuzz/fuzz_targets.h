@@ -23,7 +23,8 @@ void FuzzSceneXml(std::span<const uint8_t> data);
 /// BVH width and traced with a few rays through every kernel, against brute force.
 void FuzzObj(std::span<const uint8_t> data);
 
-/// Loads `data` as a PLY file (LoadPlyBytes); a mesh that loads is checked as FuzzObj's are.
+/// Loads `data` as a PLY file (LoadPlyBytes); a mesh that loads is checked as FuzzObj's are,
+/// and loaded again with its attributes, which must fit it.
 void FuzzPly(std::span<const uint8_t> data);
 
 /// Loads shapes 0 and 1 of `data` as a Mitsuba .serialized file (LoadSerializedBytes); each

@@ -49,6 +49,16 @@ def ply_seeds():
         "element material 1\nproperty uchar red\nproperty list uint short names\n"
         "element vertex 5\nproperty float x\nproperty list uchar float extra\nproperty float y\nproperty float z\n"
         "element face 5\nproperty list uchar uint vertex_index\nproperty uchar grey\n") + body
+    # Mesh attributes as Mitsuba names them: a colour, a 1-channel run, a 2-channel one (not an
+    # attribute), face values on a zero-area triangle, a polygon and a triangle.
+    seeds["attributes_ascii.ply"] = header(
+        "ascii",
+        "element vertex 4\n" + xyz + "property uchar red\nproperty uchar green\nproperty uchar blue\n"
+        "property float temp_x\nproperty float pair_1\nproperty float pair_2\nelement face 3\n"
+        "property list uchar int vertex_indices\nproperty float tint_r\nproperty float tint_g\n"
+        "property float tint_b\nproperty short id_0\n") + (
+        "-1 -1 0 255 0 0 0.5 1 2\n1 -1 0 0 255 0 1.5 1 2\n1 1 0 0 0 255 2.5 1 2\n-1 1 0 255 255 255 3.5 1 2\n"
+        "3 0 1 1 9 9 9 1\n4 0 1 2 3 0.1 0.2 0.3 -7\n3 0 2 3 0.4 0.5 0.6 300\n").encode()
     return seeds
 
 
