@@ -88,9 +88,8 @@ Bsdf NormalMap(const SceneNode& node) {
     throw Error(node.location, "<bsdf type=\"normalmap\"> needs a <texture name=\"normalmap\">");
   Bsdf b;
   b.type = BsdfType::kNormalMap;
-  // Mitsuba reads the map's RGB as stored (its examples load the bitmap with raw="true"):
-  // lanes' EXR textures are stored linear, and an 8-bit PNG is decoded from sRGB unless the
-  // texture family reads `raw` (see README).
+  // Mitsuba reads the map's RGB as the texture gives it: its examples load the bitmap with
+  // raw="true", since a PNG is otherwise decoded from sRGB, as lanes' bitmap does too.
   b.map = ReadMitsubaTextureParam(node, "normalmap", Vec3(0.5f, 0.5f, 1.0f));
   b.nested[0] = Nested(*NestedBsdfNodes(node, 1, 1)[0]);
   return b;

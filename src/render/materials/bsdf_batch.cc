@@ -47,7 +47,7 @@ void SampleEach(const Bsdf& b, std::span<const Vec3> wi, std::span<const Vec2> u
 /// The diffuse reflectance of each point: one batched texture lookup, or the constant.
 void DiffuseReflectances(const Bsdf& b, std::span<const TexturePoint> at, std::span<Vec3> out) {
   if (b.albedo_texture) {
-    for (size_t i = 0; i < at.size(); ++i) out[i] = b.albedo_texture->Eval(at[i]);
+    b.albedo_texture->EvalBatch(at, out);
   } else {
     for (size_t i = 0; i < at.size(); ++i) out[i] = b.albedo;
   }
