@@ -38,7 +38,7 @@ const SceneNode* FindTextureChild(const SceneNode& node, const char* name);
 /// texture arrives as one), else its value (colour, spectrum or number), else `def`. Both a
 /// value and a texture is an error. The caller's CheckChildren must allow the texture child.
 TextureParam ReadMitsubaTextureParam(const SceneNode& node, const char* name, Vec3 def);
-/// A Mitsuba <emitter> other than area (point, constant, envmap).
+/// A Mitsuba <emitter> other than area (point, spot, directional, constant, envmap).
 EmitterDesc MitsubaEmitter(const SceneNode& node);
 /// An area <emitter> inside a shape.
 EmitterDesc MitsubaAreaEmitter(const SceneNode& node);

@@ -131,7 +131,8 @@ class PathIntegrator final : public IntegratorWith<PathBuffers> {
       if (!lights.IsEmissive(mesh)) continue;
       const uint32_t k = surfaces.slot[i];
       const Ray ray = paths.rays.Get(k);
-      const Vec3 le = lights.AreaRadiance(mesh, surfaces.ns[i], -ray.direction);
+      const Vec3 le = lights.AreaRadiance(mesh, surfaces.ns[i], -ray.direction,
+                                             TexturePoint(surfaces.uv[i], surfaces.triangle[i], surfaces.bary[i]));
       Vec3 gathered(0.0f);
       if (!IsBlack(le))
         gathered = le * EmissionWeight(paths.prev_delta[k] != 0, paths.prev_pdf[k],

@@ -186,7 +186,7 @@ class PhotonMapper final : public IntegratorWith<PhotonMapperBuffers> {
           add = scene.lights.Background(dir);
         } else {
           const SurfacePoint sp = scene.Surface(b.hits.prim[k], b.hits.u[k], b.hits.v[k]);
-          add = scene.lights.AreaRadiance(sp.mesh, sp.ns, -dir);
+          add = scene.lights.AreaRadiance(sp.mesh, sp.ns, -dir, sp.TextureAt());
           const Bsdf& bsdf = scene.bsdfs[sp.mesh];
           const Frame frame(sp.ns);
           const Vec3 wi = frame.ToLocal(-dir);

@@ -16,9 +16,10 @@ constexpr float kMinLightCosine = 1e-7f;
 
 }  // namespace
 
-AreaLight::AreaLight(const EmitterDesc& desc, const MeshSoA& mesh) : radiance_(desc.radiance) {
+AreaLight::AreaLight(const EmitterDesc& desc, const MeshSoA& mesh) : radiance_(desc.radiance), texture_(desc.texture) {
   const size_t n = mesh.TriangleCount();
   const bool normals = mesh.HasNormals();
+  const bool uvs = texture_ && mesh.HasUvs();
   std::vector<float> areas;
   areas.reserve(n);
   for (size_t t = 0; t < n; ++t) {
@@ -32,6 +33,11 @@ AreaLight::AreaLight(const EmitterDesc& desc, const MeshSoA& mesh) : radiance_(d
       n1_.push_back(mesh.Normal(i1));
       n2_.push_back(mesh.Normal(i2));
     }
+    if (uvs) {
+      uv0_.emplace_back(mesh.u[i0], mesh.v[i0]);
+      uv1_.emplace_back(mesh.u[i1], mesh.v[i1]);
+      uv2_.emplace_back(mesh.u[i2], mesh.v[i2]);
+    }
     const float triangle_area = 0.5f * Length(Cross(b - a, c - a));
     areas.push_back(std::isfinite(triangle_area) ? triangle_area : 0.0f);
     area_ += areas.back();
@@ -42,7 +48,7 @@ AreaLight::AreaLight(const EmitterDesc& desc, const MeshSoA& mesh) : radiance_(d
 }
 
 AreaLight::AreaLight(const EmitterDesc& desc, const AnalyticShape& shape)
-    : radiance_(desc.radiance), area_(shape.SurfaceArea()), shape_(shape) {
+    : radiance_(desc.radiance), texture_(desc.texture), area_(shape.SurfaceArea()), shape_(shape) {
   if (!(area_ > 0.0) || !std::isfinite(area_))
     throw Error(desc.location, "area emitter on a shape with no surface area");
 }
@@ -50,7 +56,8 @@ AreaLight::AreaLight(const EmitterDesc& desc, const AnalyticShape& shape)
 AreaLight::SurfacePoint AreaLight::SamplePoint(Vec2 u) const {
   if (shape_) {
     const ShapeSurface s = shape_->SampleUniform(u);
-    return {s.p, s.n};
+    // The v flip Scene::Surface makes for shapes (Mitsuba's v runs down an image).
+    return {s.p, s.n, TexturePoint(Vec2(s.uv.x, 1.0f - s.uv.y))};
   }
   float u_reused = 0.0f;
   const uint32_t t = by_area_.SampleDiscrete(u.x, nullptr, &u_reused);
@@ -68,6 +75,9 @@ AreaLight::SurfacePoint AreaLight::SamplePoint(Vec2 u) const {
     const float len = Length(ns);
     if (len > 0.0f) s.n = ns / len;
   }
+  s.at = TexturePoint(Vec2(0.0f, 0.0f), t, Vec2(b1, b2));
+  // Interpolated as Scene::Surface does, so a hit at this point looks up the same texel.
+  if (!uv0_.empty()) s.at.uv = uv0_[t] * b0 + uv1_[t] * b1 + uv2_[t] * b2;
   return s;
 }
 
@@ -87,7 +97,7 @@ LightSample AreaLight::Sample(Vec3 ref_p, Vec2 u) const {
     return out;
   }
   // wi runs from ref_p to the light, so the light faces ref_p when cos_light < 0.
-  out.value = Radiance(s.n, -out.wi) / out.pdf;
+  out.value = Radiance(s.n, -out.wi, s.at) / out.pdf;
   return out;
 }
 
@@ -107,7 +117,7 @@ PhotonSample AreaLight::SamplePhoton(Vec2 u_position, Vec2 u_direction) const {
   out.origin = s.p;
   out.direction = Frame(s.n).ToWorld(SquareToCosineHemisphere(u_direction));
   // Le·cos θ / (pdf_A · pdf_ω) with pdf_A = 1/A and pdf_ω = cos θ/π.
-  out.power = radiance_ * float(kPi * area_);
+  out.power = (texture_ ? texture_->Eval(s.at) : radiance_) * float(kPi * area_);
   return out;
 }
 

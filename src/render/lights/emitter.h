@@ -18,10 +18,21 @@
 //                Mitsuba's, see lat_long.h (+y up, image centre looks along +z). Pixels are
 //                nearest-looked-up constant patches, importance-sampled by luminance·sin θ.
 //                Negative pixels read as 0 (with a warning); non-finite ones are an error.
+// Mitsuba 3's emitters (the Mitsuba assembler makes these; Nori's dialect has no name for them):
+//  - area        `radiance` may be a texture (radiance_texture), looked up at the point's uv
+//                (Mitsuba still samples the surface uniformly by area, and so does lanes).
+//  - spot        `intensity` I (W/sr) along the local +z axis from to_world's origin, full out
+//                to beam_width, falling linearly in angle to 0 at cutoff_angle (degrees), times
+//                an optional projected texture (spot_light.h).
+//  - directional `irradiance` E arriving along the unit direction `direction` (the way the
+//                light travels): a delta direction at infinity (directional_light.h).
+//  - envmap      Mitsuba's: the image bilinearly interpolated and sampled by the bilinear
+//                density of luminance · sin θ (mitsuba_env_map_light.h).
 // toWorld of distantdisk and envmap must be a rotation (scale, shear, mirror and projection
 // are errors); a translation is accepted and ignored, since these lights are at infinity.
 // Radiance, power and scale must be finite and >= 0.
-// Selection: one emitter is chosen uniformly (as Nori does), so every pdf includes 1/N.
+// Selection: one emitter is chosen uniformly (as Nori does, and Mitsuba 3's Scene::
+// sample_emitter too), so every pdf includes 1/N.
 
 #include <cstdint>
 #include <memory>
@@ -34,22 +45,37 @@
 #include "core/vec.h"
 #include "geometry/analytic_shape.h"
 #include "io/image_io.h"
+#include "render/materials/texture.h"
 
 namespace lanes {
 
 struct MeshSoA;
 struct SceneNode;
 
-enum class EmitterType : uint8_t { kArea, kPoint, kDistantDisk, kEnvMap };
+enum class EmitterType : uint8_t {
+  kArea,
+  kPoint,
+  kDistantDisk,
+  kEnvMap,         ///< lanes' (Nori-dialect) envmap: nearest pixels
+  kSpot,           ///< Mitsuba's spot
+  kDirectional,    ///< Mitsuba's directional
+  kMitsubaEnvMap,  ///< Mitsuba's envmap: bilinear pixels and density
+};
 
 /// An emitter as the scene file describes it.
 struct EmitterDesc {
   EmitterType type = EmitterType::kPoint;
-  Vec3 radiance{0.0f};    ///< area, distantdisk
+  Vec3 radiance{0.0f};    ///< area, distantdisk; spot: intensity; directional: irradiance
+  /// area: a textured radiance, which replaces `radiance` when set; spot: the projected texture.
+  std::shared_ptr<const Texture> texture;
+  float cutoff_angle = 20.0f;  ///< spot, degrees
+  float beam_width = 15.0f;    ///< spot, degrees
+  Vec3 direction{0.0f, 0.0f, 1.0f};  ///< directional: unit, the way the light travels
+  bool mis_compensation = false;     ///< Mitsuba envmap
   Vec3 position{0.0f};    ///< point
   Vec3 power{0.0f};       ///< point
   float theta_a = 180.0f; ///< distantdisk, degrees
-  Transform to_world;     ///< distantdisk, envmap
+  Transform to_world;     ///< distantdisk, envmap, spot
   std::shared_ptr<const RgbImage> image;  ///< envmap
   float scale = 1.0f;     ///< envmap
   uint32_t mesh = 0;      ///< area: the mesh it belongs to (set by the scene loader)
@@ -106,8 +132,9 @@ class LightSet {
   /// True if mesh has an area emitter.
   bool IsEmissive(uint32_t mesh) const;
   /// Radiance leaving an emissive mesh's point with shading normal n toward direction
-  /// to_viewer (zero on the back side, and for meshes that do not emit).
-  Vec3 AreaRadiance(uint32_t mesh, Vec3 n, Vec3 to_viewer) const;
+  /// to_viewer (zero on the back side, and for meshes that do not emit); a textured radiance
+  /// is looked up at `at` (the hit's SurfacePoint::TextureAt()).
+  Vec3 AreaRadiance(uint32_t mesh, Vec3 n, Vec3 to_viewer, const TexturePoint& at = TexturePoint()) const;
   /// Solid-angle density, selection included, with which Sample(ref_p, ...) would produce the
   /// point p_light (shading normal n_light) of emissive mesh `mesh`.
   float AreaPdf(uint32_t mesh, Vec3 ref_p, Vec3 p_light, Vec3 n_light) const;

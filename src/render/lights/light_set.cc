@@ -1,5 +1,6 @@
 // LightSet: uniform selection over a small tagged variant of emitters. Each emitter type keeps
-// its own math (area_light.cc, point_light.h, distant_disk_light.cc, env_map_light.cc); this
+// its own math (area_light.cc, point_light.h, distant_disk_light.cc, env_map_light.cc,
+// spot_light.cc, directional_light.h, mitsuba_env_map_light.cc); this
 // file only picks one and folds the selection probability 1/N into densities and weights.
 
 #include <cmath>
@@ -8,20 +9,48 @@
 
 #include "geometry/mesh_soa.h"
 #include "render/lights/area_light.h"
+#include "render/lights/directional_light.h"
 #include "render/lights/distant_disk_light.h"
 #include "render/lights/emitter.h"
 #include "render/lights/env_map_light.h"
+#include "render/lights/mitsuba_env_map_light.h"
 #include "render/lights/point_light.h"
+#include "render/lights/spot_light.h"
 
 namespace lanes {
 
-using Light = std::variant<AreaLight, PointLight, DistantDiskLight, EnvMapLight>;
+using Light = std::variant<AreaLight, PointLight, DistantDiskLight, EnvMapLight, SpotLight, DirectionalLight,
+                           MitsubaEnvMapLight>;
 // Alternative indices, for switching on Light::index().
-constexpr size_t kAreaLight = 0, kPointLight = 1, kDistantDisk = 2, kEnvMap = 3;
+constexpr size_t kAreaLight = 0, kPointLight = 1, kDistantDisk = 2, kEnvMap = 3, kSpot = 4, kDirectional = 5,
+                 kMitsubaEnvMap = 6;
 static_assert(std::is_same_v<std::variant_alternative_t<kAreaLight, Light>, AreaLight> &&
               std::is_same_v<std::variant_alternative_t<kPointLight, Light>, PointLight> &&
               std::is_same_v<std::variant_alternative_t<kDistantDisk, Light>, DistantDiskLight> &&
-              std::is_same_v<std::variant_alternative_t<kEnvMap, Light>, EnvMapLight>);
+              std::is_same_v<std::variant_alternative_t<kEnvMap, Light>, EnvMapLight> &&
+              std::is_same_v<std::variant_alternative_t<kSpot, Light>, SpotLight> &&
+              std::is_same_v<std::variant_alternative_t<kDirectional, Light>, DirectionalLight> &&
+              std::is_same_v<std::variant_alternative_t<kMitsubaEnvMap, Light>, MitsubaEnvMapLight>);
+
+namespace {
+
+/// Radiance and density of an environment light (distantdisk or either envmap) toward d.
+Vec3 EnvironmentRadiance(const Light& light, Vec3 d) {
+  switch (light.index()) {
+    case kDistantDisk: return std::get<kDistantDisk>(light).Radiance(d);
+    case kEnvMap: return std::get<kEnvMap>(light).Radiance(d);
+    default: return std::get<kMitsubaEnvMap>(light).Radiance(d);
+  }
+}
+float EnvironmentPdf(const Light& light, Vec3 d) {
+  switch (light.index()) {
+    case kDistantDisk: return std::get<kDistantDisk>(light).Pdf(d);
+    case kEnvMap: return std::get<kEnvMap>(light).Pdf(d);
+    default: return std::get<kMitsubaEnvMap>(light).Pdf(d);
+  }
+}
+
+}  // namespace
 
 struct LightSet::Impl {
   std::vector<Light> lights;
@@ -88,6 +117,17 @@ LightSet LightSet::Build(std::vector<EmitterDesc> emitters, const std::vector<Me
         impl.lights.emplace_back(std::in_place_type<EnvMapLight>, desc);
         impl.environment.push_back(index);
         break;
+      case EmitterType::kMitsubaEnvMap:
+        impl.lights.emplace_back(std::in_place_type<MitsubaEnvMapLight>, desc);
+        impl.environment.push_back(index);
+        break;
+      case EmitterType::kSpot:
+        impl.lights.emplace_back(std::in_place_type<SpotLight>, desc);
+        break;
+      case EmitterType::kDirectional:
+        // A delta direction: no escaping ray sees it, so it is not in `environment`.
+        impl.lights.emplace_back(std::in_place_type<DirectionalLight>, desc);
+        break;
     }
   }
   if (!scene_bounds.Empty()) {
@@ -122,6 +162,15 @@ LightSample LightSet::Sample(Vec3 ref_p, float u_select, Vec2 u) const {
     case kEnvMap:
       s = std::get<kEnvMap>(light).Sample(u);
       break;
+    case kSpot:
+      s = std::get<kSpot>(light).Sample(ref_p);
+      break;
+    case kDirectional:
+      s = std::get<kDirectional>(light).Sample();
+      break;
+    case kMitsubaEnvMap:
+      s = std::get<kMitsubaEnvMap>(light).Sample(u);
+      break;
   }
   const float n = float(impl_->lights.size());
   s.value *= n;
@@ -131,9 +180,9 @@ LightSample LightSet::Sample(Vec3 ref_p, float u_select, Vec2 u) const {
 
 bool LightSet::IsEmissive(uint32_t mesh) const { return impl_->AreaOf(mesh) != nullptr; }
 
-Vec3 LightSet::AreaRadiance(uint32_t mesh, Vec3 n, Vec3 to_viewer) const {
+Vec3 LightSet::AreaRadiance(uint32_t mesh, Vec3 n, Vec3 to_viewer, const TexturePoint& at) const {
   const AreaLight* light = impl_->AreaOf(mesh);
-  return light ? light->Radiance(n, to_viewer) : Vec3(0.0f);
+  return light ? light->Radiance(n, to_viewer, at) : Vec3(0.0f);
 }
 
 float LightSet::AreaPdf(uint32_t mesh, Vec3 ref_p, Vec3 p_light, Vec3 n_light) const {
@@ -143,20 +192,13 @@ float LightSet::AreaPdf(uint32_t mesh, Vec3 ref_p, Vec3 p_light, Vec3 n_light) c
 
 Vec3 LightSet::Background(Vec3 d) const {
   Vec3 sum(0.0f);
-  for (uint32_t i : impl_->environment) {
-    const Light& light = impl_->lights[i];
-    sum += light.index() == kDistantDisk ? std::get<kDistantDisk>(light).Radiance(d)
-                                         : std::get<kEnvMap>(light).Radiance(d);
-  }
+  for (uint32_t i : impl_->environment) sum += EnvironmentRadiance(impl_->lights[i], d);
   return sum;
 }
 
 float LightSet::BackgroundPdf(Vec3 d) const {
   float sum = 0.0f;
-  for (uint32_t i : impl_->environment) {
-    const Light& light = impl_->lights[i];
-    sum += light.index() == kDistantDisk ? std::get<kDistantDisk>(light).Pdf(d) : std::get<kEnvMap>(light).Pdf(d);
-  }
+  for (uint32_t i : impl_->environment) sum += EnvironmentPdf(impl_->lights[i], d);
   return empty() ? 0.0f : sum * impl_->SelectionProbability();
 }
 
@@ -176,6 +218,15 @@ PhotonSample LightSet::SamplePhoton(float u_select, Vec2 u_position, Vec2 u_dire
       break;
     case kEnvMap:
       p = std::get<kEnvMap>(light).SamplePhoton(u_position, u_direction, impl_->sphere);
+      break;
+    case kSpot:
+      p = std::get<kSpot>(light).SamplePhoton(u_direction);
+      break;
+    case kDirectional:
+      p = std::get<kDirectional>(light).SamplePhoton(u_position, impl_->sphere);
+      break;
+    case kMitsubaEnvMap:
+      p = std::get<kMitsubaEnvMap>(light).SamplePhoton(u_position, u_direction, impl_->sphere);
       break;
   }
   p.power *= float(impl_->lights.size());
