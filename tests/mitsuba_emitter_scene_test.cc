@@ -110,6 +110,17 @@ TEST(MitsubaEmitterScene, EnvmapLightsADiffusePlane) {
   EXPECT_NEAR(CentreMean(s), 0.6f * 3.0f, 0.03f);
 }
 
+TEST(MitsubaEmitterScene, EnvmapReadsSrgbPngsAsLinear) {
+  TempDir dir;
+  WritePng(dir.File("env.png"), RgbImage{4, 3, std::vector<float>(4 * 3 * 3, 0.5f)});
+  const float linear = ReadPng(dir.File("env.png")).rgb[0];
+  Scene s = LoadMitsuba(dir, Camera("0, 0, 4", "0, 0, 0") + R"(<emitter type="envmap"><string name="filename" value="env.png"/>
+  <float name="scale" value="3"/></emitter>)");
+  s.BuildAccel();  // which builds the light set
+  EXPECT_NEAR(linear, 0.5f, 0.01f);
+  EXPECT_NEAR(s.lights.Background(Vec3(0.6f, 0.0f, 0.8f)).x, 3 * linear, 1e-5f);
+}
+
 TEST(MitsubaEmitterScene, BadEmittersAreErrorsAtTheirLine) {
   TempDir dir;
   const std::string sensor = Camera("0, 0, 4", "0, 0, 0") + "\n";  // the emitter is on line 6

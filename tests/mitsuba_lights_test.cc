@@ -101,14 +101,20 @@ TEST(SpotLight, TextureIsProjectedThroughTheCone) {
   const float cutoff = 40;
   const LightSet lights = LightSet::Build({SpotDesc(Vec3(3.0f), cutoff, cutoff, Matrix4::Identity(), texture)}, {},
                                           UnitBounds());
-  // Mitsuba's projection: uv = ½ + ½ (x, y) / (z tan cutoff).
+  // Mitsuba's projection: uv = ½ + ½ (x, y) / (z tan cutoff), v = 0 at the image's top row,
+  // so at the texel centres (¼ or ¾) the texel itself, hand-read from TwoByTwoTexture.
   const float tan_c = std::tan(cutoff * float(M_PI) / 180);
-  for (Vec2 uv : {Vec2(0.75f, 0.25f), Vec2(0.25f, 0.25f), Vec2(0.3f, 0.8f), Vec2(0.5f, 0.5f)}) {
-    const Vec3 local = Normalize(Vec3((2 * uv.x - 1) * tan_c, (2 * uv.y - 1) * tan_c, 1.0f));
-    if (local.z <= std::cos(cutoff * float(M_PI) / 180)) continue;  // outside the cone
+  const struct {
+    Vec2 uv;
+    Vec3 texel;
+  } cases[] = {{{0.25f, 0.25f}, {1, 0, 0}}, {{0.75f, 0.25f}, {0, 1, 0}}, {{0.25f, 0.75f}, {0, 0, 1}},
+               {{0.75f, 0.75f}, {1, 1, 0}}, {{0.5f, 0.5f}, {0.5f, 0.5f, 0.25f}}};
+  for (const auto& c : cases) {
+    const Vec3 local = Normalize(Vec3((2 * c.uv.x - 1) * tan_c, (2 * c.uv.y - 1) * tan_c, 1.0f));
+    ASSERT_GT(local.z, std::cos(cutoff * float(M_PI) / 180));  // inside the cone
     const LightSample s = lights.Sample(local * 2.0f, 0.0f, Vec2(0.5f, 0.5f));
-    const Vec3 expected = texture->Eval(TexturePoint(uv)) * (3.0f / 4.0f);
-    EXPECT_NEAR(s.value.x, expected.x, 1e-4f) << uv.x << " " << uv.y;
+    const Vec3 expected = c.texel * (3.0f / 4.0f);
+    EXPECT_NEAR(s.value.x, expected.x, 1e-4f) << c.uv.x << " " << c.uv.y;
     EXPECT_NEAR(s.value.y, expected.y, 1e-4f);
     EXPECT_NEAR(s.value.z, expected.z, 1e-4f);
   }

@@ -13,13 +13,13 @@
 //                (identity): radiance arriving from every direction within thetaA of the
 //                toWorld z axis, i.e. seen by rays travelling within thetaA of it (180 =
 //                constant environment).
-//  - envmap      lanes' extension: `filename` (a lat-long EXR, relative to the scene file;
-//                required), `scale` (1), `toWorld` (identity); the lat-long convention is
-//                Mitsuba's, see lat_long.h (+y up, image centre looks along +z). Pixels are
+//  - envmap      lanes' extension: `filename` (a lat-long EXR or sRGB PNG, relative to the
+//                scene file; required), `scale` (1), `toWorld` (identity); the lat-long
+//                convention is Mitsuba's, see lat_long.h (+y up, image centre along +z). Pixels are
 //                nearest-looked-up constant patches, importance-sampled by luminance·sin θ.
 //                Negative pixels read as 0 (with a warning); non-finite ones are an error.
 // Mitsuba 3's emitters (the Mitsuba assembler makes these; Nori's dialect has no name for them):
-//  - area        `radiance` may be a texture (radiance_texture), looked up at the point's uv
+//  - area        `radiance` may be a texture (EmitterDesc::texture), looked up at the point's uv
 //                (Mitsuba still samples the surface uniformly by area, and so does lanes).
 //  - spot        `intensity` I (W/sr) along the local +z axis from to_world's origin, full out
 //                to beam_width, falling linearly in angle to 0 at cutoff_angle (degrees), times

@@ -1,6 +1,7 @@
 // LoadEmitter: an <emitter> node to an EmitterDesc, with every value checked where it is read
 // so that errors point at the offending property.
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -61,8 +62,11 @@ std::shared_ptr<const RgbImage> LoadEnvironmentImage(const SceneNode& node) {
   if (file.is_relative()) file = std::filesystem::path(node.base_directory) / file;
   const std::string path = file.lexically_normal().string();
   auto image = std::make_shared<RgbImage>();
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
   try {
-    *image = ReadExr(path);
+    // A PNG is sRGB-encoded and decoded to linear, as Mitsuba loads its envmaps' images.
+    *image = ext == ".png" ? ReadPng(path) : ReadExr(path);
   } catch (const Error& e) {
     throw Error(p.LocationOf("filename"), std::string("envmap: ") + e.what());  // e names the file
   }

@@ -32,11 +32,11 @@ Vec3 EnvMapLight::Pixel(uint32_t col, uint32_t row) const {
   return {p[0], p[1], p[2]};
 }
 
-EnvMapLight::Direction EnvMapLight::SampleDirection(Vec2 u) const {
+EnvironmentDirection EnvMapLight::SampleDirection(Vec2 u) const {
   float pdf_uv = 0.0f;
   uint32_t col = 0, row = 0;
   const Vec2 uv = distribution_.Sample(u, &pdf_uv, &col, &row);
-  Direction out;
+  EnvironmentDirection out;
   const Vec3 local = LatLongToDirection(uv);
   out.world = Normalize(to_world_.ApplyVector(local));
   const float sin_theta = std::sin(kPi * uv.y);
@@ -47,15 +47,7 @@ EnvMapLight::Direction EnvMapLight::SampleDirection(Vec2 u) const {
   return out;
 }
 
-LightSample EnvMapLight::Sample(Vec2 u) const {
-  const Direction d = SampleDirection(u);
-  LightSample out;
-  out.wi = d.world;
-  out.distance = std::numeric_limits<float>::infinity();
-  out.pdf = d.pdf;
-  if (d.pdf > 0.0f) out.value = d.radiance / d.pdf;
-  return out;
-}
+LightSample EnvMapLight::Sample(Vec2 u) const { return EnvironmentLightSample(SampleDirection(u)); }
 
 Vec3 EnvMapLight::Radiance(Vec3 d) const {
   const Vec2 uv = DirectionToLatLong(Normalize(to_local_.ApplyVector(d)));
@@ -74,7 +66,7 @@ float EnvMapLight::Pdf(Vec3 d) const {
 }
 
 PhotonSample EnvMapLight::SamplePhoton(Vec2 u_position, Vec2 u_direction, const SceneSphere& sphere) const {
-  const Direction d = SampleDirection(u_direction);
+  const EnvironmentDirection d = SampleDirection(u_direction);
   return EnvironmentPhoton(-d.world, d.radiance, d.pdf, sphere, u_position);
 }
 

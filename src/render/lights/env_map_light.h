@@ -33,12 +33,7 @@ class EnvMapLight {
   PhotonSample SamplePhoton(Vec2 u_position, Vec2 u_direction, const SceneSphere& sphere) const;
 
  private:
-  struct Direction {
-    Vec3 world;     // the direction a ray looks along to see the pixel
-    Vec3 radiance;  // scale included
-    float pdf = 0;  // solid angle; 0 when unusable
-  };
-  Direction SampleDirection(Vec2 u) const;
+  EnvironmentDirection SampleDirection(Vec2 u) const;
   Vec3 Pixel(uint32_t col, uint32_t row) const;
 
   std::shared_ptr<const RgbImage> image_;

@@ -5,6 +5,7 @@
 // the infinite area light's Sample_Le).
 
 #include <cmath>
+#include <limits>
 
 #include "core/frame.h"
 #include "core/warp.h"
@@ -17,6 +18,24 @@ struct SceneSphere {
   Vec3 center{0.0f};
   float radius = 1.0f;
 };
+
+/// A direction an environment light chose: where a ray looks to see it, the radiance seen
+/// there, and the solid-angle density (0 when unusable).
+struct EnvironmentDirection {
+  Vec3 world;
+  Vec3 radiance;
+  float pdf = 0.0f;
+};
+
+/// The light sample of such a direction: at infinity, value = radiance / pdf (0 if pdf is).
+inline LightSample EnvironmentLightSample(const EnvironmentDirection& d) {
+  LightSample out;
+  out.wi = d.world;
+  out.distance = std::numeric_limits<float>::infinity();
+  out.pdf = d.pdf;
+  if (d.pdf > 0.0f) out.value = d.radiance / d.pdf;
+  return out;
+}
 
 /// A photon travelling in unit direction `direction` (toward the scene), from a uniform point
 /// of the disk perpendicular to it; power = radiance·πR² / pdf_direction (0 if the pdf is).

@@ -65,11 +65,11 @@ Vec3 MitsubaEnvMapLight::RadianceAt(Vec2 uv) const {
   return (top * (1.0f - fy) + bottom * fy) * scale_;
 }
 
-MitsubaEnvMapLight::Direction MitsubaEnvMapLight::SampleDirection(Vec2 u) const {
+EnvironmentDirection MitsubaEnvMapLight::SampleDirection(Vec2 u) const {
   float pdf_uv = 0.0f;
   Vec2 uv = distribution_.Sample(u, &pdf_uv);
   uv.x += half_texel_;
-  Direction out;
+  EnvironmentDirection out;
   out.world = Normalize(to_world_.ApplyVector(LatLongToDirection(uv)));
   if (!(pdf_uv > 0.0f)) return out;
   const float sin_theta = std::fmax(std::sin(kPi * uv.y), kMinSinTheta);
@@ -78,15 +78,7 @@ MitsubaEnvMapLight::Direction MitsubaEnvMapLight::SampleDirection(Vec2 u) const 
   return out;
 }
 
-LightSample MitsubaEnvMapLight::Sample(Vec2 u) const {
-  const Direction d = SampleDirection(u);
-  LightSample out;
-  out.wi = d.world;
-  out.distance = std::numeric_limits<float>::infinity();
-  out.pdf = d.pdf;
-  if (d.pdf > 0.0f) out.value = d.radiance / d.pdf;
-  return out;
-}
+LightSample MitsubaEnvMapLight::Sample(Vec2 u) const { return EnvironmentLightSample(SampleDirection(u)); }
 
 Vec3 MitsubaEnvMapLight::Radiance(Vec3 d) const {
   return RadianceAt(DirectionToLatLong(Normalize(to_local_.ApplyVector(d))));
@@ -102,7 +94,7 @@ float MitsubaEnvMapLight::Pdf(Vec3 d) const {
 }
 
 PhotonSample MitsubaEnvMapLight::SamplePhoton(Vec2 u_position, Vec2 u_direction, const SceneSphere& sphere) const {
-  const Direction d = SampleDirection(u_direction);
+  const EnvironmentDirection d = SampleDirection(u_direction);
   return EnvironmentPhoton(-d.world, d.radiance, d.pdf, sphere, u_position);
 }
 

@@ -40,12 +40,7 @@ class MitsubaEnvMapLight {
   Vec3 RadianceAt(Vec2 uv) const;
 
  private:
-  struct Direction {
-    Vec3 world;     // the direction a ray looks along to see it
-    Vec3 radiance;  // scale included
-    float pdf = 0;  // solid angle; 0 when unusable
-  };
-  Direction SampleDirection(Vec2 u) const;
+  EnvironmentDirection SampleDirection(Vec2 u) const;
   Vec3 Grid(int col, int row) const;  // col in [0, W]: W is column 0 again
 
   std::shared_ptr<const RgbImage> image_;

@@ -9,6 +9,17 @@
 
 namespace lanes {
 
+/// A delta light at `position` seen from ref_p: wi, distance and *dist2 set, value left 0.
+inline LightSample TowardPosition(Vec3 position, Vec3 ref_p, float* dist2) {
+  LightSample out;
+  out.delta = true;
+  const Vec3 d = position - ref_p;
+  *dist2 = Dot(d, d);
+  out.distance = std::sqrt(*dist2);
+  out.wi = out.distance > 0.0f ? d / out.distance : Vec3(0.0f, 0.0f, 1.0f);
+  return out;
+}
+
 /// A point light. Its samples are deltas: there is no density, only the value I / d².
 class PointLight {
  public:
@@ -16,12 +27,8 @@ class PointLight {
 
   /// The direction to the light and the irradiance-carrying value I / d² (zero at d = 0).
   LightSample Sample(Vec3 ref_p) const {
-    LightSample out;
-    out.delta = true;
-    const Vec3 d = position_ - ref_p;
-    const float dist2 = Dot(d, d);
-    out.distance = std::sqrt(dist2);
-    out.wi = out.distance > 0.0f ? d / out.distance : Vec3(0.0f, 0.0f, 1.0f);
+    float dist2 = 0.0f;
+    LightSample out = TowardPosition(position_, ref_p, &dist2);
     if (dist2 > 0.0f) out.value = power_ * (0.25f * kInvPi) / dist2;
     return out;
   }

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "core/frame.h"
+#include "render/lights/point_light.h"
 
 namespace lanes {
 
@@ -36,17 +36,18 @@ Vec3 SpotLight::Intensity(Vec3 local) const {
   // No texture lookup outside the cone, where the uv would be meaningless.
   if (!(falloff > 0.0f)) return Vec3(0.0f);
   Vec3 value = intensity_ * falloff;
-  if (texture_) value = value * texture_->Eval(TexturePoint(TextureUv(local)));
+  if (texture_) {
+    // Mitsuba's v runs down the image, lanes' textures' up it: the flip Scene::Surface and the
+    // Mitsuba mesh readers make for surfaces.
+    const Vec2 uv = TextureUv(local);
+    value = value * texture_->Eval(TexturePoint(Vec2(uv.x, 1.0f - uv.y)));
+  }
   return value;
 }
 
 LightSample SpotLight::Sample(Vec3 ref_p) const {
-  LightSample out;
-  out.delta = true;
-  const Vec3 d = position_ - ref_p;
-  const float dist2 = Dot(d, d);
-  out.distance = std::sqrt(dist2);
-  out.wi = out.distance > 0.0f ? d / out.distance : Vec3(0.0f, 0.0f, 1.0f);
+  float dist2 = 0.0f;
+  LightSample out = TowardPosition(position_, ref_p, &dist2);
   if (dist2 > 0.0f) out.value = Intensity(LocalDirection(-out.wi)) / dist2;
   return out;
 }

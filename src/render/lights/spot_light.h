@@ -25,8 +25,9 @@ class SpotLight {
   float Falloff(Vec3 local) const;
   /// Intensity (W/sr) toward a unit direction of the light's frame, texture and falloff included.
   Vec3 Intensity(Vec3 local) const;
-  /// Where the projected texture is looked up for a direction of the light's frame: the cone's
-  /// cross-section at z = 1 mapped so that the cutoff circle touches the unit square's edges.
+  /// Where the projected texture is looked up for a direction of the light's frame, in
+  /// Mitsuba's uv (v = 0 at the image's top row): the cone's cross-section at z = 1 mapped so
+  /// that the cutoff circle touches the unit square's edges.
   Vec2 TextureUv(Vec3 local) const;
 
   /// The direction to the light and the value I(−wi)·falloff / d² (zero at d = 0).
