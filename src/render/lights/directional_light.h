@@ -17,6 +17,7 @@ class DirectionalLight {
   /// a surface facing it.
   explicit DirectionalLight(const EmitterDesc& desc) : direction_(Normalize(desc.direction)), irradiance_(desc.radiance) {}
 
+  /// The delta sample seen from anywhere: wi against the light's travel, at infinity.
   LightSample Sample() const {
     LightSample out;
     out.delta = true;
@@ -32,6 +33,7 @@ class DirectionalLight {
     return EnvironmentPhoton(direction_, irradiance_, 1.0f, sphere, u_position);
   }
 
+  /// The unit direction the light travels.
   Vec3 direction() const { return direction_; }
 
  private:

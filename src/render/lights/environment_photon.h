@@ -1,8 +1,8 @@
 #pragma once
-// Photons from lights at infinity. Radiance arriving from direction ω crosses the scene's
-// bounding sphere through a disk of radius R perpendicular to ω, so a photon starts on that
-// disk, placed outside the sphere, and carries L(ω)·πR² / p(ω) (PBRT 3rd ed., section 16.1.2:
-// the infinite area light's Sample_Le).
+// Lights at infinity: their light samples, and their photons. Radiance arriving from direction
+// ω crosses the scene's bounding sphere through a disk of radius R perpendicular to ω, so a
+// photon starts on that disk, placed outside the sphere, and carries L(ω)·πR² / p(ω) (PBRT
+// 3rd ed., section 16.1.2: the infinite area light's Sample_Le).
 
 #include <cmath>
 #include <limits>

@@ -20,6 +20,7 @@
 
 namespace lanes {
 
+/// A Mitsuba envmap. Densities are for this light alone; LightSet folds in the selection.
 class MitsubaEnvMapLight {
  public:
   /// desc.image at least 2 × 3 pixels, finite and non-negative; desc.to_world a rotation

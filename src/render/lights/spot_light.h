@@ -35,6 +35,7 @@ class SpotLight {
   /// A photon leaving in a direction uniform in the cutoff cone, carrying I(ω)·falloff / pdf.
   PhotonSample SamplePhoton(Vec2 u_direction) const;
 
+  /// World position: to_world's image of the origin.
   Vec3 position() const { return position_; }
 
  private:
