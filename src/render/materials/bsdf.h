@@ -12,6 +12,8 @@
 #include <memory>
 
 #include "core/vec.h"
+#include "render/materials/microfacet_distribution.h"
+#include "render/materials/texture_param.h"
 #include "render/materials/texture_point.h"
 
 namespace lanes {
@@ -46,12 +48,33 @@ struct Bsdf {
   Vec3 kd{0.5f};                                  ///< microfacet diffuse base
   Vec3 eta{0.2f, 0.92f, 1.1f};                    ///< roughconductor (default: gold)
   Vec3 k{3.9f, 2.45f, 2.14f};                     ///< roughconductor absorption
+  /// Mitsuba's rough BSDFs (roughconductor, roughdielectric, roughplastic): the microfacet
+  /// distribution, its roughness along the tangent (alpha_u, the local x axis, following
+  /// dp/du) and the bitangent (alpha_v), each a float or a texture (Mitsuba's defaults:
+  /// beckmann, 0.1, visible-normal sampling). Isotropic scenes set both to the same value.
+  MicrofacetType distribution = MicrofacetType::kBeckmann;
+  TextureParam alpha_u{0.1f}, alpha_v{0.1f};
+  bool sample_visible = true;
+  /// Mitsuba's `specular_reflectance`: a factor on the specular reflection of conductor,
+  /// roughconductor and the other Mitsuba BSDFs that take it (default 1).
+  TextureParam specular_reflectance{1.0f};
   /// Mitsuba's `twosided`: a wi below the surface sees the front side mirrored (both
   /// directions' z negated) instead of nothing. Never set for a dielectric.
   bool two_sided = false;
 
   /// True when every lobe is a delta (mirror, dielectric): Eval and Pdf are 0 everywhere.
   bool IsDelta() const { return type == BsdfType::kMirror || type == BsdfType::kDielectric; }
+  /// True when alpha_u and alpha_v may differ (distinct textures, or distinct constants): the
+  /// BSDF then depends on the azimuth, and the shading frame's x axis must follow dp/du.
+  bool Anisotropic() const {
+    if (alpha_u.IsConstant() && alpha_v.IsConstant()) return alpha_u.value.x != alpha_v.value.x;
+    return alpha_u.texture != alpha_v.texture;
+  }
+  /// The microfacet distribution of the Mitsuba rough BSDFs at a surface point (alpha_u and
+  /// alpha_v evaluated there as floats, as Mitsuba's eval_1).
+  MicrofacetDistribution MicrofacetAt(const TexturePoint& at) const {
+    return MicrofacetDistribution(distribution, alpha_u.EvalFloat(at), alpha_v.EvalFloat(at), sample_visible);
+  }
   /// f(wi, wo), without the cosine. at: where textures are looked up (a bare uv converts).
   Vec3 Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const;
   /// Solid-angle pdf of Sample choosing wo given wi (at matters where a texture sets a weight).
