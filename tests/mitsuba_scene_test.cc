@@ -130,8 +130,10 @@ TEST(MitsubaScene, ParametersReachTheObjects) {
   EXPECT_EQ(s.bsdfs[0].albedo, Vec3(0.75f));  // -D beat the default
   EXPECT_EQ(s.bsdfs[1].type, BsdfType::kDielectric);
   EXPECT_FLOAT_EQ(s.bsdfs[1].int_ior, 1.333f);
-  EXPECT_EQ(s.bsdfs[2].type, BsdfType::kRoughConductor);
-  EXPECT_FLOAT_EQ(s.bsdfs[2].alpha, 0.3f);
+  EXPECT_EQ(s.bsdfs[2].type, BsdfType::kMitsubaRoughConductor);
+  EXPECT_EQ(s.bsdfs[2].distribution, MicrofacetType::kGgx);
+  EXPECT_FLOAT_EQ(s.bsdfs[2].alpha_u.value.x, 0.3f);
+  EXPECT_FLOAT_EQ(s.bsdfs[2].alpha_v.value.x, 0.3f);
   ASSERT_EQ(s.emitters.size(), 2u);
   EXPECT_EQ(s.emitters[0].type, EmitterType::kArea);
   EXPECT_EQ(s.emitters[0].radiance, Vec3(1, 2, 3));
@@ -184,7 +186,7 @@ TEST(MitsubaScene, AnalyticShapesAndTheirEmitters) {
   // The BSDFs are per object, meshes first: the quad's default diffuse, then the shapes'.
   ASSERT_EQ(s.bsdfs.size(), 4u);
   EXPECT_EQ(s.bsdfs[0].type, BsdfType::kDiffuse);
-  EXPECT_EQ(s.bsdfs[2].type, BsdfType::kMirror);
+  EXPECT_EQ(s.bsdfs[2].type, BsdfType::kConductor);  // material "none": a perfect reflector
   ASSERT_EQ(s.emitters.size(), 1u);
   EXPECT_EQ(s.emitters[0].shape, 0);
   ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + R"(<shape type="sphere">

@@ -76,7 +76,7 @@ Chi2Result TestDeltaBsdf(const Bsdf& bsdf, Vec3 wi, const SamplingChi2Options& o
   Vec3 refracted;
   const bool can_refract = bsdf.type == BsdfType::kDielectric && IdealRefraction(wi, bsdf.ext_ior, bsdf.int_ior, &refracted);
   double p_reflect = 0, p_refract = 0;
-  if (bsdf.type == BsdfType::kMirror) {
+  if (bsdf.type == BsdfType::kMirror || bsdf.type == BsdfType::kConductor) {
     p_reflect = wi.z > 0 ? 1.0 : 0.0;
   } else {
     p_reflect = FresnelDielectric(wi.z, bsdf.ext_ior, bsdf.int_ior);

@@ -45,33 +45,8 @@ Bsdf MitsubaBsdf(const SceneNode& node) {
   }
   if (node.type == "diffuse") {
     b = Diffuse(node);
-  } else if (node.type == "conductor") {
-    CheckChildren(node, {});
-    // Until conductors have their Fresnel term, a smooth conductor is an ideal mirror, which is
-    // Mitsuba's conductor with material="none".
-    const std::string material = p.GetString("material", "none");
-    if (material != "none" || p.Has("eta") || p.Has("k"))
-      throw Error(p.Has("material") ? p.LocationOf("material") : p.LocationOf(p.Has("eta") ? "eta" : "k"),
-                  "a conductor's material, eta and k are not supported yet (only material=\"none\", a mirror)");
-    if (p.Has("specular_reflectance") && p.GetColor("specular_reflectance") != Vec3(1.0f))
-      throw Error(p.LocationOf("specular_reflectance"), "'specular_reflectance' other than 1 is not supported yet");
-    b.type = BsdfType::kMirror;
-  } else if (node.type == "roughconductor") {
-    CheckChildren(node, {});
-    const std::string distribution = p.GetString("distribution", "beckmann");
-    if (distribution != "ggx")
-      throw Error(p.Has("distribution") ? p.LocationOf("distribution") : node.location,
-                  "roughconductor distribution '" + distribution + "' is not supported yet (only ggx)");
-    if (p.Has("material")) throw Error(p.LocationOf("material"), "named conductor materials are not supported yet");
-    const bool given = p.Has("eta") || p.Has("k");
-    SceneNode view = NoriView(node, "roughconductor", {{"alpha", "alpha"}, {"eta", "eta"}, {"k", "k"}});
-    b = LoadBsdf(view);
-    if (!given) {
-      // Mitsuba's default material "none": a conductor reflecting everything, which the exact
-      // Fresnel term gives for eta = 0, k = 1 (F = 1 at every angle).
-      b.eta = Vec3(0.0f);
-      b.k = Vec3(1.0f);
-    }
+  } else if (node.type == "conductor" || node.type == "roughconductor") {
+    b = MitsubaConductor(node);
   } else if (node.type == "dielectric") {
     CheckChildren(node, {});
     b.type = BsdfType::kDielectric;
@@ -81,7 +56,7 @@ Bsdf MitsubaBsdf(const SceneNode& node) {
       if (p.Has(name) && p.GetColor(name) != Vec3(1.0f))
         throw Error(p.LocationOf(name), std::string("'") + name + "' other than 1 is not supported yet");
   } else {
-    UnknownType(node, "diffuse, conductor, roughconductor (ggx), dielectric or twosided");
+    UnknownType(node, "diffuse, conductor, roughconductor, dielectric or twosided");
   }
   RejectUnread(node);
   return b;

@@ -26,6 +26,9 @@ SceneNode NoriView(const SceneNode& node, const std::string& nori_type,
 
 /// A Mitsuba <bsdf> (diffuse, conductor, roughconductor, dielectric, twosided, ...).
 Bsdf MitsubaBsdf(const SceneNode& node);
+/// Mitsuba's `conductor` or `roughconductor` (node.type), every parameter read or refused
+/// (mitsuba_conductors.cc).
+Bsdf MitsubaConductor(const SceneNode& node);
 /// An IOR parameter (int_ior, ext_ior) given as a number or one of Mitsuba's named materials
 /// ("bk7", "water", ...); `def` when absent. Throws at the parameter for an unknown name or a
 /// value that is not a positive finite number.

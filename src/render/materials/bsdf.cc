@@ -19,6 +19,8 @@ bool SampleFrontSide(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, Bsd
     case BsdfType::kDielectric: ok = lobes::DielectricSample(b, wi, u, out); break;
     case BsdfType::kMicrofacet: ok = lobes::NoriMicrofacetSample(b, wi, u, out); break;
     case BsdfType::kRoughConductor: ok = lobes::RoughConductorSample(b, wi, u, out); break;
+    case BsdfType::kConductor: ok = lobes::ConductorSample(b, wi, at, out); break;
+    case BsdfType::kMitsubaRoughConductor: ok = lobes::MitsubaRoughConductorSample(b, wi, u, at, out); break;
   }
   if (!ok) {
     out->weight = Vec3(0.0f);
@@ -36,21 +38,24 @@ Vec3 Bsdf::Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
     case BsdfType::kDiffuse: return lobes::DiffuseEval(*this, wi, wo, at);
     case BsdfType::kMicrofacet: return lobes::NoriMicrofacetEval(*this, wi, wo);
     case BsdfType::kRoughConductor: return lobes::RoughConductorEval(*this, wi, wo);
+    case BsdfType::kMitsubaRoughConductor: return lobes::MitsubaRoughConductorEval(*this, wi, wo, at);
     case BsdfType::kMirror:
-    case BsdfType::kDielectric: break;
+    case BsdfType::kDielectric:
+    case BsdfType::kConductor: break;
   }
   return Vec3(0.0f);
 }
 
 float Bsdf::Pdf(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
-  (void)at;
   if (two_sided && wi.z < 0) { wi = FlipZ(wi); wo = FlipZ(wo); }
   switch (type) {
     case BsdfType::kDiffuse: return lobes::DiffusePdf(wi, wo);
     case BsdfType::kMicrofacet: return lobes::NoriMicrofacetPdf(*this, wi, wo);
     case BsdfType::kRoughConductor: return lobes::RoughConductorPdf(*this, wi, wo);
+    case BsdfType::kMitsubaRoughConductor: return lobes::MitsubaRoughConductorPdf(*this, wi, wo, at);
     case BsdfType::kMirror:
-    case BsdfType::kDielectric: break;
+    case BsdfType::kDielectric:
+    case BsdfType::kConductor: break;
   }
   return 0.0f;
 }
@@ -70,6 +75,8 @@ Vec3 Bsdf::Albedo(const TexturePoint& at) const {
     case BsdfType::kMicrofacet: return kd;
     // A metal's colour is its reflectance; normal incidence is what a viewer sees head-on.
     case BsdfType::kRoughConductor: return FresnelConductor(1.0f, eta, k);
+    case BsdfType::kConductor:
+    case BsdfType::kMitsubaRoughConductor: return lobes::ConductorAlbedo(*this, at);
     case BsdfType::kMirror:
     case BsdfType::kDielectric: break;
   }
@@ -83,6 +90,8 @@ const char* BsdfTypeName(BsdfType type) {
     case BsdfType::kDielectric: return "dielectric";
     case BsdfType::kMicrofacet: return "microfacet";
     case BsdfType::kRoughConductor: return "roughconductor";
+    case BsdfType::kConductor: return "conductor";
+    case BsdfType::kMitsubaRoughConductor: return "roughconductor";
   }
   return "?";
 }

@@ -27,6 +27,8 @@ enum class BsdfType : uint8_t {
   kDielectric,      ///< smooth glass: exact Fresnel, reflect or refract
   kMicrofacet,      ///< Nori's Beckmann specular lobe over a diffuse base (alpha, intIOR, extIOR, kd)
   kRoughConductor,  ///< lanes' extension: GGX metal, visible-normal sampling (alpha, eta, k)
+  kConductor,       ///< Mitsuba's smooth conductor: delta reflection, complex Fresnel (conductor_eta/k)
+  kMitsubaRoughConductor,  ///< Mitsuba's roughconductor: Walter et al. over MicrofacetAt(), separable G
 };
 
 /// One sampled scattering direction.
@@ -55,6 +57,10 @@ struct Bsdf {
   MicrofacetType distribution = MicrofacetType::kBeckmann;
   TextureParam alpha_u{0.1f}, alpha_v{0.1f};
   bool sample_visible = true;
+  /// Mitsuba's conductors (kConductor, kMitsubaRoughConductor): the complex index of refraction
+  /// eta + i·k relative to the outside, per channel, each a colour or a texture (Mitsuba's
+  /// default, material "none": eta 0, k 1, which reflects everything).
+  TextureParam conductor_eta{0.0f}, conductor_k{1.0f};
   /// Mitsuba's `specular_reflectance`: a factor on the specular reflection of conductor,
   /// roughconductor and the other Mitsuba BSDFs that take it (default 1).
   TextureParam specular_reflectance{1.0f};
@@ -62,8 +68,10 @@ struct Bsdf {
   /// directions' z negated) instead of nothing. Never set for a dielectric.
   bool two_sided = false;
 
-  /// True when every lobe is a delta (mirror, dielectric): Eval and Pdf are 0 everywhere.
-  bool IsDelta() const { return type == BsdfType::kMirror || type == BsdfType::kDielectric; }
+  /// True when every lobe is a delta (mirror, dielectric, conductor): Eval and Pdf are 0 everywhere.
+  bool IsDelta() const {
+    return type == BsdfType::kMirror || type == BsdfType::kDielectric || type == BsdfType::kConductor;
+  }
   /// True when alpha_u and alpha_v may differ (distinct textures, or distinct constants): the
   /// BSDF then depends on the azimuth, and the shading frame's x axis must follow dp/du.
   bool Anisotropic() const {
@@ -83,7 +91,8 @@ struct Bsdf {
   /// no direction can be produced (e.g. wi below the surface for a reflection-only BSDF).
   bool Sample(Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out) const;
   /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, the normal-incidence
-  /// reflectance of a conductor, or 1 for mirror and dielectric).
+  /// reflectance of a conductor (times Mitsuba's specular_reflectance), or 1 for mirror and
+  /// dielectric).
   Vec3 Albedo(const TexturePoint& at) const;
 };
 

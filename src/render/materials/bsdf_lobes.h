@@ -32,4 +32,11 @@ Vec3 RoughConductorEval(const Bsdf& b, Vec3 wi, Vec3 wo);
 float RoughConductorPdf(const Bsdf& b, Vec3 wi, Vec3 wo);
 bool RoughConductorSample(const Bsdf& b, Vec3 wi, Vec2 u, BsdfSample* out);
 
+// mitsuba_conductor_lobe.cc: Mitsuba's conductor (delta) and roughconductor.
+Vec3 ConductorAlbedo(const Bsdf& b, const TexturePoint& at);
+bool ConductorSample(const Bsdf& b, Vec3 wi, const TexturePoint& at, BsdfSample* out);
+Vec3 MitsubaRoughConductorEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+float MitsubaRoughConductorPdf(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+bool MitsubaRoughConductorSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
+
 }  // namespace lanes::lobes
