@@ -45,6 +45,21 @@ std::vector<Bsdf> EveryKind() {
   conductor.type = BsdfType::kRoughConductor;
   conductor.alpha = 0.2f;
   out.push_back(conductor);
+  Bsdf smooth_metal;  // Mitsuba's conductor, gold-like, with a textured specular_reflectance
+  smooth_metal.type = BsdfType::kConductor;
+  smooth_metal.conductor_eta = TextureParam(Vec3(0.14f, 0.37f, 1.44f));
+  smooth_metal.conductor_k = TextureParam(Vec3(3.98f, 2.38f, 1.6f));
+  smooth_metal.specular_reflectance.texture = std::make_shared<const Texture>(image);
+  out.push_back(smooth_metal);
+  for (MicrofacetType t : {MicrofacetType::kBeckmann, MicrofacetType::kGgx}) {
+    Bsdf rough = smooth_metal;  // Mitsuba's roughconductor, anisotropic, textured alpha_v
+    rough.type = BsdfType::kMitsubaRoughConductor;
+    rough.distribution = t;
+    rough.alpha_u = TextureParam(0.15f);
+    rough.alpha_v.texture = std::make_shared<const Texture>(image);
+    rough.sample_visible = t == MicrofacetType::kGgx;
+    out.push_back(rough);
+  }
   const size_t one_sided = out.size();
   for (size_t i = 0; i < one_sided; ++i) {
     if (out[i].type == BsdfType::kDielectric) continue;

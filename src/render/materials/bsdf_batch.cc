@@ -70,8 +70,13 @@ void Bsdf::EvalBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::sp
     case BsdfType::kRoughConductor:
       ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::RoughConductorEval(*this, a, c); });
       return;
+    case BsdfType::kMitsubaRoughConductor:
+      ForEachPair(*this, wi, wo,
+                  [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::MitsubaRoughConductorEval(*this, a, c, at[i]); });
+      return;
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
+    case BsdfType::kConductor:
       for (Vec3& v : f) v = Vec3(0.0f);
       return;
   }
@@ -90,8 +95,13 @@ void Bsdf::PdfBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::spa
     case BsdfType::kRoughConductor:
       ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::RoughConductorPdf(*this, a, c); });
       return;
+    case BsdfType::kMitsubaRoughConductor:
+      ForEachPair(*this, wi, wo,
+                  [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::MitsubaRoughConductorPdf(*this, a, c, at[i]); });
+      return;
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
+    case BsdfType::kConductor:
       for (float& v : pdf) v = 0.0f;
       return;
   }
@@ -131,6 +141,16 @@ void Bsdf::SampleBatch(std::span<const Vec3> wi, std::span<const Vec2> u, std::s
     case BsdfType::kRoughConductor:
       SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint&, S* s) {
         return lobes::RoughConductorSample(*this, w, ui, s);
+      });
+      return;
+    case BsdfType::kConductor:
+      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2, const TexturePoint& p, S* s) {
+        return lobes::ConductorSample(*this, w, p, s);
+      });
+      return;
+    case BsdfType::kMitsubaRoughConductor:
+      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
+        return lobes::MitsubaRoughConductorSample(*this, w, ui, p, s);
       });
       return;
   }
