@@ -111,8 +111,11 @@ TEST(TangentFrame, OnlyBsdfsThatNeedItGetTheTangentFrame) {
   Bsdf diffuse;
   const Frame plain = ShadingFrame(diffuse, sp), want(sp.ns);
   EXPECT_EQ(std::memcmp(&plain, &want, sizeof plain), 0);
-  Bsdf aniso;
-  aniso.anisotropic = true;  // the hook an anisotropic lobe sets
+  Bsdf aniso;  // Mitsuba's roughconductor with alpha_u != alpha_v
+  aniso.type = BsdfType::kMitsubaRoughConductor;
+  aniso.alpha_u = TextureParam(0.1f);
+  aniso.alpha_v = TextureParam(0.4f);
+  ASSERT_TRUE(aniso.Anisotropic());
   const Frame f = ShadingFrame(aniso, sp);
   EXPECT_EQ(f.n, sp.ns);
   // s is dp/du with its part along n removed, unit length; t completes a right-handed frame.

@@ -33,6 +33,9 @@ bool IsMitsubaComposite(const std::string& type);
 /// A composite <bsdf>; its nested BSDFs through MitsubaBsdf. Throws at the offending location
 /// for a wrong number of nested BSDFs, a missing required texture or an unread parameter.
 Bsdf MitsubaComposite(const SceneNode& node);
+/// Mitsuba's `conductor` or `roughconductor` (node.type), every parameter read or refused
+/// (mitsuba_conductors.cc).
+Bsdf MitsubaConductor(const SceneNode& node);
 /// An IOR parameter (int_ior, ext_ior) given as a number or one of Mitsuba's named materials
 /// ("bk7", "water", ...); `def` when absent. Throws at the parameter for an unknown name or a
 /// value that is not a positive finite number.

@@ -26,6 +26,8 @@ bool SampleFrontSide(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, Bsd
     case BsdfType::kTwoSided: ok = lobes::TwoSidedSample(b, wi, u, at, out); break;
     case BsdfType::kNormalMap:
     case BsdfType::kBumpMap: ok = lobes::PerturbedSample(b, wi, u, at, out); break;
+    case BsdfType::kConductor: ok = lobes::ConductorSample(b, wi, at, out); break;
+    case BsdfType::kMitsubaRoughConductor: ok = lobes::MitsubaRoughConductorSample(b, wi, u, at, out); break;
   }
   if (!ok) {
     out->weight = Vec3(0.0f);
@@ -46,6 +48,7 @@ bool Bsdf::IsDelta() const {
   switch (type) {
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
+    case BsdfType::kConductor:
     case BsdfType::kNull: return true;
     case BsdfType::kBlend:
     case BsdfType::kTwoSided: return nested[0]->IsDelta() && nested[1]->IsDelta();
@@ -58,12 +61,13 @@ bool Bsdf::IsDelta() const {
 }
 
 bool Bsdf::NeedsTangentFrame() const {
-  if (anisotropic || type == BsdfType::kNormalMap || type == BsdfType::kBumpMap) return true;
+  if (Anisotropic() || type == BsdfType::kNormalMap || type == BsdfType::kBumpMap) return true;
   return AnyNested(*this, [](const Bsdf& n) { return n.NeedsTangentFrame(); });
 }
 
 bool Bsdf::HasDeltaLobe() const {
-  if (type == BsdfType::kMirror || type == BsdfType::kDielectric || type == BsdfType::kMask || type == BsdfType::kNull)
+  if (type == BsdfType::kMirror || type == BsdfType::kDielectric || type == BsdfType::kConductor ||
+      type == BsdfType::kMask || type == BsdfType::kNull)
     return true;
   return AnyNested(*this, [](const Bsdf& n) { return n.HasDeltaLobe(); });
 }
@@ -85,9 +89,11 @@ Vec3 Bsdf::Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
     case BsdfType::kTwoSided: return lobes::TwoSidedEval(*this, wi, wo, at);
     case BsdfType::kNormalMap:
     case BsdfType::kBumpMap: return lobes::PerturbedEval(*this, wi, wo, at);
+    case BsdfType::kMitsubaRoughConductor: return lobes::MitsubaRoughConductorEval(*this, wi, wo, at);
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
-    case BsdfType::kNull: break;
+    case BsdfType::kNull:
+    case BsdfType::kConductor: break;
   }
   return Vec3(0.0f);
 }
@@ -103,9 +109,11 @@ float Bsdf::Pdf(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
     case BsdfType::kTwoSided: return lobes::TwoSidedPdf(*this, wi, wo, at);
     case BsdfType::kNormalMap:
     case BsdfType::kBumpMap: return lobes::PerturbedPdf(*this, wi, wo, at);
+    case BsdfType::kMitsubaRoughConductor: return lobes::MitsubaRoughConductorPdf(*this, wi, wo, at);
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
-    case BsdfType::kNull: break;
+    case BsdfType::kNull:
+    case BsdfType::kConductor: break;
   }
   return 0.0f;
 }
@@ -136,6 +144,8 @@ Vec3 Bsdf::Albedo(const TexturePoint& at) const {
     case BsdfType::kNormalMap:
     case BsdfType::kBumpMap: return nested[0]->Albedo(at);
     case BsdfType::kNull: return Vec3(0.0f);
+    case BsdfType::kConductor:
+    case BsdfType::kMitsubaRoughConductor: return lobes::ConductorAlbedo(*this, at);
     case BsdfType::kMirror:
     case BsdfType::kDielectric: break;
   }
@@ -155,6 +165,8 @@ const char* BsdfTypeName(BsdfType type) {
     case BsdfType::kTwoSided: return "twosided";
     case BsdfType::kNormalMap: return "normalmap";
     case BsdfType::kBumpMap: return "bumpmap";
+    case BsdfType::kConductor: return "conductor";
+    case BsdfType::kMitsubaRoughConductor: return "roughconductor";
   }
   return "?";
 }

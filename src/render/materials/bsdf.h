@@ -13,6 +13,7 @@
 #include <span>
 
 #include "core/vec.h"
+#include "render/materials/microfacet_distribution.h"
 #include "render/materials/texture_param.h"
 #include "render/materials/texture_point.h"
 
@@ -34,6 +35,8 @@ enum class BsdfType : uint8_t {
   kTwoSided,   ///< twosided with two BSDFs: nested[0] seen from the front, nested[1] from the back
   kNormalMap,  ///< normalmap: nested[0] in the frame of a tangent-space normal texture (map)
   kBumpMap,    ///< bumpmap: nested[0] in the frame a height texture (map, bump_scale) perturbs
+  kConductor,       ///< Mitsuba's smooth conductor: delta reflection, complex Fresnel (conductor_eta/k)
+  kMitsubaRoughConductor,  ///< Mitsuba's roughconductor: Walter et al. over MicrofacetAt(), separable G
 };
 
 /// One sampled scattering direction.
@@ -55,6 +58,20 @@ struct Bsdf {
   Vec3 kd{0.5f};                                  ///< microfacet diffuse base
   Vec3 eta{0.2f, 0.92f, 1.1f};                    ///< roughconductor (default: gold)
   Vec3 k{3.9f, 2.45f, 2.14f};                     ///< roughconductor absorption
+  /// Mitsuba's rough BSDFs (roughconductor, roughdielectric, roughplastic): the microfacet
+  /// distribution, its roughness along the tangent (alpha_u, the local x axis, following
+  /// dp/du) and the bitangent (alpha_v), each a float or a texture (Mitsuba's defaults:
+  /// beckmann, 0.1, visible-normal sampling). Isotropic scenes set both to the same value.
+  MicrofacetType distribution = MicrofacetType::kBeckmann;
+  TextureParam alpha_u{0.1f}, alpha_v{0.1f};
+  bool sample_visible = true;
+  /// Mitsuba's conductors (kConductor, kMitsubaRoughConductor): the complex index of refraction
+  /// eta + i·k relative to the outside, per channel, each a colour or a texture (Mitsuba's
+  /// default, material "none": eta 0, k 1, which reflects everything).
+  TextureParam conductor_eta{0.0f}, conductor_k{1.0f};
+  /// Mitsuba's `specular_reflectance`: a factor on the specular reflection of conductor,
+  /// roughconductor and the other Mitsuba BSDFs that take it (default 1).
+  TextureParam specular_reflectance{1.0f};
   /// Mitsuba's `twosided`: a wi below the surface sees the front side mirrored (both
   /// directions' z negated) instead of nothing. Never set for a dielectric.
   bool two_sided = false;
@@ -64,11 +81,8 @@ struct Bsdf {
   TextureParam weight{0.5f};  ///< blendbsdf's weight, mask's opacity (clamped to [0, 1] where read)
   TextureParam map;           ///< normalmap's normal texture (raw RGB), bumpmap's height texture
   float bump_scale = 1.0f;    ///< bumpmap's `scale` of the height gradient
-  /// Hook for anisotropic lobes (alpha_u along the frame's x axis): set it on such a Bsdf so
-  /// that integrators build its frame from dp/du (NeedsTangentFrame).
-  bool anisotropic = false;
 
-  /// True when every lobe is a delta (mirror, dielectric, null; composites of such only):
+  /// True when every lobe is a delta (mirror, dielectric, conductor, null; composites of such only):
   /// Eval and Pdf are 0 everywhere, and there is nothing for emitter sampling to do.
   bool IsDelta() const;
   /// True when the shading frame's x axis must follow dp/du as Mitsuba's sh_frame does
@@ -80,6 +94,17 @@ struct Bsdf {
   bool HasDeltaLobe() const;
   /// True when some lobe transmits (dielectric, mask, null): Mitsuba's twosided refuses these.
   bool HasTransmission() const;
+  /// True when alpha_u and alpha_v may differ (distinct textures, or distinct constants): the
+  /// BSDF then depends on the azimuth, and the shading frame's x axis must follow dp/du.
+  bool Anisotropic() const {
+    if (alpha_u.IsConstant() && alpha_v.IsConstant()) return alpha_u.value.x != alpha_v.value.x;
+    return alpha_u.texture != alpha_v.texture;
+  }
+  /// The microfacet distribution of the Mitsuba rough BSDFs at a surface point (alpha_u and
+  /// alpha_v evaluated there as floats, as Mitsuba's eval_1).
+  MicrofacetDistribution MicrofacetAt(const TexturePoint& at) const {
+    return MicrofacetDistribution(distribution, alpha_u.EvalFloat(at), alpha_v.EvalFloat(at), sample_visible);
+  }
   /// f(wi, wo), without the cosine. at: where textures are looked up (a bare uv converts).
   Vec3 Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const;
   /// Solid-angle pdf of Sample choosing wo given wi (at matters where a texture sets a weight).
@@ -100,7 +125,8 @@ struct Bsdf {
                    std::span<BsdfSample> out, std::span<uint8_t> ok) const;
 
   /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, the normal-incidence
-  /// reflectance of a conductor, or 1 for mirror and dielectric).
+  /// reflectance of a conductor (times Mitsuba's specular_reflectance), or 1 for mirror and
+  /// dielectric).
   Vec3 Albedo(const TexturePoint& at) const;
 };
 

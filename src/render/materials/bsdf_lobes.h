@@ -66,5 +66,11 @@ bool PerturbedSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, Bsd
 /// The perturbed frame of a normalmap or bumpmap Bsdf, in the local coordinates of the
 /// frame at.surface holds (for tests and the frame-building code alike).
 Frame PerturbedFrame(const Bsdf& b, const TexturePoint& at);
+// mitsuba_conductor_lobe.cc: Mitsuba's conductor (delta) and roughconductor.
+Vec3 ConductorAlbedo(const Bsdf& b, const TexturePoint& at);
+bool ConductorSample(const Bsdf& b, Vec3 wi, const TexturePoint& at, BsdfSample* out);
+Vec3 MitsubaRoughConductorEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+float MitsubaRoughConductorPdf(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+bool MitsubaRoughConductorSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
 
 }  // namespace lanes::lobes
