@@ -72,16 +72,12 @@ Bsdf MitsubaBsdf(const SceneNode& node) {
       b.eta = Vec3(0.0f);
       b.k = Vec3(1.0f);
     }
-  } else if (node.type == "dielectric") {
-    CheckChildren(node, {});
-    b.type = BsdfType::kDielectric;
-    b.int_ior = ReadMitsubaIor(p, "int_ior", 1.5046f);  // Mitsuba's defaults: bk7 inside, air outside
-    b.ext_ior = ReadMitsubaIor(p, "ext_ior", 1.000277f);
-    for (const char* name : {"specular_reflectance", "specular_transmittance"})
-      if (p.Has(name) && p.GetColor(name) != Vec3(1.0f))
-        throw Error(p.LocationOf(name), std::string("'") + name + "' other than 1 is not supported yet");
+  } else if (node.type == "dielectric" || node.type == "thindielectric") {
+    b = MitsubaDielectric(node);
+  } else if (node.type == "plastic") {
+    b = MitsubaPlastic(node);
   } else {
-    UnknownType(node, "diffuse, conductor, roughconductor (ggx), dielectric or twosided");
+    UnknownType(node, "diffuse, conductor, roughconductor (ggx), dielectric, thindielectric, plastic or twosided");
   }
   RejectUnread(node);
   return b;

@@ -26,6 +26,12 @@ SceneNode NoriView(const SceneNode& node, const std::string& nori_type,
 
 /// A Mitsuba <bsdf> (diffuse, conductor, roughconductor, dielectric, twosided, ...).
 Bsdf MitsubaBsdf(const SceneNode& node);
+/// Mitsuba's smooth dielectrics, dielectric and thindielectric (node.type picks): int_ior,
+/// ext_ior, specular_reflectance, specular_transmittance (textures allowed).
+Bsdf MitsubaDielectric(const SceneNode& node);
+/// Mitsuba's plastic: diffuse_reflectance, specular_reflectance (textures allowed), int_ior,
+/// ext_ior, nonlinear.
+Bsdf MitsubaPlastic(const SceneNode& node);
 /// An IOR parameter (int_ior, ext_ior) given as a number or one of Mitsuba's named materials
 /// ("bk7", "water", ...); `def` when absent. Throws at the parameter for an unknown name or a
 /// value that is not a positive finite number.

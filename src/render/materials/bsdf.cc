@@ -16,9 +16,11 @@ bool SampleFrontSide(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, Bsd
   switch (b.type) {
     case BsdfType::kDiffuse: ok = lobes::DiffuseSample(b, wi, u, at, out); break;
     case BsdfType::kMirror: ok = lobes::MirrorSample(wi, out); break;
-    case BsdfType::kDielectric: ok = lobes::DielectricSample(b, wi, u, out); break;
+    case BsdfType::kDielectric: ok = lobes::DielectricSample(b, wi, u, at, out); break;
     case BsdfType::kMicrofacet: ok = lobes::NoriMicrofacetSample(b, wi, u, out); break;
     case BsdfType::kRoughConductor: ok = lobes::RoughConductorSample(b, wi, u, out); break;
+    case BsdfType::kThinDielectric: ok = lobes::ThinDielectricSample(b, wi, u, at, out); break;
+    case BsdfType::kPlastic: ok = lobes::PlasticSample(b, wi, u, at, out); break;
   }
   if (!ok) {
     out->weight = Vec3(0.0f);
@@ -36,8 +38,10 @@ Vec3 Bsdf::Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
     case BsdfType::kDiffuse: return lobes::DiffuseEval(*this, wi, wo, at);
     case BsdfType::kMicrofacet: return lobes::NoriMicrofacetEval(*this, wi, wo);
     case BsdfType::kRoughConductor: return lobes::RoughConductorEval(*this, wi, wo);
+    case BsdfType::kPlastic: return lobes::PlasticEval(*this, wi, wo, at);
     case BsdfType::kMirror:
-    case BsdfType::kDielectric: break;
+    case BsdfType::kDielectric:
+    case BsdfType::kThinDielectric: break;
   }
   return Vec3(0.0f);
 }
@@ -49,8 +53,10 @@ float Bsdf::Pdf(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
     case BsdfType::kDiffuse: return lobes::DiffusePdf(wi, wo);
     case BsdfType::kMicrofacet: return lobes::NoriMicrofacetPdf(*this, wi, wo);
     case BsdfType::kRoughConductor: return lobes::RoughConductorPdf(*this, wi, wo);
+    case BsdfType::kPlastic: return lobes::PlasticPdf(*this, wi, wo);
     case BsdfType::kMirror:
-    case BsdfType::kDielectric: break;
+    case BsdfType::kDielectric:
+    case BsdfType::kThinDielectric: break;
   }
   return 0.0f;
 }
@@ -70,8 +76,10 @@ Vec3 Bsdf::Albedo(const TexturePoint& at) const {
     case BsdfType::kMicrofacet: return kd;
     // A metal's colour is its reflectance; normal incidence is what a viewer sees head-on.
     case BsdfType::kRoughConductor: return FresnelConductor(1.0f, eta, k);
+    case BsdfType::kPlastic: return diffuse_reflectance.Eval(at);
     case BsdfType::kMirror:
-    case BsdfType::kDielectric: break;
+    case BsdfType::kDielectric:
+    case BsdfType::kThinDielectric: break;
   }
   return Vec3(1.0f);
 }
@@ -83,6 +91,8 @@ const char* BsdfTypeName(BsdfType type) {
     case BsdfType::kDielectric: return "dielectric";
     case BsdfType::kMicrofacet: return "microfacet";
     case BsdfType::kRoughConductor: return "roughconductor";
+    case BsdfType::kThinDielectric: return "thindielectric";
+    case BsdfType::kPlastic: return "plastic";
   }
   return "?";
 }

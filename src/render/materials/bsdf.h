@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "core/vec.h"
+#include "render/materials/texture_param.h"
 #include "render/materials/texture_point.h"
 
 namespace lanes {
@@ -25,6 +26,8 @@ enum class BsdfType : uint8_t {
   kDielectric,      ///< smooth glass: exact Fresnel, reflect or refract
   kMicrofacet,      ///< Nori's Beckmann specular lobe over a diffuse base (alpha, intIOR, extIOR, kd)
   kRoughConductor,  ///< lanes' extension: GGX metal, visible-normal sampling (alpha, eta, k)
+  kThinDielectric,  ///< Mitsuba's thindielectric: a thin pane, reflection plus straight-through transmission
+  kPlastic,         ///< Mitsuba's plastic: diffuse base under a smooth dielectric coat, with internal scattering
 };
 
 /// One sampled scattering direction.
@@ -41,17 +44,27 @@ struct Bsdf {
   BsdfType type = BsdfType::kDiffuse;
   Vec3 albedo{0.5f};                              ///< diffuse
   std::shared_ptr<const Texture> albedo_texture;  ///< diffuse; overrides albedo when set
-  float int_ior = 1.5046f, ext_ior = 1.000277f;   ///< dielectric, microfacet
+  float int_ior = 1.5046f, ext_ior = 1.000277f;   ///< dielectrics, plastics, microfacet
   float alpha = 0.1f;                             ///< microfacet, roughconductor roughness
   Vec3 kd{0.5f};                                  ///< microfacet diffuse base
   Vec3 eta{0.2f, 0.92f, 1.1f};                    ///< roughconductor (default: gold)
   Vec3 k{3.9f, 2.45f, 2.14f};                     ///< roughconductor absorption
+  // Mitsuba's dielectric family and plastics. specular_* default to 1, which leaves lanes'
+  // Nori-dialect dielectric bit-identical (a product with 1 is exact).
+  TextureParam specular_reflectance{1.0f};    ///< dielectric, thindielectric, plastic: factor on reflection
+  TextureParam specular_transmittance{1.0f};  ///< dielectric, thindielectric: factor on transmission
+  TextureParam diffuse_reflectance{0.5f};     ///< plastic: the diffuse base's reflectance
+  /// plastic: the diffuse base's colour takes part in the internal scattering (Mitsuba's
+  /// `nonlinear`), which darkens and saturates it; false divides by a colour-independent term.
+  bool nonlinear = false;
   /// Mitsuba's `twosided`: a wi below the surface sees the front side mirrored (both
   /// directions' z negated) instead of nothing. Never set for a dielectric.
   bool two_sided = false;
 
-  /// True when every lobe is a delta (mirror, dielectric): Eval and Pdf are 0 everywhere.
-  bool IsDelta() const { return type == BsdfType::kMirror || type == BsdfType::kDielectric; }
+  /// True when every lobe is a delta (mirror, dielectric, thindielectric): Eval and Pdf are 0 everywhere.
+  bool IsDelta() const {
+    return type == BsdfType::kMirror || type == BsdfType::kDielectric || type == BsdfType::kThinDielectric;
+  }
   /// f(wi, wo), without the cosine. at: where textures are looked up (a bare uv converts).
   Vec3 Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const;
   /// Solid-angle pdf of Sample choosing wo given wi (at matters where a texture sets a weight).
@@ -60,7 +73,8 @@ struct Bsdf {
   /// no direction can be produced (e.g. wi below the surface for a reflection-only BSDF).
   bool Sample(Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out) const;
   /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, the normal-incidence
-  /// reflectance of a conductor, or 1 for mirror and dielectric).
+  /// reflectance of a conductor, a plastic's diffuse_reflectance, or 1 for mirror and the
+  /// dielectrics).
   Vec3 Albedo(const TexturePoint& at) const;
 };
 

@@ -20,7 +20,15 @@ bool DiffuseSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfS
 
 // smooth_lobes.cc: mirror and smooth dielectric (delta lobes only).
 bool MirrorSample(Vec3 wi, BsdfSample* out);
-bool DielectricSample(const Bsdf& b, Vec3 wi, Vec2 u, BsdfSample* out);
+bool DielectricSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
+
+// thin_dielectric_lobe.cc: Mitsuba's thindielectric (delta lobes only).
+bool ThinDielectricSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
+
+// plastic_lobe.cc: Mitsuba's smooth plastic (a delta coat reflection over a diffuse base).
+Vec3 PlasticEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+float PlasticPdf(const Bsdf& b, Vec3 wi, Vec3 wo);
+bool PlasticSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
 
 // nori_microfacet_lobe.cc: Nori's Beckmann lobe over a Lambertian base.
 Vec3 NoriMicrofacetEval(const Bsdf& b, Vec3 wi, Vec3 wo);

@@ -1,11 +1,10 @@
-// The delta BSDFs: a perfect mirror and a smooth dielectric.
+// The delta BSDFs: a perfect mirror and a smooth dielectric (Nori's, and Mitsuba 3's with its
+// specular_reflectance and specular_transmittance factors).
 #include "render/materials/bsdf_lobes.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "core/microfacet.h"
-#include "core/warp.h"
 #include "render/materials/fresnel.h"
 
 namespace lanes::lobes {
@@ -19,13 +18,13 @@ bool MirrorSample(Vec3 wi, BsdfSample* out) {
   return true;
 }
 
-bool DielectricSample(const Bsdf& b, Vec3 wi, Vec2 u, BsdfSample* out) {
+bool DielectricSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out) {
   float cos_t = 0;
   const float f = FresnelDielectric(wi.z, b.ext_ior, b.int_ior, &cos_t);
   out->delta = true;
   if (u.x < f) {
     out->wo = Vec3(-wi.x, -wi.y, wi.z);
-    out->weight = Vec3(1.0f);
+    out->weight = b.specular_reflectance.Eval(at);
     out->pdf = f;
     out->eta = 1.0f;
     return true;
@@ -39,7 +38,7 @@ bool DielectricSample(const Bsdf& b, Vec3 wi, Vec2 u, BsdfSample* out) {
   out->wo = Vec3(-eta * wi.x, -eta * wi.y, z);
   // Radiance is compressed into the smaller solid angle of the denser medium: L scales by
   // (ηi/ηt)² (Veach 1997, "Robust Monte Carlo Methods for Light Transport Simulation", §5.2).
-  out->weight = Vec3(eta * eta);
+  out->weight = b.specular_transmittance.Eval(at) * (eta * eta);
   out->pdf = 1.0f - f;
   out->eta = eta_t / eta_i;
   return true;
