@@ -11,6 +11,7 @@
 #include "io/image_io.h"
 #include "render/assembly/scene_loader.h"
 #include "render/materials/relative_fresnel.h"
+#include "render/materials/rough_plastic_terms.h"
 #include "render/renderer.h"
 #include "test_util.h"
 
@@ -103,6 +104,56 @@ TEST(MitsubaDielectrics, BadParametersAreRefusedWhereTheyAre) {
   ExpectErrorWith(load("<bsdf type=\"plastic\"><float name=\"diffuse_reflectance\" value=\"0.3\"/>\n"
                        "<texture type=\"bitmap\" name=\"diffuse_reflectance\"><string name=\"filename\" value=\"x.exr\"/></texture></bsdf>"),
                   dir.File("m.xml") + ":4:", "both as a value");
+}
+
+TEST(MitsubaDielectrics, RoughParametersReachTheBsdf) {
+  TempDir dir;
+  const Bsdf rd = SphereBsdf(dir, R"(<bsdf type="roughdielectric"/>)");
+  EXPECT_EQ(rd.type, BsdfType::kRoughDielectric);
+  EXPECT_EQ(rd.distribution, MicrofacetType::kBeckmann);
+  EXPECT_EQ(rd.alpha_u.value, Vec3(0.1f));
+  EXPECT_EQ(rd.alpha_v.value, Vec3(0.1f));
+  EXPECT_TRUE(rd.sample_visible);
+  EXPECT_FLOAT_EQ(rd.int_ior, 1.5046f);
+  const Bsdf aniso = SphereBsdf(dir, R"(<bsdf type="roughdielectric"><string name="distribution" value="GGX"/>
+  <float name="alpha_u" value="0.2"/><float name="alpha_v" value="0.4"/><boolean name="sample_visible" value="false"/>
+  <string name="int_ior" value="water"/><rgb name="specular_transmittance" value="0.5, 0.5, 1"/></bsdf>)");
+  EXPECT_EQ(aniso.distribution, MicrofacetType::kGgx);
+  EXPECT_EQ(aniso.alpha_u.value, Vec3(0.2f));
+  EXPECT_EQ(aniso.alpha_v.value, Vec3(0.4f));
+  EXPECT_FALSE(aniso.sample_visible);
+  EXPECT_TRUE(aniso.Anisotropic());
+  EXPECT_EQ(aniso.specular_transmittance.value, Vec3(0.5f, 0.5f, 1.0f));
+  const Bsdf rp = SphereBsdf(dir, R"(<bsdf type="roughplastic"><string name="distribution" value="ggx"/>
+  <float name="alpha" value="0.3"/><boolean name="nonlinear" value="true"/></bsdf>)");
+  EXPECT_EQ(rp.type, BsdfType::kRoughPlastic);
+  EXPECT_EQ(rp.alpha_u.value, Vec3(0.3f));
+  EXPECT_FLOAT_EQ(rp.int_ior, 1.49f);
+  EXPECT_TRUE(rp.nonlinear);
+  ASSERT_NE(rp.rough_plastic, nullptr);  // the coat's terms, computed when the BSDF is made
+  EXPECT_GT(rp.rough_plastic->external_transmittance[63], 0.9f);
+}
+
+TEST(MitsubaDielectrics, BadRoughParametersAreRefused) {
+  TempDir dir;
+  const std::string where = dir.File("m.xml") + ":3:";
+  auto load = [&](const std::string& bsdf) {
+    return [&, bsdf] { LoadMitsuba(dir, "<sensor type=\"perspective\"/><shape type=\"sphere\">\n" + bsdf + "</shape>"); };
+  };
+  ExpectErrorWith(load(R"(<bsdf type="roughdielectric"><string name="distribution" value="phong"/></bsdf>)"), where,
+                  "unknown microfacet distribution 'phong'");
+  ExpectErrorWith(load(R"(<bsdf type="roughdielectric"><float name="alpha_u" value="0.2"/></bsdf>)"), where,
+                  "both 'alpha_u' and 'alpha_v'");
+  ExpectErrorWith(load(R"(<bsdf type="roughdielectric"><float name="alpha" value="0.2"/><float name="alpha_u" value="0.2"/>
+  <float name="alpha_v" value="0.2"/></bsdf>)"), where, "either 'alpha' or");
+  ExpectErrorWith(load(R"(<bsdf type="roughdielectric"><float name="alpha" value="-0.2"/></bsdf>)"), where, "roughness >= 0");
+  ExpectErrorWith(load(R"(<bsdf type="roughdielectric"><float name="int_ior" value="1.2"/><float name="ext_ior" value="1.2"/></bsdf>)"),
+                  where, "int_ior and ext_ior to differ");
+  ExpectErrorWith(load(R"(<bsdf type="roughplastic"><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>)"),
+                  where, "isotropic");
+  ExpectErrorWith(load("<bsdf type=\"roughplastic\">\n<texture type=\"bitmap\" name=\"alpha\"/></bsdf>"),
+                  dir.File("m.xml") + ":4:", "not a texturable parameter");
+  ExpectErrorWith(load(R"(<bsdf type="twosided"><bsdf type="roughdielectric"/></bsdf>)"), where, "twosided dielectric");
 }
 
 /// Mean and standard error per pixel over `renders` renders with different seeds.

@@ -37,7 +37,7 @@ Bsdf MitsubaBsdf(const SceneNode& node) {
       throw Error(node.location, "<bsdf type=\"twosided\"> needs exactly one nested <bsdf> (lanes does not "
                                  "take a different BSDF for the back)");
     b = MitsubaBsdf(*node.children[0]);
-    if (b.type == BsdfType::kDielectric)
+    if (b.type == BsdfType::kDielectric || b.type == BsdfType::kRoughDielectric)
       throw Error(node.location, "a twosided dielectric makes no sense: a dielectric already has two sides");
     b.two_sided = true;
     RejectUnread(node);
@@ -72,12 +72,13 @@ Bsdf MitsubaBsdf(const SceneNode& node) {
       b.eta = Vec3(0.0f);
       b.k = Vec3(1.0f);
     }
-  } else if (node.type == "dielectric" || node.type == "thindielectric") {
+  } else if (node.type == "dielectric" || node.type == "thindielectric" || node.type == "roughdielectric") {
     b = MitsubaDielectric(node);
-  } else if (node.type == "plastic") {
+  } else if (node.type == "plastic" || node.type == "roughplastic") {
     b = MitsubaPlastic(node);
   } else {
-    UnknownType(node, "diffuse, conductor, roughconductor (ggx), dielectric, thindielectric, plastic or twosided");
+    UnknownType(node, "diffuse, conductor, roughconductor (ggx), dielectric, thindielectric, roughdielectric, "
+                      "plastic, roughplastic or twosided");
   }
   RejectUnread(node);
   return b;

@@ -26,11 +26,13 @@ SceneNode NoriView(const SceneNode& node, const std::string& nori_type,
 
 /// A Mitsuba <bsdf> (diffuse, conductor, roughconductor, dielectric, twosided, ...).
 Bsdf MitsubaBsdf(const SceneNode& node);
-/// Mitsuba's smooth dielectrics, dielectric and thindielectric (node.type picks): int_ior,
-/// ext_ior, specular_reflectance, specular_transmittance (textures allowed).
+/// Mitsuba's dielectric, thindielectric and roughdielectric (node.type picks): int_ior,
+/// ext_ior, specular_reflectance, specular_transmittance (textures allowed); roughdielectric
+/// also distribution, alpha or alpha_u and alpha_v (textures allowed), sample_visible.
 Bsdf MitsubaDielectric(const SceneNode& node);
-/// Mitsuba's plastic: diffuse_reflectance, specular_reflectance (textures allowed), int_ior,
-/// ext_ior, nonlinear.
+/// Mitsuba's plastic and roughplastic (node.type picks): diffuse_reflectance,
+/// specular_reflectance (textures allowed), int_ior, ext_ior, nonlinear; roughplastic also
+/// distribution, alpha (a number; isotropic), sample_visible.
 Bsdf MitsubaPlastic(const SceneNode& node);
 /// An IOR parameter (int_ior, ext_ior) given as a number or one of Mitsuba's named materials
 /// ("bk7", "water", ...); `def` when absent. Throws at the parameter for an unknown name or a

@@ -21,6 +21,8 @@ bool SampleFrontSide(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, Bsd
     case BsdfType::kRoughConductor: ok = lobes::RoughConductorSample(b, wi, u, out); break;
     case BsdfType::kThinDielectric: ok = lobes::ThinDielectricSample(b, wi, u, at, out); break;
     case BsdfType::kPlastic: ok = lobes::PlasticSample(b, wi, u, at, out); break;
+    case BsdfType::kRoughDielectric: ok = lobes::RoughDielectricSample(b, wi, u, at, out); break;
+    case BsdfType::kRoughPlastic: ok = lobes::RoughPlasticSample(b, wi, u, at, out); break;
   }
   if (!ok) {
     out->weight = Vec3(0.0f);
@@ -39,6 +41,8 @@ Vec3 Bsdf::Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
     case BsdfType::kMicrofacet: return lobes::NoriMicrofacetEval(*this, wi, wo);
     case BsdfType::kRoughConductor: return lobes::RoughConductorEval(*this, wi, wo);
     case BsdfType::kPlastic: return lobes::PlasticEval(*this, wi, wo, at);
+    case BsdfType::kRoughDielectric: return lobes::RoughDielectricEval(*this, wi, wo, at);
+    case BsdfType::kRoughPlastic: return lobes::RoughPlasticEval(*this, wi, wo, at);
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
     case BsdfType::kThinDielectric: break;
@@ -47,13 +51,14 @@ Vec3 Bsdf::Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
 }
 
 float Bsdf::Pdf(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
-  (void)at;
   if (two_sided && wi.z < 0) { wi = FlipZ(wi); wo = FlipZ(wo); }
   switch (type) {
     case BsdfType::kDiffuse: return lobes::DiffusePdf(wi, wo);
     case BsdfType::kMicrofacet: return lobes::NoriMicrofacetPdf(*this, wi, wo);
     case BsdfType::kRoughConductor: return lobes::RoughConductorPdf(*this, wi, wo);
     case BsdfType::kPlastic: return lobes::PlasticPdf(*this, wi, wo);
+    case BsdfType::kRoughDielectric: return lobes::RoughDielectricPdf(*this, wi, wo, at);
+    case BsdfType::kRoughPlastic: return lobes::RoughPlasticPdf(*this, wi, wo, at);
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
     case BsdfType::kThinDielectric: break;
@@ -76,10 +81,12 @@ Vec3 Bsdf::Albedo(const TexturePoint& at) const {
     case BsdfType::kMicrofacet: return kd;
     // A metal's colour is its reflectance; normal incidence is what a viewer sees head-on.
     case BsdfType::kRoughConductor: return FresnelConductor(1.0f, eta, k);
-    case BsdfType::kPlastic: return diffuse_reflectance.Eval(at);
+    case BsdfType::kPlastic:
+    case BsdfType::kRoughPlastic: return diffuse_reflectance.Eval(at);
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
-    case BsdfType::kThinDielectric: break;
+    case BsdfType::kThinDielectric:
+    case BsdfType::kRoughDielectric: break;
   }
   return Vec3(1.0f);
 }
@@ -93,6 +100,8 @@ const char* BsdfTypeName(BsdfType type) {
     case BsdfType::kRoughConductor: return "roughconductor";
     case BsdfType::kThinDielectric: return "thindielectric";
     case BsdfType::kPlastic: return "plastic";
+    case BsdfType::kRoughDielectric: return "roughdielectric";
+    case BsdfType::kRoughPlastic: return "roughplastic";
   }
   return "?";
 }

@@ -19,6 +19,7 @@
 namespace lanes {
 
 class Texture;
+struct RoughPlasticTerms;
 struct SceneNode;
 
 enum class BsdfType : uint8_t {
@@ -29,6 +30,8 @@ enum class BsdfType : uint8_t {
   kRoughConductor,  ///< lanes' extension: GGX metal, visible-normal sampling (alpha, eta, k)
   kThinDielectric,  ///< Mitsuba's thindielectric: a thin pane, reflection plus straight-through transmission
   kPlastic,         ///< Mitsuba's plastic: diffuse base under a smooth dielectric coat, with internal scattering
+  kRoughDielectric, ///< Mitsuba's roughdielectric: microfacet reflection and refraction (Walter et al. 2007)
+  kRoughPlastic,    ///< Mitsuba's roughplastic: diffuse base under a rough dielectric coat
 };
 
 /// One sampled scattering direction.
@@ -68,6 +71,9 @@ struct Bsdf {
   /// plastic: the diffuse base's colour takes part in the internal scattering (Mitsuba's
   /// `nonlinear`), which darkens and saturates it; false divides by a colour-independent term.
   bool nonlinear = false;
+  /// roughplastic: the coat's transmittance table and internal reflectance, computed once
+  /// from distribution, alpha_u and the IORs (PrepareRoughPlastic, rough_plastic_terms.h).
+  std::shared_ptr<const RoughPlasticTerms> rough_plastic;
   /// Mitsuba's `twosided`: a wi below the surface sees the front side mirrored (both
   /// directions' z negated) instead of nothing. Never set for a dielectric.
   bool two_sided = false;
@@ -95,8 +101,8 @@ struct Bsdf {
   /// no direction can be produced (e.g. wi below the surface for a reflection-only BSDF).
   bool Sample(Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out) const;
   /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, the normal-incidence
-  /// reflectance of a conductor, a plastic's diffuse_reflectance, or 1 for mirror and the
-  /// dielectrics).
+  /// reflectance of a conductor, a plastic's or rough plastic's diffuse_reflectance, or 1 for
+  /// mirror and the dielectrics).
   Vec3 Albedo(const TexturePoint& at) const;
 };
 

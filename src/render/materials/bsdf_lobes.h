@@ -29,6 +29,20 @@ bool ThinDielectricSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at
 Vec3 PlasticEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
 float PlasticPdf(const Bsdf& b, Vec3 wi, Vec3 wo);
 bool PlasticSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
+/// Mitsuba's plastics' lobe choice: the probability of the specular lobe when the coat
+/// reflects coat_reflectance of the light at wi (F(θi) smooth, 1 − T(θi) rough), weighed by
+/// w = s/(s + d) of the specular and diffuse reflectances' channel means.
+float PlasticSpecularProbability(const Bsdf& b, float coat_reflectance);
+
+// rough_dielectric_lobe.cc: Mitsuba's roughdielectric (both sides).
+Vec3 RoughDielectricEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+float RoughDielectricPdf(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+bool RoughDielectricSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
+
+// rough_plastic_lobe.cc: Mitsuba's roughplastic (needs b.rough_plastic).
+Vec3 RoughPlasticEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+float RoughPlasticPdf(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at);
+bool RoughPlasticSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out);
 
 // nori_microfacet_lobe.cc: Nori's Beckmann lobe over a Lambertian base.
 Vec3 NoriMicrofacetEval(const Bsdf& b, Vec3 wi, Vec3 wo);

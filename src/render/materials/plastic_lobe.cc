@@ -23,15 +23,6 @@ float ChannelMean(const TextureParam& p) {
   return (m.x + m.y + m.z) / 3.0f;
 }
 
-/// Probability that Sample picks the specular lobe at incidence Fresnel reflectance f_i.
-float SpecularProbability(const Bsdf& b, float f_i) {
-  const float s = ChannelMean(b.specular_reflectance), d = ChannelMean(b.diffuse_reflectance);
-  // A black surface (s = d = 0) has no preference; Mitsuba's ratio would be 0/0 there.
-  const float w = s + d > 0 ? s / (s + d) : 0.5f;
-  const float spec = f_i * w, diff = (1.0f - f_i) * (1.0f - w);
-  return spec + diff > 0 ? spec / (spec + diff) : 0.0f;
-}
-
 /// The diffuse part's f·π/cos-free factor ρ/(1 − Fdr·[ρ]) · (1 − F_i)(1 − F_o)/η².
 Vec3 DiffuseTerm(const Bsdf& b, float eta, float f_i, float f_o, const TexturePoint& at) {
   const Vec3 rho = b.diffuse_reflectance.Eval(at);
@@ -43,6 +34,14 @@ Vec3 DiffuseTerm(const Bsdf& b, float eta, float f_i, float f_o, const TexturePo
 
 }  // namespace
 
+float PlasticSpecularProbability(const Bsdf& b, float coat_reflectance) {
+  const float s = ChannelMean(b.specular_reflectance), d = ChannelMean(b.diffuse_reflectance);
+  // A black surface (s = d = 0) has no preference; Mitsuba's ratio would be 0/0 there.
+  const float w = s + d > 0 ? s / (s + d) : 0.5f;
+  const float spec = coat_reflectance * w, diff = (1.0f - coat_reflectance) * (1.0f - w);
+  return spec + diff > 0 ? spec / (spec + diff) : 0.0f;
+}
+
 Vec3 PlasticEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at) {
   if (!(wi.z > 0 && wo.z > 0)) return Vec3(0.0f);
   const float eta = b.int_ior / b.ext_ior;
@@ -52,14 +51,14 @@ Vec3 PlasticEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at) {
 float PlasticPdf(const Bsdf& b, Vec3 wi, Vec3 wo) {
   if (!(wi.z > 0 && wo.z > 0)) return 0.0f;
   const float f_i = FresnelRelativeR(wi.z, b.int_ior / b.ext_ior);
-  return (1.0f - SpecularProbability(b, f_i)) * CosineHemispherePdf(wo);
+  return (1.0f - PlasticSpecularProbability(b, f_i)) * CosineHemispherePdf(wo);
 }
 
 bool PlasticSample(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, BsdfSample* out) {
   if (!(wi.z > 0)) return false;
   const float eta = b.int_ior / b.ext_ior;
   const float f_i = FresnelRelativeR(wi.z, eta);
-  const float p_spec = SpecularProbability(b, f_i);
+  const float p_spec = PlasticSpecularProbability(b, f_i);
   if (u.x < p_spec) {
     out->wo = Vec3(-wi.x, -wi.y, wi.z);
     out->pdf = p_spec;
