@@ -66,9 +66,9 @@ struct Bsdf {
   // Mitsuba's dielectric family and plastics. specular_reflectance above and
   // specular_transmittance default to 1, which leaves lanes' Nori-dialect dielectric
   // bit-identical (a product with 1 is exact).
-  TextureParam specular_transmittance{1.0f};  ///< dielectric, thindielectric: factor on transmission
-  TextureParam diffuse_reflectance{0.5f};     ///< plastic: the diffuse base's reflectance
-  /// plastic: the diffuse base's colour takes part in the internal scattering (Mitsuba's
+  TextureParam specular_transmittance{1.0f};  ///< dielectric, thindielectric, roughdielectric: factor on transmission
+  TextureParam diffuse_reflectance{0.5f};     ///< plastic, roughplastic: the diffuse base's reflectance
+  /// plastics: the diffuse base's colour takes part in the internal scattering (Mitsuba's
   /// `nonlinear`), which darkens and saturates it; false divides by a colour-independent term.
   bool nonlinear = false;
   /// roughplastic: the coat's transmittance table and internal reflectance, computed once
