@@ -10,6 +10,7 @@
 #include "core/rng.h"
 #include "core/warp.h"
 #include "render/materials/bsdf.h"
+#include "render/materials/rough_plastic_terms.h"
 #include "render/materials/texture.h"
 
 namespace lanes {
@@ -60,9 +61,39 @@ std::vector<Bsdf> EveryKind() {
     rough.sample_visible = t == MicrofacetType::kGgx;
     out.push_back(rough);
   }
+  // Mitsuba's dielectric family and plastics.
+  Bsdf thin;
+  thin.type = BsdfType::kThinDielectric;
+  out.push_back(thin);
+  Bsdf plastic;
+  plastic.type = BsdfType::kPlastic;
+  plastic.diffuse_reflectance.texture = std::make_shared<const Texture>(image);
+  out.push_back(plastic);
+  Bsdf rough_glass;
+  rough_glass.type = BsdfType::kRoughDielectric;
+  rough_glass.alpha_u = rough_glass.alpha_v = TextureParam(0.3f);
+  out.push_back(rough_glass);
+  Bsdf rough_plastic;
+  rough_plastic.type = BsdfType::kRoughPlastic;
+  rough_plastic.alpha_u = rough_plastic.alpha_v = TextureParam(0.2f);
+  rough_plastic.diffuse_reflectance = TextureParam(Vec3(0.3f, 0.6f, 0.2f));
+  PrepareRoughPlastic(&rough_plastic);
+  out.push_back(rough_plastic);
+  // Composites, which the batch hands to the per-direction calls.
+  Bsdf blend;
+  blend.type = BsdfType::kBlend;
+  blend.weight = TextureParam(0.3f);
+  blend.nested[0] = std::make_shared<const Bsdf>(diffuse);
+  blend.nested[1] = std::make_shared<const Bsdf>(conductor);
+  out.push_back(blend);
+  Bsdf mask;
+  mask.type = BsdfType::kMask;
+  mask.weight = TextureParam(0.6f);
+  mask.nested[0] = std::make_shared<const Bsdf>(plastic);
+  out.push_back(mask);
   const size_t one_sided = out.size();
   for (size_t i = 0; i < one_sided; ++i) {
-    if (out[i].type == BsdfType::kDielectric) continue;
+    if (out[i].HasTransmission()) continue;
     Bsdf two = out[i];
     two.two_sided = true;
     out.push_back(two);

@@ -26,24 +26,19 @@ Bsdf Diffuse(const SceneNode& node) {
 }  // namespace
 
 Bsdf MitsubaBsdf(const SceneNode& node) {
-  const PropertyList& p = node.properties;
   Bsdf b;
   if (IsMitsubaComposite(node.type)) return MitsubaComposite(node);
   if (node.type == "diffuse") {
     b = Diffuse(node);
   } else if (node.type == "conductor" || node.type == "roughconductor") {
     b = MitsubaConductor(node);
-  } else if (node.type == "dielectric") {
-    CheckChildren(node, {});
-    b.type = BsdfType::kDielectric;
-    b.int_ior = ReadMitsubaIor(p, "int_ior", 1.5046f);  // Mitsuba's defaults: bk7 inside, air outside
-    b.ext_ior = ReadMitsubaIor(p, "ext_ior", 1.000277f);
-    for (const char* name : {"specular_reflectance", "specular_transmittance"})
-      if (p.Has(name) && p.GetColor(name) != Vec3(1.0f))
-        throw Error(p.LocationOf(name), std::string("'") + name + "' other than 1 is not supported yet");
+  } else if (node.type == "dielectric" || node.type == "thindielectric" || node.type == "roughdielectric") {
+    b = MitsubaDielectric(node);
+  } else if (node.type == "plastic" || node.type == "roughplastic") {
+    b = MitsubaPlastic(node);
   } else {
-    UnknownType(node, "diffuse, conductor, roughconductor, dielectric, twosided, blendbsdf, mask, null, "
-                      "normalmap or bumpmap");
+    UnknownType(node, "diffuse, conductor, roughconductor, dielectric, thindielectric, roughdielectric, plastic, "
+                      "roughplastic, twosided, blendbsdf, mask, null, normalmap or bumpmap");
   }
   RejectUnread(node);
   return b;

@@ -52,7 +52,8 @@ Bsdf TwoSided(const SceneNode& node) {
   }
   if (b.HasTransmission())
     throw Error(node.location, "<bsdf type=\"twosided\"> takes only BSDFs without transmission (no dielectric, "
-                               "mask or null): a transmitting BSDF already has two sides");
+                               "thindielectric, roughdielectric, mask or null): a transmitting BSDF already has "
+                               "two sides");
   if (children.size() == 1) b.two_sided = true;
   return b;
 }

@@ -17,7 +17,7 @@ bool SampleFrontSide(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, Bsd
   switch (b.type) {
     case BsdfType::kDiffuse: ok = lobes::DiffuseSample(b, wi, u, at, out); break;
     case BsdfType::kMirror: ok = lobes::MirrorSample(wi, out); break;
-    case BsdfType::kDielectric: ok = lobes::DielectricSample(b, wi, u, out); break;
+    case BsdfType::kDielectric: ok = lobes::DielectricSample(b, wi, u, at, out); break;
     case BsdfType::kMicrofacet: ok = lobes::NoriMicrofacetSample(b, wi, u, out); break;
     case BsdfType::kRoughConductor: ok = lobes::RoughConductorSample(b, wi, u, out); break;
     case BsdfType::kBlend: ok = lobes::BlendSample(b, wi, u, at, out); break;
@@ -28,6 +28,10 @@ bool SampleFrontSide(const Bsdf& b, Vec3 wi, Vec2 u, const TexturePoint& at, Bsd
     case BsdfType::kBumpMap: ok = lobes::PerturbedSample(b, wi, u, at, out); break;
     case BsdfType::kConductor: ok = lobes::ConductorSample(b, wi, at, out); break;
     case BsdfType::kMitsubaRoughConductor: ok = lobes::MitsubaRoughConductorSample(b, wi, u, at, out); break;
+    case BsdfType::kThinDielectric: ok = lobes::ThinDielectricSample(b, wi, u, at, out); break;
+    case BsdfType::kPlastic: ok = lobes::PlasticSample(b, wi, u, at, out); break;
+    case BsdfType::kRoughDielectric: ok = lobes::RoughDielectricSample(b, wi, u, at, out); break;
+    case BsdfType::kRoughPlastic: ok = lobes::RoughPlasticSample(b, wi, u, at, out); break;
   }
   if (!ok) {
     out->weight = Vec3(0.0f);
@@ -48,6 +52,7 @@ bool Bsdf::IsDelta() const {
   switch (type) {
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
+    case BsdfType::kThinDielectric:
     case BsdfType::kConductor:
     case BsdfType::kNull: return true;
     case BsdfType::kBlend:
@@ -66,14 +71,17 @@ bool Bsdf::NeedsTangentFrame() const {
 }
 
 bool Bsdf::HasDeltaLobe() const {
-  if (type == BsdfType::kMirror || type == BsdfType::kDielectric || type == BsdfType::kConductor ||
-      type == BsdfType::kMask || type == BsdfType::kNull)
+  // A smooth plastic's coat is a delta lobe over its diffuse base.
+  if (type == BsdfType::kMirror || type == BsdfType::kDielectric || type == BsdfType::kThinDielectric ||
+      type == BsdfType::kConductor || type == BsdfType::kPlastic || type == BsdfType::kMask || type == BsdfType::kNull)
     return true;
   return AnyNested(*this, [](const Bsdf& n) { return n.HasDeltaLobe(); });
 }
 
 bool Bsdf::HasTransmission() const {
-  if (type == BsdfType::kDielectric || type == BsdfType::kMask || type == BsdfType::kNull) return true;
+  if (type == BsdfType::kDielectric || type == BsdfType::kThinDielectric || type == BsdfType::kRoughDielectric ||
+      type == BsdfType::kMask || type == BsdfType::kNull)
+    return true;
   return AnyNested(*this, [](const Bsdf& n) { return n.HasTransmission(); });
 }
 
@@ -90,8 +98,12 @@ Vec3 Bsdf::Eval(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
     case BsdfType::kNormalMap:
     case BsdfType::kBumpMap: return lobes::PerturbedEval(*this, wi, wo, at);
     case BsdfType::kMitsubaRoughConductor: return lobes::MitsubaRoughConductorEval(*this, wi, wo, at);
+    case BsdfType::kPlastic: return lobes::PlasticEval(*this, wi, wo, at);
+    case BsdfType::kRoughDielectric: return lobes::RoughDielectricEval(*this, wi, wo, at);
+    case BsdfType::kRoughPlastic: return lobes::RoughPlasticEval(*this, wi, wo, at);
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
+    case BsdfType::kThinDielectric:
     case BsdfType::kNull:
     case BsdfType::kConductor: break;
   }
@@ -110,8 +122,12 @@ float Bsdf::Pdf(Vec3 wi, Vec3 wo, const TexturePoint& at) const {
     case BsdfType::kNormalMap:
     case BsdfType::kBumpMap: return lobes::PerturbedPdf(*this, wi, wo, at);
     case BsdfType::kMitsubaRoughConductor: return lobes::MitsubaRoughConductorPdf(*this, wi, wo, at);
+    case BsdfType::kPlastic: return lobes::PlasticPdf(*this, wi, wo);
+    case BsdfType::kRoughDielectric: return lobes::RoughDielectricPdf(*this, wi, wo, at);
+    case BsdfType::kRoughPlastic: return lobes::RoughPlasticPdf(*this, wi, wo, at);
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
+    case BsdfType::kThinDielectric:
     case BsdfType::kNull:
     case BsdfType::kConductor: break;
   }
@@ -146,8 +162,12 @@ Vec3 Bsdf::Albedo(const TexturePoint& at) const {
     case BsdfType::kNull: return Vec3(0.0f);
     case BsdfType::kConductor:
     case BsdfType::kMitsubaRoughConductor: return lobes::ConductorAlbedo(*this, at);
+    case BsdfType::kPlastic:
+    case BsdfType::kRoughPlastic: return diffuse_reflectance.Eval(at);
     case BsdfType::kMirror:
-    case BsdfType::kDielectric: break;
+    case BsdfType::kDielectric:
+    case BsdfType::kThinDielectric:
+    case BsdfType::kRoughDielectric: break;
   }
   return Vec3(1.0f);
 }
@@ -167,6 +187,10 @@ const char* BsdfTypeName(BsdfType type) {
     case BsdfType::kBumpMap: return "bumpmap";
     case BsdfType::kConductor: return "conductor";
     case BsdfType::kMitsubaRoughConductor: return "roughconductor";
+    case BsdfType::kThinDielectric: return "thindielectric";
+    case BsdfType::kPlastic: return "plastic";
+    case BsdfType::kRoughDielectric: return "roughdielectric";
+    case BsdfType::kRoughPlastic: return "roughplastic";
   }
   return "?";
 }

@@ -20,6 +20,7 @@
 namespace lanes {
 
 class Texture;
+struct RoughPlasticTerms;
 struct SceneNode;
 
 enum class BsdfType : uint8_t {
@@ -37,6 +38,10 @@ enum class BsdfType : uint8_t {
   kBumpMap,    ///< bumpmap: nested[0] in the frame a height texture (map, bump_scale) perturbs
   kConductor,       ///< Mitsuba's smooth conductor: delta reflection, complex Fresnel (conductor_eta/k)
   kMitsubaRoughConductor,  ///< Mitsuba's roughconductor: Walter et al. over MicrofacetAt(), separable G
+  kThinDielectric,  ///< Mitsuba's thindielectric: a thin pane, reflection plus straight-through transmission
+  kPlastic,         ///< Mitsuba's plastic: diffuse base under a smooth dielectric coat, with internal scattering
+  kRoughDielectric, ///< Mitsuba's roughdielectric: microfacet reflection and refraction (Walter et al. 2007)
+  kRoughPlastic,    ///< Mitsuba's roughplastic: diffuse base under a rough dielectric coat
 };
 
 /// One sampled scattering direction.
@@ -53,7 +58,7 @@ struct Bsdf {
   BsdfType type = BsdfType::kDiffuse;
   Vec3 albedo{0.5f};                              ///< diffuse
   std::shared_ptr<const Texture> albedo_texture;  ///< diffuse; overrides albedo when set
-  float int_ior = 1.5046f, ext_ior = 1.000277f;   ///< dielectric, microfacet
+  float int_ior = 1.5046f, ext_ior = 1.000277f;   ///< dielectrics, plastics, microfacet
   float alpha = 0.1f;                             ///< microfacet, roughconductor roughness
   Vec3 kd{0.5f};                                  ///< microfacet diffuse base
   Vec3 eta{0.2f, 0.92f, 1.1f};                    ///< roughconductor (default: gold)
@@ -72,6 +77,17 @@ struct Bsdf {
   /// Mitsuba's `specular_reflectance`: a factor on the specular reflection of conductor,
   /// roughconductor and the other Mitsuba BSDFs that take it (default 1).
   TextureParam specular_reflectance{1.0f};
+  // Mitsuba's dielectric family and plastics. specular_reflectance above and
+  // specular_transmittance default to 1, which leaves lanes' Nori-dialect dielectric
+  // bit-identical (a product with 1 is exact).
+  TextureParam specular_transmittance{1.0f};  ///< dielectric, thindielectric, roughdielectric: factor on transmission
+  TextureParam diffuse_reflectance{0.5f};     ///< plastic, roughplastic: the diffuse base's reflectance
+  /// plastics: the diffuse base's colour takes part in the internal scattering (Mitsuba's
+  /// `nonlinear`), which darkens and saturates it; false divides by a colour-independent term.
+  bool nonlinear = false;
+  /// roughplastic: the coat's transmittance table and internal reflectance, computed once
+  /// from distribution, alpha_u and the IORs (PrepareRoughPlastic, rough_plastic_terms.h).
+  std::shared_ptr<const RoughPlasticTerms> rough_plastic;
   /// Mitsuba's `twosided`: a wi below the surface sees the front side mirrored (both
   /// directions' z negated) instead of nothing. Never set for a dielectric.
   bool two_sided = false;
@@ -82,17 +98,18 @@ struct Bsdf {
   TextureParam map;           ///< normalmap's normal texture (raw RGB), bumpmap's height texture
   float bump_scale = 1.0f;    ///< bumpmap's `scale` of the height gradient
 
-  /// True when every lobe is a delta (mirror, dielectric, conductor, null; composites of such only):
-  /// Eval and Pdf are 0 everywhere, and there is nothing for emitter sampling to do.
+  /// True when every lobe is a delta (mirror, dielectric, thindielectric, conductor, null;
+  /// composites of such only): Eval and Pdf are 0 everywhere, and there is nothing for emitter sampling to do.
   bool IsDelta() const;
   /// True when the shading frame's x axis must follow dp/du as Mitsuba's sh_frame does
   /// (normalmap, bumpmap, anisotropic lobes, or a composite holding one). Every other Bsdf
   /// shades in Frame(ns), whose rotation about ns an isotropic lobe cannot see.
   bool NeedsTangentFrame() const;
-  /// True when some lobe is a delta (mirror, dielectric, the pass-through of mask and null).
+  /// True when some lobe is a delta (mirror, conductor, the dielectrics' smooth lobes, a smooth
+  /// plastic's coat, the pass-through of mask and null).
   /// Such a Bsdf that is not IsDelta mixes both kinds (a mask over diffuse, a blend with a mirror).
   bool HasDeltaLobe() const;
-  /// True when some lobe transmits (dielectric, mask, null): Mitsuba's twosided refuses these.
+  /// True when some lobe transmits (the dielectrics, mask, null): Mitsuba's twosided refuses these.
   bool HasTransmission() const;
   /// True when alpha_u and alpha_v may differ (distinct textures, or distinct constants): the
   /// BSDF then depends on the azimuth, and the shading frame's x axis must follow dp/du.
@@ -125,8 +142,8 @@ struct Bsdf {
                    std::span<BsdfSample> out, std::span<uint8_t> ok) const;
 
   /// The colour a denoiser's albedo AOV shows (diffuse albedo, kd, the normal-incidence
-  /// reflectance of a conductor (times Mitsuba's specular_reflectance), or 1 for mirror and
-  /// dielectric).
+  /// reflectance of a conductor (times Mitsuba's specular_reflectance), a plastic's or rough
+  /// plastic's diffuse_reflectance, or 1 for mirror and the dielectrics).
   Vec3 Albedo(const TexturePoint& at) const;
 };
 

@@ -74,8 +74,18 @@ void Bsdf::EvalBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::sp
       ForEachPair(*this, wi, wo,
                   [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::MitsubaRoughConductorEval(*this, a, c, at[i]); });
       return;
+    case BsdfType::kPlastic:
+      ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::PlasticEval(*this, a, c, at[i]); });
+      return;
+    case BsdfType::kRoughDielectric:
+      ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::RoughDielectricEval(*this, a, c, at[i]); });
+      return;
+    case BsdfType::kRoughPlastic:
+      ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::RoughPlasticEval(*this, a, c, at[i]); });
+      return;
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
+    case BsdfType::kThinDielectric:
     case BsdfType::kConductor:
       for (Vec3& v : f) v = Vec3(0.0f);
       return;
@@ -106,8 +116,19 @@ void Bsdf::PdfBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::spa
       ForEachPair(*this, wi, wo,
                   [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::MitsubaRoughConductorPdf(*this, a, c, at[i]); });
       return;
+    case BsdfType::kPlastic:
+      ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::PlasticPdf(*this, a, c); });
+      return;
+    case BsdfType::kRoughDielectric:
+      ForEachPair(*this, wi, wo,
+                  [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::RoughDielectricPdf(*this, a, c, at[i]); });
+      return;
+    case BsdfType::kRoughPlastic:
+      ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::RoughPlasticPdf(*this, a, c, at[i]); });
+      return;
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
+    case BsdfType::kThinDielectric:
     case BsdfType::kConductor:
       for (float& v : pdf) v = 0.0f;
       return;
@@ -143,8 +164,8 @@ void Bsdf::SampleBatch(std::span<const Vec3> wi, std::span<const Vec2> u, std::s
                  [&](size_t, Vec3 w, Vec2, const TexturePoint&, S* s) { return lobes::MirrorSample(w, s); });
       return;
     case BsdfType::kDielectric:
-      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint&, S* s) {
-        return lobes::DielectricSample(*this, w, ui, s);
+      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
+        return lobes::DielectricSample(*this, w, ui, p, s);
       });
       return;
     case BsdfType::kMicrofacet:
@@ -167,6 +188,26 @@ void Bsdf::SampleBatch(std::span<const Vec3> wi, std::span<const Vec2> u, std::s
     case BsdfType::kConductor:
       SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2, const TexturePoint& p, S* s) {
         return lobes::ConductorSample(*this, w, p, s);
+      });
+      return;
+    case BsdfType::kThinDielectric:
+      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
+        return lobes::ThinDielectricSample(*this, w, ui, p, s);
+      });
+      return;
+    case BsdfType::kPlastic:
+      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
+        return lobes::PlasticSample(*this, w, ui, p, s);
+      });
+      return;
+    case BsdfType::kRoughDielectric:
+      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
+        return lobes::RoughDielectricSample(*this, w, ui, p, s);
+      });
+      return;
+    case BsdfType::kRoughPlastic:
+      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
+        return lobes::RoughPlasticSample(*this, w, ui, p, s);
       });
       return;
     case BsdfType::kMitsubaRoughConductor:
