@@ -254,6 +254,73 @@ TEST(MitsubaDielectrics, PlasticSphereUnderAConstantSkyMatchesTheIntegratedAlbed
   }
 }
 
+/// The plastic's diffuse BRDF times cos θo for light arriving at cosine mu_o and seen at
+/// cosine mu_i (its coat is a delta lobe, which a delta light never reaches):
+/// ρ/(1 − Fdr_int)·(1 − F(μi))(1 − F(μo))·μo/(π η²), Mitsuba's linear plastic.
+double PlasticDiffuseCos(double mu_i, double mu_o, double rho, double n_i, double n_e, bool drop_exit = false) {
+  if (mu_i <= 0 || mu_o <= 0) return 0;
+  const double eta = n_i / n_e, fdr = FresnelDiffuseReflectance(float(1 / eta));
+  const double exit = drop_exit ? 1.0 : 1 - Fresnel(mu_o, n_e, n_i);
+  return rho / (1 - fdr) * (1 - Fresnel(mu_i, n_e, n_i)) * exit * mu_o / (M_PI * eta * eta);
+}
+
+TEST(MitsubaDielectrics, PlasticSphereUnderADirectionalLightMatchesTheIntegratedReference) {
+  // The orthographic view of the unit sphere again, lit only by a directional light: a convex
+  // surface sees no other surface, its BSDF-sampled rays escape to nothing, so a pixel is the
+  // mean over its footprint of f·cos θo·E at the sphere point there (box filter), integrated
+  // numerically below.
+  TempDir dir;
+  constexpr int kRes = 12;
+  const Vec3 rho(0.2f, 0.5f, 0.8f);
+  const double irradiance = 3.0;
+  // Toward the light: up and toward the camera, in the x = 0 plane, so the image is mirror
+  // symmetric left to right and only its up (world +y, the look-at's up) matters.
+  const Vec3 to_light = Normalize(Vec3(0.0f, 0.5f, 0.866f));
+  const std::string travel = std::to_string(-to_light.x) + ", " + std::to_string(-to_light.y) + ", " +
+                             std::to_string(-to_light.z);
+  Scene s = LoadMitsuba(dir, R"(<integrator type="path"/>
+<sensor type="orthographic">
+  <transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
+  <sampler type="independent"><integer name="sample_count" value="16"/></sampler>
+  <film type="hdrfilm"><integer name="width" value="12"/><integer name="height" value="12"/><rfilter type="box"/></film></sensor>
+<shape type="sphere"><bsdf type="plastic"><rgb name="diffuse_reflectance" value="0.2, 0.5, 0.8"/>
+  <float name="int_ior" value="1.5"/><float name="ext_ior" value="1"/></bsdf></shape>
+<emitter type="directional"><float name="irradiance" value="3"/><vector name="direction" value=")" + travel + R"("/></emitter>)");
+  s.BuildAccel();
+  for (int channel : {0, 2}) {
+    const PixelStats stats = RenderStats(s, 8, channel);
+    int pixels = 0, lit = 0, wrong_model_rejects = 0;
+    for (int j = 0; j < kRes; ++j)
+      for (int i = 0; i < kRes; ++i) {
+        // Row j = 0 is the image's top, world y from 1 − 2/kRes to 1.
+        const double x0 = 2.0 * i / kRes - 1, y0 = 1 - 2.0 * (j + 1) / kRes, w = 2.0 / kRes;
+        const double far_x = std::max(std::fabs(x0), std::fabs(x0 + w)), far_y = std::max(std::fabs(y0), std::fabs(y0 + w));
+        if (far_x * far_x + far_y * far_y > 0.9) continue;  // only pixels wholly on the sphere, off the rim
+        double ref = 0, wrong = 0;
+        const int n = 24;
+        for (int a = 0; a < n; ++a)
+          for (int b = 0; b < n; ++b) {
+            const double x = x0 + w * (a + 0.5) / n, y = y0 + w * (b + 0.5) / n;
+            const double nz = std::sqrt(1 - x * x - y * y);
+            const double mu_o = x * to_light.x + y * to_light.y + nz * to_light.z;
+            ref += irradiance * PlasticDiffuseCos(nz, mu_o, rho[channel], 1.5, 1.0) / (n * n);
+            wrong += irradiance * PlasticDiffuseCos(nz, mu_o, rho[channel], 1.5, 1.0, /*drop_exit=*/true) / (n * n);
+          }
+        const size_t p = size_t(j * kRes + i);
+        const double se = stats.stderr_[p];
+        EXPECT_NEAR(stats.mean[p], ref, 5 * se + 1e-4 + 1e-3 * ref) << "pixel " << i << "," << j << " channel " << channel;
+        wrong_model_rejects += std::fabs(stats.mean[p] - wrong) > 5 * se + 1e-4 + 1e-3 * ref;
+        ++pixels;
+        lit += ref > 0.01;
+      }
+    ASSERT_GT(pixels, 40);
+    ASSERT_GT(lit, 20);  // most of the disk faces the light: the comparison is not of zeros
+    // The test can fail: a model without the light's Fresnel transmission into the coat is
+    // told apart at most lit pixels.
+    EXPECT_GT(wrong_model_rejects, lit / 2);
+  }
+}
+
 /// The mean of the given columns of an image's green channel.
 double ColumnsMean(const RenderResult& r, int width, int from, int to) {
   double sum = 0;
