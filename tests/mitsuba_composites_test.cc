@@ -158,7 +158,7 @@ TEST(MitsubaComposites, WhatMitsubaRefusesIsAnError) {
                   "needs 1 nested <bsdf>, got 0");
   ExpectErrorWith([&] { LoadMitsuba(dir, shape("<bsdf type=\"mask\"><texture type=\"bitmap\" name=\"opacty\"/>" +
                                                Diffuse(0.5f) + "</bsdf>")); },
-                  dir.File("m.xml"), "takes only a <texture name=\"opacity\">, not 'opacty'");
+                  dir.File("m.xml"), "<texture name=\"opacty\"> is not a texturable parameter");
 }
 
 }  // namespace

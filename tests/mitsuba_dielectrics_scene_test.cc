@@ -146,7 +146,7 @@ TEST(MitsubaDielectrics, BadRoughParametersAreRefused) {
                   "both 'alpha_u' and 'alpha_v'");
   ExpectErrorWith(load(R"(<bsdf type="roughdielectric"><float name="alpha" value="0.2"/><float name="alpha_u" value="0.2"/>
   <float name="alpha_v" value="0.2"/></bsdf>)"), where, "either 'alpha' or");
-  ExpectErrorWith(load(R"(<bsdf type="roughdielectric"><float name="alpha" value="-0.2"/></bsdf>)"), where, "roughness >= 0");
+  ExpectErrorWith(load(R"(<bsdf type="roughdielectric"><float name="alpha" value="-0.2"/></bsdf>)"), where, "'alpha' must be finite and >= 0");
   ExpectErrorWith(load(R"(<bsdf type="roughdielectric"><float name="int_ior" value="1.2"/><float name="ext_ior" value="1.2"/></bsdf>)"),
                   where, "int_ior and ext_ior to differ");
   ExpectErrorWith(load(R"(<bsdf type="roughplastic"><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>)"),

@@ -27,14 +27,6 @@ std::vector<const SceneNode*> NestedBsdfNodes(const SceneNode& node, size_t min_
   return found;
 }
 
-/// Throws at a nested <texture> of node not named `name` (nothing would read it).
-void OnlyTextureNamed(const SceneNode& node, const char* name) {
-  for (const auto& child : node.children)
-    if (child->tag == "texture" && child->name != name)
-      throw Error(child->location, "<bsdf type=\"" + node.type + "\"> takes only a <texture name=\"" + name +
-                                       "\">, not '" + child->name + "'");
-}
-
 std::shared_ptr<const Bsdf> Nested(const SceneNode& node) { return std::make_shared<const Bsdf>(MitsubaBsdf(node)); }
 
 /// twosided: one BSDF on both sides (its directions mirrored from behind), or a front and a
@@ -60,7 +52,7 @@ Bsdf TwoSided(const SceneNode& node) {
 
 Bsdf Blend(const SceneNode& node) {
   CheckChildren(node, {{"bsdf", 2}, {"texture", 1}});
-  OnlyTextureNamed(node, "weight");
+  CheckTextureNames(node, {"weight"});
   const std::vector<const SceneNode*> children = NestedBsdfNodes(node, 2, 2);
   if (!node.properties.Has("weight") && !FindTextureChild(node, "weight"))
     throw Error(node.location, "<bsdf type=\"blendbsdf\"> needs a 'weight' (a number or a texture)");
@@ -74,7 +66,7 @@ Bsdf Blend(const SceneNode& node) {
 
 Bsdf Mask(const SceneNode& node) {
   CheckChildren(node, {{"bsdf", 1}, {"texture", 1}});
-  OnlyTextureNamed(node, "opacity");
+  CheckTextureNames(node, {"opacity"});
   Bsdf b;
   b.type = BsdfType::kMask;
   b.weight = ReadMitsubaTextureParam(node, "opacity", Vec3(0.5f));
@@ -84,7 +76,7 @@ Bsdf Mask(const SceneNode& node) {
 
 Bsdf NormalMap(const SceneNode& node) {
   CheckChildren(node, {{"bsdf", 1}, {"texture", 1}});
-  OnlyTextureNamed(node, "normalmap");
+  CheckTextureNames(node, {"normalmap"});
   if (!node.properties.Has("normalmap") && !FindTextureChild(node, "normalmap"))
     throw Error(node.location, "<bsdf type=\"normalmap\"> needs a <texture name=\"normalmap\">");
   Bsdf b;

@@ -2,6 +2,7 @@
 // The Mitsuba 3 assembler's per-family mappings (shapes, materials and emitters, sensor,
 // integrator), one file each. Private to src/render/assembly.
 
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <optional>
@@ -79,6 +80,16 @@ class MeshAttributeScope {
 bool UsesMeshAttributes(const SceneNode& node);
 /// The child <texture name="name"> of node, or null.
 const SceneNode* FindTextureChild(const SceneNode& node, const char* name);
+/// Whether node gives `name` as a value or as a nested <texture name="name">.
+bool GivenAsValueOrTexture(const SceneNode& node, const char* name);
+/// Throws at the first nested <texture> of node not named after one of `names`, its
+/// texturable parameters (a texture nothing reads would otherwise vanish silently).
+void CheckTextureNames(const SceneNode& node, std::initializer_list<const char*> names);
+/// Mitsuba's microfacet parameters into b (distribution, alpha_u, alpha_v, sample_visible):
+/// `distribution` beckmann (default) or ggx in any case, `sample_visible` (true), and `alpha`
+/// (0.1) or both `alpha_u` and `alpha_v`; roughnesses may be textures where `textures`, and
+/// may differ only where `anisotropic`. Throws at the offending parameter otherwise.
+void ReadMitsubaMicrofacet(const SceneNode& node, bool textures, bool anisotropic, Bsdf* b);
 /// A texture-valued parameter `name` of node: its nested <texture name="name"> (a <ref> to a
 /// texture arrives as one), else its value (colour, spectrum or number), else `def`. Both a
 /// value and a texture is an error. The caller's CheckChildren must allow the texture child.

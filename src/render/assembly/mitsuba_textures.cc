@@ -134,6 +134,23 @@ const SceneNode* FindTextureChild(const SceneNode& node, const char* name) {
   return nullptr;
 }
 
+bool GivenAsValueOrTexture(const SceneNode& node, const char* name) {
+  return node.properties.Has(name) || FindTextureChild(node, name) != nullptr;
+}
+
+void CheckTextureNames(const SceneNode& node, std::initializer_list<const char*> names) {
+  std::string list;
+  for (const char* n : names) list += std::string(list.empty() ? "" : ", ") + n;
+  for (const auto& child : node.children) {
+    if (child->tag != "texture") continue;
+    bool known = false;
+    for (const char* n : names) known = known || child->name == n;
+    if (!known)
+      throw Error(child->location, "<texture name=\"" + child->name + "\"> is not a texturable parameter of <bsdf type=\"" +
+                                       node.type + "\"> (expected name= one of " + list + ")");
+  }
+}
+
 TextureParam ReadMitsubaTextureParam(const SceneNode& node, const char* name, Vec3 def) {
   const PropertyList& p = node.properties;
   const SceneNode* texture = FindTextureChild(node, name);
