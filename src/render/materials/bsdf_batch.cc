@@ -57,6 +57,10 @@ void DiffuseReflectances(const Bsdf& b, std::span<const TexturePoint> at, std::s
 
 void Bsdf::EvalBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::span<const TexturePoint> at,
                      std::span<Vec3> f) const {
+  // A family whose Eval reads (bsdf, wi, wo, at), over the whole span.
+  auto each = [&](Vec3 (*eval)(const Bsdf&, Vec3, Vec3, const TexturePoint&)) {
+    ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { f[i] = eval(*this, a, c, at[i]); });
+  };
   switch (type) {
     case BsdfType::kDiffuse:
       DiffuseReflectances(*this, at, f);
@@ -70,19 +74,10 @@ void Bsdf::EvalBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::sp
     case BsdfType::kRoughConductor:
       ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::RoughConductorEval(*this, a, c); });
       return;
-    case BsdfType::kMitsubaRoughConductor:
-      ForEachPair(*this, wi, wo,
-                  [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::MitsubaRoughConductorEval(*this, a, c, at[i]); });
-      return;
-    case BsdfType::kPlastic:
-      ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::PlasticEval(*this, a, c, at[i]); });
-      return;
-    case BsdfType::kRoughDielectric:
-      ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::RoughDielectricEval(*this, a, c, at[i]); });
-      return;
-    case BsdfType::kRoughPlastic:
-      ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { f[i] = lobes::RoughPlasticEval(*this, a, c, at[i]); });
-      return;
+    case BsdfType::kMitsubaRoughConductor: each(lobes::MitsubaRoughConductorEval); return;
+    case BsdfType::kPlastic: each(lobes::PlasticEval); return;
+    case BsdfType::kRoughDielectric: each(lobes::RoughDielectricEval); return;
+    case BsdfType::kRoughPlastic: each(lobes::RoughPlasticEval); return;
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
     case BsdfType::kThinDielectric:
@@ -102,6 +97,10 @@ void Bsdf::EvalBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::sp
 
 void Bsdf::PdfBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::span<const TexturePoint> at,
                     std::span<float> pdf) const {
+  // A family whose Pdf reads (bsdf, wi, wo, at), over the whole span.
+  auto each = [&](float (*density)(const Bsdf&, Vec3, Vec3, const TexturePoint&)) {
+    ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = density(*this, a, c, at[i]); });
+  };
   switch (type) {
     case BsdfType::kDiffuse:
       ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::DiffusePdf(a, c); });
@@ -112,20 +111,12 @@ void Bsdf::PdfBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::spa
     case BsdfType::kRoughConductor:
       ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::RoughConductorPdf(*this, a, c); });
       return;
-    case BsdfType::kMitsubaRoughConductor:
-      ForEachPair(*this, wi, wo,
-                  [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::MitsubaRoughConductorPdf(*this, a, c, at[i]); });
-      return;
+    case BsdfType::kMitsubaRoughConductor: each(lobes::MitsubaRoughConductorPdf); return;
     case BsdfType::kPlastic:
       ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::PlasticPdf(*this, a, c); });
       return;
-    case BsdfType::kRoughDielectric:
-      ForEachPair(*this, wi, wo,
-                  [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::RoughDielectricPdf(*this, a, c, at[i]); });
-      return;
-    case BsdfType::kRoughPlastic:
-      ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) { pdf[i] = lobes::RoughPlasticPdf(*this, a, c, at[i]); });
-      return;
+    case BsdfType::kRoughDielectric: each(lobes::RoughDielectricPdf); return;
+    case BsdfType::kRoughPlastic: each(lobes::RoughPlasticPdf); return;
     case BsdfType::kMirror:
     case BsdfType::kDielectric:
     case BsdfType::kThinDielectric:
@@ -146,6 +137,11 @@ void Bsdf::PdfBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::spa
 void Bsdf::SampleBatch(std::span<const Vec3> wi, std::span<const Vec2> u, std::span<const TexturePoint> at,
                        std::span<BsdfSample> out, std::span<uint8_t> ok) const {
   using S = BsdfSample;
+  // A family whose Sample reads (bsdf, wi, u, at), over the whole span.
+  auto each = [&](bool (*sample)(const Bsdf&, Vec3, Vec2, const TexturePoint&, BsdfSample*)) {
+    SampleEach(*this, wi, u, at, out, ok,
+               [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) { return sample(*this, w, ui, p, s); });
+  };
   switch (type) {
     case BsdfType::kDiffuse: {
       // The weights are the reflectances, looked up for the whole span first.
@@ -163,11 +159,7 @@ void Bsdf::SampleBatch(std::span<const Vec3> wi, std::span<const Vec2> u, std::s
       SampleEach(*this, wi, u, at, out, ok,
                  [&](size_t, Vec3 w, Vec2, const TexturePoint&, S* s) { return lobes::MirrorSample(w, s); });
       return;
-    case BsdfType::kDielectric:
-      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
-        return lobes::DielectricSample(*this, w, ui, p, s);
-      });
-      return;
+    case BsdfType::kDielectric: each(lobes::DielectricSample); return;
     case BsdfType::kMicrofacet:
       SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint&, S* s) {
         return lobes::NoriMicrofacetSample(*this, w, ui, s);
@@ -190,31 +182,11 @@ void Bsdf::SampleBatch(std::span<const Vec3> wi, std::span<const Vec2> u, std::s
         return lobes::ConductorSample(*this, w, p, s);
       });
       return;
-    case BsdfType::kThinDielectric:
-      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
-        return lobes::ThinDielectricSample(*this, w, ui, p, s);
-      });
-      return;
-    case BsdfType::kPlastic:
-      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
-        return lobes::PlasticSample(*this, w, ui, p, s);
-      });
-      return;
-    case BsdfType::kRoughDielectric:
-      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
-        return lobes::RoughDielectricSample(*this, w, ui, p, s);
-      });
-      return;
-    case BsdfType::kRoughPlastic:
-      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
-        return lobes::RoughPlasticSample(*this, w, ui, p, s);
-      });
-      return;
-    case BsdfType::kMitsubaRoughConductor:
-      SampleEach(*this, wi, u, at, out, ok, [&](size_t, Vec3 w, Vec2 ui, const TexturePoint& p, S* s) {
-        return lobes::MitsubaRoughConductorSample(*this, w, ui, p, s);
-      });
-      return;
+    case BsdfType::kThinDielectric: each(lobes::ThinDielectricSample); return;
+    case BsdfType::kPlastic: each(lobes::PlasticSample); return;
+    case BsdfType::kRoughDielectric: each(lobes::RoughDielectricSample); return;
+    case BsdfType::kRoughPlastic: each(lobes::RoughPlasticSample); return;
+    case BsdfType::kMitsubaRoughConductor: each(lobes::MitsubaRoughConductorSample); return;
   }
   for (size_t i = 0; i < wi.size(); ++i) ok[i] = Sample(wi[i], u[i], at[i], &out[i]) ? 1 : 0;
 }
