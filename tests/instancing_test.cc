@@ -20,6 +20,7 @@
 #include "render/assembly/scene.h"
 #include "render/assembly/scene_loader.h"
 #include "render/renderer.h"
+#include "tests/mitsuba_test_util.h"
 #include "tests/test_util.h"
 
 namespace lanes {
@@ -203,9 +204,9 @@ TEST(Instancing, RendersAsTheFlattenedScene) {
   EXPECT_LT(diff, 0.02 * total);
 }
 
-Scene LoadMitsuba(const TempDir& dir, const std::string& body) {
-  WriteFile(dir.File("m.xml"), "<scene version=\"3.0.0\">\n<sensor type=\"perspective\"/>\n" + body + "\n</scene>\n");
-  return LoadScene(dir.File("m.xml"));
+/// A Mitsuba scene with a default sensor.
+Scene LoadWithSensor(const TempDir& dir, const std::string& body) {
+  return testing::LoadMitsuba(dir, "<sensor type=\"perspective\"/>\n" + body);
 }
 
 constexpr const char* kGroup = R"(<shape type="shapegroup" id="g">
@@ -220,7 +221,7 @@ std::string InstanceAt(const std::string& translate) {
 
 TEST(Instancing, MitsubaShapegroupsBuildOnceAndPlaceEachInstance) {
   TempDir dir;
-  Scene scene = LoadMitsuba(dir, std::string(kGroup) + InstanceAt("3,0,0") + InstanceAt("-3,0,0") + InstanceAt("0,5,0"));
+  Scene scene = LoadWithSensor(dir, std::string(kGroup) + InstanceAt("3,0,0") + InstanceAt("-3,0,0") + InstanceAt("0,5,0"));
   ASSERT_EQ(scene.groups.size(), 1u);
   EXPECT_EQ(scene.groups[0].meshes.size(), 1u);
   EXPECT_EQ(scene.groups[0].shapes.size(), 1u);
@@ -244,25 +245,25 @@ TEST(Instancing, MitsubaShapegroupsBuildOnceAndPlaceEachInstance) {
 TEST(Instancing, MitsubaInstancingErrorsNameTheirLine) {
   TempDir dir;
   EXPECT_NE(ErrorMessage([&] {
-              LoadMitsuba(dir, R"(<shape type="shapegroup" id="g">
+              LoadWithSensor(dir, R"(<shape type="shapegroup" id="g">
   <shape type="shapegroup" id="h"><shape type="cube"/></shape></shape>)");
             }).find("m.xml:4"),
             std::string::npos);
-  EXPECT_NE(ErrorMessage([&] { LoadMitsuba(dir, R"(<shape type="instance"/>)"); }).find("needs a <ref> to a shapegroup"),
+  EXPECT_NE(ErrorMessage([&] { LoadWithSensor(dir, R"(<shape type="instance"/>)"); }).find("needs a <ref> to a shapegroup"),
             std::string::npos);
   EXPECT_NE(ErrorMessage([&] {
-              LoadMitsuba(dir, R"(<shape type="cube" id="c"/>
+              LoadWithSensor(dir, R"(<shape type="cube" id="c"/>
 <shape type="instance"><ref id="c"/></shape>)");
             }).find("m.xml:4"),
             std::string::npos);
   const std::string unknown = ErrorMessage([&] {
-    LoadMitsuba(dir, std::string(kGroup) + R"(<shape type="instance"><ref id="g"/>
+    LoadWithSensor(dir, std::string(kGroup) + R"(<shape type="instance"><ref id="g"/>
 <float name="scale" value="2"/></shape>)");
   });
   EXPECT_NE(unknown.find("m.xml:7"), std::string::npos) << unknown;
   EXPECT_NE(unknown.find("'scale'"), std::string::npos) << unknown;
   const std::string emitter = ErrorMessage([&] {
-    LoadMitsuba(dir, R"(<shape type="shapegroup" id="g">
+    LoadWithSensor(dir, R"(<shape type="shapegroup" id="g">
   <shape type="cube"><emitter type="area"><rgb name="radiance" value="1"/></emitter></shape></shape>)");
   });
   EXPECT_NE(emitter.find("cannot carry an emitter"), std::string::npos) << emitter;

@@ -12,21 +12,18 @@
 #include "render/assembly/scene_loader.h"
 #include "render/integrators/integrator.h"
 #include "render/renderer.h"
+#include "mitsuba_test_util.h"
 #include "test_util.h"
 
 namespace lanes {
 namespace {
 
 using testing::ExpectErrorWith;
+using testing::LoadMitsuba;
 using testing::TempDir;
 using testing::WriteFile;
 
 constexpr double kPiD = 3.14159265358979323846;
-
-Scene LoadMitsuba(const TempDir& dir, const std::string& body) {
-  WriteFile(dir.File("m.xml"), "<scene version=\"3.0.0\">\n" + body + "\n</scene>\n");
-  return LoadScene(dir.File("m.xml"));
-}
 
 RenderResult RenderMitsuba(const TempDir& dir, const std::string& body) {
   Scene s = LoadMitsuba(dir, body);

@@ -13,21 +13,18 @@
 #include "render/assembly/scene_loader.h"
 #include "render/materials/conductor_presets.h"
 #include "render/renderer.h"
+#include "mitsuba_test_util.h"
 #include "test_util.h"
 
 namespace lanes {
 namespace {
 
 using testing::ExpectErrorWith;
+using testing::LoadMitsuba;
 using testing::TempDir;
 using testing::WriteFile;
 
 constexpr double kPiD = 3.14159265358979323846;
-
-Scene LoadMitsuba(const TempDir& dir, const std::string& body) {
-  WriteFile(dir.File("m.xml"), "<scene version=\"3.0.0\">\n" + body + "\n</scene>\n");
-  return LoadScene(dir.File("m.xml"), {});
-}
 
 /// The BSDF of the one sphere of a scene made of `bsdf`.
 Bsdf SphereBsdf(const TempDir& dir, const std::string& bsdf) {

@@ -11,19 +11,16 @@
 #include "io/image_io.h"
 #include "render/assembly/scene_loader.h"
 #include "render/renderer.h"
+#include "mitsuba_test_util.h"
 #include "test_util.h"
 
 namespace lanes {
 namespace {
 
 using testing::ExpectErrorWith;
+using testing::LoadMitsuba;
 using testing::TempDir;
 using testing::WriteFile;
-
-Scene LoadMitsuba(const TempDir& dir, const std::string& body) {
-  WriteFile(dir.File("m.xml"), "<scene version=\"3.0.0\">\n" + body + "\n</scene>\n");
-  return LoadScene(dir.File("m.xml"));
-}
 
 /// A narrow (2°) view down −z from `eye` onto the point below it, 9 × 9 pixels.
 std::string Camera(const std::string& eye, const std::string& target, int spp = 4) {

@@ -12,6 +12,7 @@
 #include "render/integrators/integrator.h"
 #include "render/renderer.h"
 #include "small_cornell.h"
+#include "mitsuba_test_util.h"
 #include "test_util.h"
 
 namespace lanes {
@@ -22,10 +23,10 @@ using testing::ExpectErrorWith;
 using testing::TempDir;
 using testing::WriteFile;
 
-Scene LoadMitsuba(const TempDir& dir, const std::string& body, const SceneDefines& defines = {}) {
+/// A Mitsuba scene beside the quad mesh its shapes load.
+Scene LoadMitsubaWithQuad(const TempDir& dir, const std::string& body, const SceneDefines& defines = {}) {
   WriteFile(dir.File("quad.obj"), testing::kQuadObj);
-  WriteFile(dir.File("m.xml"), "<scene version=\"3.0.0\">\n" + body + "\n</scene>\n");
-  return LoadScene(dir.File("m.xml"), defines);
+  return testing::LoadMitsuba(dir, body, defines);
 }
 
 constexpr const char* kSensor = R"(<sensor type="perspective"><float name="fov" value="40"/>
@@ -33,7 +34,7 @@ constexpr const char* kSensor = R"(<sensor type="perspective"><float name="fov" 
 
 TEST(MitsubaScene, MitsubaDefaults) {
   TempDir dir;
-  Scene s = LoadMitsuba(dir, R"(<sensor type="perspective"/>)");
+  Scene s = LoadMitsubaWithQuad(dir, R"(<sensor type="perspective"/>)");
   EXPECT_EQ(s.camera.width(), 768);
   EXPECT_EQ(s.camera.height(), 576);
   // A 50 mm lens: Mitsuba measures its field of view along the diagonal of 36 x 24 mm film,
@@ -56,25 +57,25 @@ TEST(MitsubaScene, SensorsFilmsAndIntegratorsReachTheirObjects) {
   <integer name="crop_offset_x" value="4"/><integer name="crop_width" value="8"/>
   <string name="pixel_format" value="rgba"/><rfilter type="lanczos"/></film></sensor>)";
   };
-  Scene thin = LoadMitsuba(dir, sensor("thinlens", R"(<float name="aperture_radius" value="0.1"/>
+  Scene thin = LoadMitsubaWithQuad(dir, sensor("thinlens", R"(<float name="aperture_radius" value="0.1"/>
   <float name="focus_distance" value="3"/>)") + R"(<integrator type="moment"><integrator type="ptracer" name="pt"/></integrator>)");
   EXPECT_EQ(thin.camera.kind(), CameraKind::kThinLens);
   EXPECT_EQ(thin.film.pixel_format, PixelFormat::kRgba);
   EXPECT_EQ(thin.film.CropWindow(20, 10), (PixelWindow{4, 0, 12, 10}));
   EXPECT_EQ(thin.filter.kind(), ReconstructionFilter::Kind::kLanczos);
   EXPECT_STREQ(thin.integrator->name(), "moment");
-  Scene ortho = LoadMitsuba(dir, sensor("orthographic", ""));
+  Scene ortho = LoadMitsubaWithQuad(dir, sensor("orthographic", ""));
   EXPECT_EQ(ortho.camera.kind(), CameraKind::kOrthographic);
-  ExpectErrorWith([&] { LoadMitsuba(dir, sensor("orthographic", R"(<float name="fov" value="30"/>)")); },
+  ExpectErrorWith([&] { LoadMitsubaWithQuad(dir, sensor("orthographic", R"(<float name="fov" value="30"/>)")); },
                   dir.File("m.xml") + ":2:", "'fov' is not a parameter");
-  ExpectErrorWith([&] { LoadMitsuba(dir, sensor("perspective", R"(<float name="fov" value="30"/><string name="focal_length" value="35mm"/>)")); },
+  ExpectErrorWith([&] { LoadMitsubaWithQuad(dir, sensor("perspective", R"(<float name="fov" value="30"/><string name="focal_length" value="35mm"/>)")); },
                   dir.File("m.xml") + ":2:", "fov or focal_length, not both");
 }
 
 TEST(MitsubaScene, SamplersMapOntoTheSamplerFamily) {
   TempDir dir;
   auto sampler = [&](const std::string& inner) {
-    return LoadMitsuba(dir, "<sensor type=\"perspective\">" + inner + "</sensor>").sampler;
+    return LoadMitsubaWithQuad(dir, "<sensor type=\"perspective\">" + inner + "</sensor>").sampler;
   };
   const SamplerDesc mj = sampler(R"(<sampler type="multijitter"><integer name="sample_count" value="10"/>
   <boolean name="jitter" value="false"/><integer name="seed" value="7"/></sampler>)");
@@ -94,7 +95,7 @@ TEST(MitsubaScene, SamplersMapOntoTheSamplerFamily) {
 TEST(MitsubaScene, FovAxisConvertsToTheHorizontalFov) {
   TempDir dir;
   auto fov = [&](const std::string& axis, int w, int h) {
-    return LoadMitsuba(dir, "<sensor type=\"perspective\"><float name=\"fov\" value=\"30\"/><string name=\"fov_axis\" value=\"" +
+    return LoadMitsubaWithQuad(dir, "<sensor type=\"perspective\"><float name=\"fov\" value=\"30\"/><string name=\"fov_axis\" value=\"" +
                                 axis + "\"/><film type=\"hdrfilm\"><integer name=\"width\" value=\"" + std::to_string(w) +
                                 "\"/><integer name=\"height\" value=\"" + std::to_string(h) + "\"/></film></sensor>")
         .camera.perspective().fov();
@@ -112,7 +113,7 @@ TEST(MitsubaScene, FovAxisConvertsToTheHorizontalFov) {
 
 TEST(MitsubaScene, ParametersReachTheObjects) {
   TempDir dir;
-  Scene s = LoadMitsuba(dir, std::string(kSensor) + R"(
+  Scene s = LoadMitsubaWithQuad(dir, std::string(kSensor) + R"(
 <default name="r" value="0.25"/>
 <bsdf type="twosided" id="white"><bsdf type="diffuse"><float name="reflectance" value="$r"/></bsdf></bsdf>
 <shape type="obj"><string name="filename" value="quad.obj"/><ref id="white"/>
@@ -152,7 +153,7 @@ TEST(MitsubaScene, MeshShapesTakeMitsubasOptions) {
                                  "property list uchar int vertex_indices\nend_header\n"
                                  "0 0 0 0 0.25\n1 0 0 1 0.25\n1 1 0 1 1\n0 1 1 0 1\n3 0 1 2\n3 0 2 3\n");
   WriteFile(dir.File("tri.obj"), "v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0.25\nvt 1 0.25\nvt 1 1\nf 1/1 2/2 3/3\n");
-  Scene s = LoadMitsuba(dir, std::string(kSensor) + R"(
+  Scene s = LoadMitsubaWithQuad(dir, std::string(kSensor) + R"(
 <shape type="ply"><string name="filename" value="tri.ply"/></shape>
 <shape type="ply"><string name="filename" value="tri.ply"/><boolean name="face_normals" value="true"/></shape>
 <shape type="obj"><string name="filename" value="tri.obj"/></shape>
@@ -170,7 +171,7 @@ TEST(MitsubaScene, MeshShapesTakeMitsubasOptions) {
 
 TEST(MitsubaScene, AnalyticShapesAndTheirEmitters) {
   TempDir dir;
-  Scene s = LoadMitsuba(dir, std::string(kSensor) + R"(
+  Scene s = LoadMitsubaWithQuad(dir, std::string(kSensor) + R"(
 <shape type="sphere"><point name="center" value="1, 2, 3"/><float name="radius" value="0.5"/>
   <emitter type="area"><rgb name="radiance" value="4"/></emitter></shape>
 <shape type="obj"><string name="filename" value="quad.obj"/></shape>
@@ -189,14 +190,14 @@ TEST(MitsubaScene, AnalyticShapesAndTheirEmitters) {
   EXPECT_EQ(s.bsdfs[2].type, BsdfType::kConductor);  // material "none": a perfect reflector
   ASSERT_EQ(s.emitters.size(), 1u);
   EXPECT_EQ(s.emitters[0].shape, 0);
-  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + R"(<shape type="sphere">
+  ExpectErrorWith([&] { LoadMitsubaWithQuad(dir, std::string(kSensor) + R"(<shape type="sphere">
   <transform name="to_world"><scale x="2"/></transform></shape>)"); }, dir.File("m.xml") + ":3:", "sphere");
 }
 
 TEST(MitsubaScene, DiffuseSphereUnderAConstantSkyReflectsRhoTimesTheSky) {
   // A convex surface sees only the sky: L = rho * L_sky after one bounce, exactly, at any depth.
   TempDir dir;
-  Scene s = LoadMitsuba(dir, R"(<integrator type="path"/>
+  Scene s = LoadMitsubaWithQuad(dir, R"(<integrator type="path"/>
 <sensor type="perspective"><float name="fov" value="20"/>
   <transform name="to_world"><lookat origin="0, 0, 5" target="0, 0, 0" up="0, 1, 0"/></transform>
   <sampler type="independent"><integer name="sample_count" value="64"/></sampler>
@@ -241,7 +242,7 @@ TEST(MitsubaScene, TheBundledMitsubaCornellBoxRenders) {
 
 TEST(MitsubaScene, PrimitiveMeshesFaceOutwards) {
   TempDir dir;
-  Scene s = LoadMitsuba(dir, std::string(kSensor) + R"(<shape type="cube"/>
+  Scene s = LoadMitsubaWithQuad(dir, std::string(kSensor) + R"(<shape type="cube"/>
 <shape type="rectangle"><transform name="to_world"><scale z="-1"/></transform></shape>
 <shape type="rectangle"><boolean name="flip_normals" value="true"/></shape>)");
   const MeshSoA& cube = s.meshes[0];
@@ -300,7 +301,7 @@ TEST(MitsubaScene, TheSameSceneAsNorisRendersTheSameImage) {
 /// point light of intensity I at the camera, distance d: L = ρ/π · I/d² (cos θ = 1 at the centre).
 float CentrePixel(const std::string& bsdf, bool flip) {
   TempDir dir;
-  Scene s = LoadMitsuba(dir, R"(<integrator type="direct"/>
+  Scene s = LoadMitsubaWithQuad(dir, R"(<integrator type="direct"/>
 <sensor type="perspective"><float name="fov" value="2"/>
   <transform name="to_world"><lookat origin="0, 0, 4" target="0, 0, 0" up="0, 1, 0"/></transform>
   <sampler type="independent"><integer name="sample_count" value="4"/></sampler>
@@ -327,7 +328,7 @@ TEST(MitsubaScene, DiffuseQuadUnderAPointLightMatchesTheClosedForm) {
 /// of the centre 3x3 pixels of a narrow view, and the image.
 float FloorUnderSquareLight(const std::string& counts, std::vector<float>* image = nullptr) {
   TempDir dir;
-  Scene s = LoadMitsuba(dir, "<integrator type=\"direct\">" + counts + R"(</integrator>
+  Scene s = LoadMitsubaWithQuad(dir, "<integrator type=\"direct\">" + counts + R"(</integrator>
 <sensor type="perspective"><float name="fov" value="1"/>
   <transform name="to_world"><lookat origin="0, 0.5, 0" target="0, 0, 0" up="0, 0, 1"/></transform>
   <sampler type="independent"><integer name="sample_count" value="256"/></sampler>
@@ -371,8 +372,8 @@ TEST(MitsubaScene, HideEmittersBlacksOutEmittersSeenDirectly) {
   const std::string body = std::string(kSensor) + R"(
 <shape type="rectangle"><transform name="to_world"><scale value="10"/><translate z="5"/></transform>
   <boolean name="flip_normals" value="true"/><emitter type="area"><rgb name="radiance" value="2"/></emitter></shape>)";
-  Scene shown = LoadMitsuba(dir, "<integrator type=\"path\"/>" + body);
-  Scene hidden = LoadMitsuba(dir, "<integrator type=\"path\"><boolean name=\"hide_emitters\" value=\"true\"/></integrator>" + body);
+  Scene shown = LoadMitsubaWithQuad(dir, "<integrator type=\"path\"/>" + body);
+  Scene hidden = LoadMitsubaWithQuad(dir, "<integrator type=\"path\"><boolean name=\"hide_emitters\" value=\"true\"/></integrator>" + body);
   shown.BuildAccel();
   hidden.BuildAccel();
   // The sensor at the origin looks down +z at the light's front (flipped to face −z).
@@ -416,16 +417,16 @@ TEST(MitsubaScene, AovIntegratorWritesNamedPasses) {
 
 TEST(MitsubaScene, WhatLanesDoesNotReadIsAnError) {
   TempDir dir;
-  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<shape type=\"cube\"><float name=\"radiuss\" value=\"1\"/></shape>"); },
+  ExpectErrorWith([&] { LoadMitsubaWithQuad(dir, std::string(kSensor) + "<shape type=\"cube\"><float name=\"radiuss\" value=\"1\"/></shape>"); },
                   dir.File("m.xml") + ":3:", "'radiuss' is not a parameter");
-  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<shape type=\"torus\"/>"); }, dir.File("m.xml") + ":3:108",
+  ExpectErrorWith([&] { LoadMitsubaWithQuad(dir, std::string(kSensor) + "<shape type=\"torus\"/>"); }, dir.File("m.xml") + ":3:108",
                   "unknown shape type 'torus'");
-  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<emitter type=\"area\"/>"); }, dir.File("m.xml") + ":3:108",
+  ExpectErrorWith([&] { LoadMitsubaWithQuad(dir, std::string(kSensor) + "<emitter type=\"area\"/>"); }, dir.File("m.xml") + ":3:108",
                   "must be inside the <shape>");
-  ExpectErrorWith([&] { LoadMitsuba(dir, "<integrator type=\"path\"/>"); }, dir.File("m.xml") + ":1:1", "no <sensor>");
-  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<integrator type=\"bdpt\"/>"); }, dir.File("m.xml") + ":3:108",
+  ExpectErrorWith([&] { LoadMitsubaWithQuad(dir, "<integrator type=\"path\"/>"); }, dir.File("m.xml") + ":1:1", "no <sensor>");
+  ExpectErrorWith([&] { LoadMitsubaWithQuad(dir, std::string(kSensor) + "<integrator type=\"bdpt\"/>"); }, dir.File("m.xml") + ":3:108",
                   "unknown integrator type 'bdpt'");
-  ExpectErrorWith([&] { LoadMitsuba(dir, std::string(kSensor) + "<shape type=\"obj\"><string name=\"filename\" value=\"none.obj\"/></shape>"); },
+  ExpectErrorWith([&] { LoadMitsubaWithQuad(dir, std::string(kSensor) + "<shape type=\"obj\"><string name=\"filename\" value=\"none.obj\"/></shape>"); },
                   dir.File("none.obj"), "shape declared at " + dir.File("m.xml") + ":3:108");
 }
 

@@ -10,6 +10,7 @@
 #include "core/error.h"
 #include "render/assembly/scene_loader.h"
 #include "render/materials/texture.h"
+#include "mitsuba_test_util.h"
 #include "test_util.h"
 
 namespace lanes {
@@ -22,9 +23,9 @@ using testing::WriteFile;
 constexpr const char* kSensor = R"(<sensor type="perspective"><film type="hdrfilm">
   <integer name="width" value="4"/><integer name="height" value="4"/></film></sensor>)";
 
-Scene LoadMitsuba(const TempDir& dir, const std::string& body) {
-  WriteFile(dir.File("m.xml"), std::string("<scene version=\"3.0.0\">\n") + kSensor + "\n" + body + "\n</scene>\n");
-  return LoadScene(dir.File("m.xml"));
+/// A Mitsuba scene with the 4 x 4 sensor.
+Scene LoadWithSensor(const TempDir& dir, const std::string& body) {
+  return testing::LoadMitsuba(dir, std::string(kSensor) + "\n" + body);
 }
 
 /// A 2 x 2 RGB PNG, top row red, green; bottom row blue, white.
@@ -83,7 +84,7 @@ TEST(MitsubaTextureScene, BitmapsShowMitsubasImageCornersOnEachShape) {
                                   "-1 -1 0 0 0\n1 -1 0 1 0\n1 1 0 1 1\n-1 1 0 0 1\n4 0 1 2 3\n");
   WriteFile(dir.File("quad.obj"), "v -1 -1 0\nv 1 -1 0\nv 1 1 0\nv -1 1 0\nvt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\n"
                                   "f 1/1 2/2 3/3 4/4\n");
-  const Scene s = LoadMitsuba(dir, "<shape type=\"rectangle\">" + Bitmap() + "</shape>\n<shape type=\"ply\">"
+  const Scene s = LoadWithSensor(dir, "<shape type=\"rectangle\">" + Bitmap() + "</shape>\n<shape type=\"ply\">"
                                        "<string name=\"filename\" value=\"quad.ply\"/>" + Bitmap() + "</shape>\n"
                                        "<shape type=\"obj\"><string name=\"filename\" value=\"quad.obj\"/>" +
                                        Bitmap() + "</shape>");
@@ -103,7 +104,7 @@ TEST(MitsubaTextureScene, BitmapsShowMitsubasImageCornersOnEachShape) {
 TEST(MitsubaTextureScene, ShapesUvsAreMitsubas) {
   TempDir dir;
   WriteQuadPng(dir.File("quad.png"));
-  const Scene s = LoadMitsuba(dir, "<shape type=\"sphere\">" + Bitmap() + "</shape>");
+  const Scene s = LoadWithSensor(dir, "<shape type=\"sphere\">" + Bitmap() + "</shape>");
   // The sphere's hit parameters are Mitsuba's uv (phi / 2 pi, theta / pi): theta = 0 (the +z
   // pole) is v = 0, the top row.
   const uint32_t prim = uint32_t(s.TriangleCount());
@@ -120,7 +121,7 @@ TEST(MitsubaTextureScene, WrapModesAndToUvReachTheLookup) {
   // (0.75, 0.25): green; its (0.25, -0.75) is (1.25, 0.25): repeat shows red, mirror green,
   // clamp green.
   const std::string scale = R"(<transform name="to_uv"><scale x="2" y="2"/></transform>)";
-  const Scene s = LoadMitsuba(
+  const Scene s = LoadWithSensor(
       dir, "<shape type=\"rectangle\">" + Bitmap(scale) + "</shape>\n<shape type=\"rectangle\">" +
                Bitmap(scale + R"(<string name="wrap_mode" value="mirror"/>)") + "</shape>\n<shape type=\"rectangle\">" +
                Bitmap(scale + R"(<string name="wrap_mode" value="clamp"/><boolean name="raw" value="true"/>
@@ -134,7 +135,7 @@ TEST(MitsubaTextureScene, WrapModesAndToUvReachTheLookup) {
 TEST(MitsubaTextureScene, CheckerboardCellsFollowMitsubasUv) {
   TempDir dir;
   WriteQuadPng(dir.File("quad.png"));
-  const Scene s = LoadMitsuba(dir, R"(<shape type="rectangle"><bsdf type="diffuse">
+  const Scene s = LoadWithSensor(dir, R"(<shape type="rectangle"><bsdf type="diffuse">
   <texture type="checkerboard" name="reflectance"><rgb name="color0" value="1, 0, 0"/>
     <texture type="bitmap" name="color1"><string name="filename" value="quad.png"/>
       <string name="filter_type" value="nearest"/></texture>
@@ -176,7 +177,7 @@ TEST(MitsubaTextureScene, MeshAttributesComeFromEachShapesOwnPly) {
   WriteFile(dir.File("a.ply"), ColouredPly(0));
   WriteFile(dir.File("b.ply"), ColouredPly(2));  // red at corner 2 instead
   testing::QuietWarnings quiet;
-  const Scene s = LoadMitsuba(dir, R"(<bsdf type="diffuse" id="shared"><texture type="mesh_attribute" name="reflectance">
+  const Scene s = LoadWithSensor(dir, R"(<bsdf type="diffuse" id="shared"><texture type="mesh_attribute" name="reflectance">
     <string name="name" value="vertex_color"/></texture></bsdf>
   <shape type="ply"><string name="filename" value="a.ply"/><ref id="shared"/></shape>
   <shape type="ply"><string name="filename" value="b.ply"/><ref id="shared"/></shape>
@@ -203,7 +204,7 @@ TEST(MitsubaTextureScene, ShapegroupMeshesReadTheirOwnAttributes) {
   WriteFile(dir.File("a.ply"), ColouredPly(0));
   WriteFile(dir.File("b.ply"), ColouredPly(2));
   testing::QuietWarnings quiet;
-  const Scene s = LoadMitsuba(dir, R"(<shape type="shapegroup" id="g">
+  const Scene s = LoadWithSensor(dir, R"(<shape type="shapegroup" id="g">
     <shape type="ply"><string name="filename" value="a.ply"/>)" + Attribute("vertex_color") + R"(</shape>
     <shape type="ply"><string name="filename" value="b.ply"/>)" + Attribute("vertex_color") + R"(</shape></shape>
   <shape type="instance"><ref id="g"/></shape>)");
@@ -216,7 +217,7 @@ TEST(MitsubaTextureScene, ShapegroupMeshesReadTheirOwnAttributes) {
 }
 
 void ExpectSceneError(const TempDir& dir, const std::string& body, int line, const std::string& phrase) {
-  ExpectErrorWith([&] { LoadMitsuba(dir, body); }, dir.File("m.xml") + ":" + std::to_string(line) + ":", phrase);
+  ExpectErrorWith([&] { LoadWithSensor(dir, body); }, dir.File("m.xml") + ":" + std::to_string(line) + ":", phrase);
 }
 
 TEST(MitsubaTextureScene, BadTextureInputIsAnErrorAtItsLine) {
