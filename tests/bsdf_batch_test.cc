@@ -29,7 +29,7 @@ std::vector<Bsdf> EveryKind() {
   image.height = 2;
   image.rgb = {1, 0, 0, 0, 1, 0, 0, 0, 1, 0.5f, 0.5f, 0.5f};
   Bsdf textured = diffuse;
-  textured.albedo_texture = std::make_shared<const Texture>(image);
+  textured.albedo.texture = std::make_shared<const Texture>(image);
   out.push_back(textured);
   Bsdf mirror;
   mirror.type = BsdfType::kMirror;
@@ -115,7 +115,7 @@ TEST(BsdfBatch, EveryElementEqualsThePerDirectionCall) {
   }
   for (const Bsdf& b : EveryKind()) {
     SCOPED_TRACE(std::string(BsdfTypeName(b.type)) + (b.two_sided ? " twosided" : "") +
-                 (b.albedo_texture ? " textured" : ""));
+                 (b.albedo.texture ? " textured" : ""));
     std::vector<Vec3> f(kCount);
     std::vector<float> pdf(kCount);
     std::vector<BsdfSample> s(kCount);

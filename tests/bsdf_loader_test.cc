@@ -22,8 +22,8 @@ Bsdf Load(const std::string& bsdf) {
 TEST(BsdfLoader, NoriDefaults) {
   const Bsdf d = Load(R"(<bsdf type="diffuse"/>)");
   EXPECT_EQ(d.type, BsdfType::kDiffuse);
-  EXPECT_EQ(d.albedo, Vec3(0.5f));
-  EXPECT_FALSE(d.albedo_texture);
+  EXPECT_EQ(d.albedo.value, Vec3(0.5f));
+  EXPECT_FALSE(d.albedo.texture);
   EXPECT_EQ(Load(R"(<bsdf type="mirror"/>)").type, BsdfType::kMirror);
   const Bsdf g = Load(R"(<bsdf type="dielectric"/>)");
   EXPECT_EQ(g.type, BsdfType::kDielectric);
@@ -102,7 +102,7 @@ TEST(BsdfLoader, ErrorsNameFileLineAndColumn) {
 TEST(BsdfLoader, AlbedoAboveOneWarnsButLoads) {
   const int before = WarningCount();
   const Bsdf b = Load(R"(<bsdf type="diffuse"><color name="albedo" value="1.2 0.5 0.5"/></bsdf>)");
-  EXPECT_EQ(b.albedo, Vec3(1.2f, 0.5f, 0.5f));
+  EXPECT_EQ(b.albedo.value, Vec3(1.2f, 0.5f, 0.5f));
   EXPECT_EQ(WarningCount(), before + 1);
 }
 

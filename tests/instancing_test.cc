@@ -130,7 +130,7 @@ TEST(Instancing, HitsMatchTheFlattenedGeometry) {
       EXPECT_GT(Dot(sa.ng, sb.ng), 0.9999f) << i << " instance " << instance << " disk " << a_disk;
       EXPECT_GT(Dot(sa.ns, sb.ns), 0.999f) << i;
       EXPECT_EQ(instanced.ShadingNormal(a.prim[i], a.u[i], a.v[i]).x, sa.ns.x);
-      EXPECT_EQ(instanced.bsdfs[sa.mesh].albedo.y, flat.bsdfs[sb.mesh].albedo.y);
+      EXPECT_EQ(instanced.bsdfs[sa.mesh].albedo.value.y, flat.bsdfs[sb.mesh].albedo.value.y);
     }
     EXPECT_GT(hits, 800);
     // Rounding may move a hit across an edge; nothing more.
@@ -238,7 +238,7 @@ TEST(Instancing, MitsubaShapegroupsBuildOnceAndPlaceEachInstance) {
   EXPECT_NEAR(hits.t[0], 9.0f, 1e-5f);
   const SurfacePoint s = scene.Surface(hits.prim[0], hits.u[0], hits.v[0]);
   EXPECT_NEAR(s.p.x, -3.0f, 1e-5f);
-  EXPECT_NEAR(scene.bsdfs[s.mesh].albedo.z, 0.3f, 1e-6f);
+  EXPECT_NEAR(scene.bsdfs[s.mesh].albedo.value.z, 0.3f, 1e-6f);
   EXPECT_EQ(hits.prim[1], kInvalidPrim);
 }
 

@@ -128,7 +128,7 @@ TEST(MitsubaScene, ParametersReachTheObjects) {
   EXPECT_EQ(s.meshes[2].TriangleCount(), 2u);
   EXPECT_EQ(s.bsdfs[0].type, BsdfType::kDiffuse);
   EXPECT_TRUE(s.bsdfs[0].two_sided);
-  EXPECT_EQ(s.bsdfs[0].albedo, Vec3(0.75f));  // -D beat the default
+  EXPECT_EQ(s.bsdfs[0].albedo.value, Vec3(0.75f));  // -D beat the default
   EXPECT_EQ(s.bsdfs[1].type, BsdfType::kDielectric);
   EXPECT_FLOAT_EQ(s.bsdfs[1].int_ior, 1.333f);
   EXPECT_EQ(s.bsdfs[2].type, BsdfType::kMitsubaRoughConductor);

@@ -54,7 +54,7 @@ SurfacePoint HitAt(const Scene& s, uint32_t object, float x, float y) {
 }
 
 Vec3 ReflectanceAt(const Scene& s, uint32_t object, float x, float y) {
-  const auto& texture = s.bsdfs[object].albedo_texture;
+  const auto& texture = s.bsdfs[object].albedo.texture;
   EXPECT_TRUE(texture);
   return texture ? texture->Eval(HitAt(s, object, x, y).TextureAt()) : Vec3(-1.0f);
 }
@@ -108,7 +108,7 @@ TEST(MitsubaTextureScene, ShapesUvsAreMitsubas) {
   // The sphere's hit parameters are Mitsuba's uv (phi / 2 pi, theta / pi): theta = 0 (the +z
   // pole) is v = 0, the top row.
   const uint32_t prim = uint32_t(s.TriangleCount());
-  const auto at = [&](float u, float v) { return s.bsdfs[0].albedo_texture->Eval(s.Surface(prim, u, v).TextureAt()); };
+  const auto at = [&](float u, float v) { return s.bsdfs[0].albedo.texture->Eval(s.Surface(prim, u, v).TextureAt()); };
   ExpectNear(at(0.1f, 0.1f), kRed);
   ExpectNear(at(0.6f, 0.1f), kGreen);
   ExpectNear(at(0.1f, 0.9f), kBlue);
@@ -212,8 +212,8 @@ TEST(MitsubaTextureScene, ShapegroupMeshesReadTheirOwnAttributes) {
   ASSERT_EQ(s.groups[0].bsdfs.size(), 2u);
   // Corner 0 of triangle 0: red in a.ply, blue in b.ply.
   const TexturePoint corner0(Vec2(), 0, Vec2(0, 0));
-  ExpectNear(s.groups[0].bsdfs[0].albedo_texture->Eval(corner0), kRed);
-  ExpectNear(s.groups[0].bsdfs[1].albedo_texture->Eval(corner0), kBlue);
+  ExpectNear(s.groups[0].bsdfs[0].albedo.texture->Eval(corner0), kRed);
+  ExpectNear(s.groups[0].bsdfs[1].albedo.texture->Eval(corner0), kBlue);
 }
 
 void ExpectSceneError(const TempDir& dir, const std::string& body, int line, const std::string& phrase) {

@@ -120,7 +120,7 @@ TEST(ShapeRender, ObjectIndicesNameMeshesThenShapes) {
   AddMesh(&scene, MeshSoA(scene.meshes[0]), mirror);
   ASSERT_EQ(scene.bsdfs.size(), 3u);
   EXPECT_EQ(scene.bsdfs[1].type, BsdfType::kMirror);
-  EXPECT_EQ(scene.bsdfs[2].albedo.x, 0.6f);
+  EXPECT_EQ(scene.bsdfs[2].albedo.value.x, 0.6f);
   scene.BuildAccel();
   RayBatch rays;
   rays.Resize(2);

@@ -99,7 +99,7 @@ TEST(Texture, LoadsExrAndPngThroughTheDiffuseBsdf) {
                                    "<string name=\"filename\" value=\"" + file +
                                    R"("/><float name="vscale" value="1"/></texture></bsdf>)");
     const Bsdf b = LoadBsdf(*root->children[0]);
-    ASSERT_TRUE(b.albedo_texture) << file;
+    ASSERT_TRUE(b.albedo.texture) << file;
     ExpectColor(b.Albedo(Vec2(0.25f, 0.25f)), Vec3(0, 0, 1), 1e-5f);
     ExpectColor(b.Albedo(Vec2(0.75f, 0.75f)), Vec3(0, 1, 0), 1e-5f);
     // Eval and Sample see the texture too.
@@ -111,7 +111,7 @@ TEST(Texture, LoadsExrAndPngThroughTheDiffuseBsdf) {
   }
   // The unnamed form means the albedo too.
   auto root = ParseBsdf(dir, R"(<bsdf type="diffuse"><texture type="bitmap"><string name="filename" value="quad.exr"/></texture></bsdf>)");
-  EXPECT_TRUE(LoadBsdf(*root->children[0]).albedo_texture);
+  EXPECT_TRUE(LoadBsdf(*root->children[0]).albedo.texture);
 }
 
 void ExpectLoadError(const TempDir& dir, const std::string& body, const std::string& where, const std::string& what) {

@@ -19,7 +19,7 @@ Bsdf Diffuse(const SceneNode& node) {
     if (child->tag != "texture" || child->name != "reflectance")
       throw Error(child->location, "<bsdf type=\"diffuse\"> takes only a <texture name=\"reflectance\">");
   Bsdf b = LoadBsdf(view);
-  if (const SceneNode* texture = FindTextureChild(node, "reflectance")) b.albedo_texture = MitsubaTexture(*texture);
+  if (const SceneNode* texture = FindTextureChild(node, "reflectance")) b.albedo.texture = MitsubaTexture(*texture);
   return b;
 }
 

@@ -56,8 +56,7 @@ struct BsdfSample {
 
 struct Bsdf {
   BsdfType type = BsdfType::kDiffuse;
-  Vec3 albedo{0.5f};                              ///< diffuse
-  std::shared_ptr<const Texture> albedo_texture;  ///< diffuse; overrides albedo when set
+  TextureParam albedo{Vec3(0.5f)};                ///< diffuse: a colour, or a texture that overrides it
   float int_ior = 1.5046f, ext_ior = 1.000277f;   ///< dielectrics, plastics, microfacet
   float alpha = 0.1f;                             ///< microfacet, roughconductor roughness
   Vec3 kd{0.5f};                                  ///< microfacet diffuse base
@@ -151,7 +150,7 @@ struct Bsdf {
 const char* BsdfTypeName(BsdfType type);
 
 /// Reads a <bsdf> node with Nori's defaults; a nested <texture name="albedo"> sets
-/// albedo_texture. Throws Error at the offending location for an unknown type or a bad value
+/// the albedo's texture. Throws Error at the offending location for an unknown type or a bad value
 /// (negative albedo, kd above 1, IOR <= 0, alpha outside (0, 4]...); warns for an albedo
 /// above 1, which Nori renders.
 Bsdf LoadBsdf(const SceneNode& node);

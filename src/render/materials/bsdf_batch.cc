@@ -44,15 +44,6 @@ void SampleEach(const Bsdf& b, std::span<const Vec3> wi, std::span<const Vec2> u
   }
 }
 
-/// The diffuse reflectance of each point: one batched texture lookup, or the constant.
-void DiffuseReflectances(const Bsdf& b, std::span<const TexturePoint> at, std::span<Vec3> out) {
-  if (b.albedo_texture) {
-    b.albedo_texture->EvalBatch(at, out);
-  } else {
-    for (size_t i = 0; i < at.size(); ++i) out[i] = b.albedo;
-  }
-}
-
 }  // namespace
 
 void Bsdf::EvalBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::span<const TexturePoint> at,
@@ -63,7 +54,7 @@ void Bsdf::EvalBatch(std::span<const Vec3> wi, std::span<const Vec3> wo, std::sp
   };
   switch (type) {
     case BsdfType::kDiffuse:
-      DiffuseReflectances(*this, at, f);
+      albedo.EvalBatch(at, f);  // one batched texture lookup, or the constant
       ForEachPair(*this, wi, wo, [&](size_t i, Vec3 a, Vec3 c) {
         f[i] = (a.z > 0 && c.z > 0) ? f[i] * kInvPi : Vec3(0.0f);
       });
@@ -147,7 +138,7 @@ void Bsdf::SampleBatch(std::span<const Vec3> wi, std::span<const Vec2> u, std::s
       // The weights are the reflectances, looked up for the whole span first.
       thread_local std::vector<Vec3> reflectance;
       reflectance.resize(at.size());
-      DiffuseReflectances(*this, at, reflectance);
+      albedo.EvalBatch(at, reflectance);
       SampleEach(*this, wi, u, at, out, ok, [&](size_t i, Vec3 w, Vec2 ui, const TexturePoint&, S* s) {
         if (!lobes::DiffuseSampleDirection(w, ui, s)) return false;
         s->weight = reflectance[i];

@@ -86,9 +86,9 @@ Bsdf LoadBsdf(const SceneNode& node) {
       if (!child->name.empty() && child->name != "albedo")
         throw Error(child->location, "<bsdf type=\"diffuse\"> has no texturable parameter '" + child->name +
                                          "' (expected name=\"albedo\")");
-      if (b.albedo_texture)
+      if (b.albedo.texture)
         throw Error(child->location, "<bsdf type=\"diffuse\"> has a second albedo texture");
-      b.albedo_texture = LoadTexture(*child);
+      b.albedo.texture = LoadTexture(*child);
       if (p.Has("albedo"))
         Warn(p.LocationOf("albedo").ToString() + ": 'albedo' is overridden by the albedo texture at " +
              child->location.ToString());

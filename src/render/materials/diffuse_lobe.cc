@@ -6,7 +6,7 @@
 namespace lanes::lobes {
 
 Vec3 DiffuseReflectance(const Bsdf& b, const TexturePoint& at) {
-  return b.albedo_texture ? b.albedo_texture->Eval(at) : b.albedo;
+  return b.albedo.Eval(at);
 }
 
 Vec3 DiffuseEval(const Bsdf& b, Vec3 wi, Vec3 wo, const TexturePoint& at) {
