@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/radix_sort.h"
+
 namespace lanes {
 namespace {
 
@@ -35,7 +37,7 @@ void SortRaysForCoherence(const RayBatch& rays, std::vector<uint32_t>* order) {
     const float extent = hi[a] - lo[a];
     scale[a] = extent > 0 && std::isfinite(extent) ? float((1 << kBitsPerAxis) - 1) / extent : 0.0f;
   }
-  // Keys: octant in bits 30-32, Morton code below (33 bits); sorted in three 11-bit passes.
+  // Keys: octant in bits 30-32, Morton code below (33 bits).
   std::vector<uint64_t> keys(n);
   for (size_t i = 0; i < n; ++i) {
     const uint64_t octant = (rays.dx[i] < 0 ? 1u : 0u) | (rays.dy[i] < 0 ? 2u : 0u) | (rays.dz[i] < 0 ? 4u : 0u);
@@ -50,22 +52,7 @@ void SortRaysForCoherence(const RayBatch& rays, std::vector<uint32_t>* order) {
     }
     keys[i] = octant << 30 | morton;
   }
-  order->resize(n);
-  for (size_t i = 0; i < n; ++i) (*order)[i] = uint32_t(i);
-  std::vector<uint32_t> scratch(n);
-  std::vector<uint32_t> count(1u << 11);
-  for (int shift = 0; shift < 33; shift += 11) {
-    std::fill(count.begin(), count.end(), 0u);
-    for (uint32_t i : *order) ++count[(keys[i] >> shift) & 0x7ff];
-    uint32_t sum = 0;
-    for (uint32_t& c : count) {
-      const uint32_t here = c;
-      c = sum;
-      sum += here;
-    }
-    for (uint32_t i : *order) scratch[count[(keys[i] >> shift) & 0x7ff]++] = i;
-    order->swap(scratch);
-  }
+  SortIndicesByKey(keys, order);
 }
 
 void GatherRays(const RayBatch& rays, const std::vector<uint32_t>& order, RayBatch* out) {

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "core/error.h"
+#include "core/radix_sort.h"
 
 namespace lanes {
 namespace {
@@ -12,28 +13,6 @@ namespace {
 // Cell indices take 21 bits per axis in the sort key (x lowest, so a row is contiguous).
 constexpr int kAxisBits = 21;
 constexpr int64_t kMaxCellsPerAxis = (int64_t(1) << kAxisBits) - 1;
-
-/// Sorts `order` (initially 0..n-1) by key, stably: least-significant-digit radix sort, 16
-/// bits a pass, only as many passes as the largest key needs.
-void RadixSortByKey(const std::vector<uint64_t>& keys, std::vector<uint32_t>* order) {
-  const size_t n = keys.size();
-  uint64_t max_key = 0;
-  for (uint64_t k : keys) max_key = std::max(max_key, k);
-  std::vector<uint32_t> scratch(n);
-  std::vector<uint32_t> count(size_t(1) << 16);
-  for (int shift = 0; shift < 64 && (max_key >> shift) != 0; shift += 16) {
-    std::fill(count.begin(), count.end(), 0u);
-    for (uint32_t i : *order) ++count[(keys[i] >> shift) & 0xffff];
-    uint32_t sum = 0;
-    for (uint32_t& c : count) {
-      const uint32_t here = c;
-      c = sum;
-      sum += here;
-    }
-    for (uint32_t i : *order) scratch[count[(keys[i] >> shift) & 0xffff]++] = i;
-    order->swap(scratch);
-  }
-}
 
 uint64_t HashRow(uint64_t key) { return key * 0x9E3779B97F4A7C15ull; }
 
@@ -73,9 +52,8 @@ PhotonMap::PhotonMap(std::vector<Photon> photons, float radius, int cells_per_ra
     keys[i] = uint64_t(index_of(0, p.x)) | uint64_t(index_of(1, p.y)) << kAxisBits |
               uint64_t(index_of(2, p.z)) << (2 * kAxisBits);
   }
-  std::vector<uint32_t> order(n);
-  for (size_t i = 0; i < n; ++i) order[i] = uint32_t(i);
-  RadixSortByKey(keys, &order);
+  std::vector<uint32_t> order;
+  SortIndicesByKey(keys, &order);
 
   for (auto* v : {&x_, &y_, &z_, &wx_, &wy_, &wz_, &r_, &g_, &b_}) v->resize(n);
   for (size_t j = 0; j < n; ++j) {
